@@ -1,0 +1,338 @@
+//! The rotor configuration: one TOML file describes the whole dual rotor.
+//!
+//! The types here mirror the file one to one (serde, unknown keys rejected). Nothing is trusted until
+//! [`RotorConfig::validate`] has run: it checks every value and every position against the mesh and
+//! reports each problem with the path of the field and the reason. [`RotorConfig::from_toml_str`] and
+//! [`RotorConfig::from_file`] parse *and* validate, so a `RotorConfig` obtained through them is sound.
+//!
+//! The default rotor (design/model.md section 7) is embedded: [`RotorConfig::default_rotor`].
+//!
+//! ```
+//! let rotor = rubsim::config::RotorConfig::default_rotor();
+//! assert_eq!(rotor.speed_ratio, -1.2);
+//! assert_eq!(rotor.lpr.node_positions_m().len(), 21);
+//!
+//! let err = rubsim::config::RotorConfig::from_toml_str(
+//!     &rubsim::config::DEFAULT_ROTOR_TOML.replace("clearance_m = 1.2e-4", "clearance_m = -1.0"),
+//! )
+//! .unwrap_err();
+//! assert!(err.to_string().contains("rub.clearance_m"));
+//! ```
+
+mod mesh;
+mod validate;
+
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::fmt;
+use std::path::Path;
+
+/// The default rotor file, shipped in the repository as `rotors/default.toml`.
+pub const DEFAULT_ROTOR_TOML: &str = include_str!("../../rotors/default.toml");
+
+/// The whole dual rotor.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RotorConfig {
+    /// Free text shown in reports.
+    #[serde(default)]
+    pub title: String,
+    /// Signed ratio Ω_H / Ω_L; negative for counter-rotation (design/model.md section 2).
+    pub speed_ratio: f64,
+    /// Materials by name, referred to by the shaft sections.
+    pub materials: BTreeMap<String, MaterialConfig>,
+    /// Rayleigh damping of the shaft structure.
+    #[serde(default)]
+    pub damping: DampingConfig,
+    /// Low-pressure rotor (inner shaft).
+    pub lpr: ShaftConfig,
+    /// High-pressure rotor (outer, hollow shaft).
+    pub hpr: ShaftConfig,
+    /// Inter-shaft rub section (seal on the LPR, coated bore on the HPR).
+    pub rub: RubConfig,
+}
+
+/// Isotropic linear elastic material.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MaterialConfig {
+    pub youngs_modulus_pa: f64,
+    pub density_kg_m3: f64,
+    pub poisson_ratio: f64,
+}
+
+/// Rayleigh damping of the shaft elements: C = α M + β K (bearings and disks excluded from K; disks
+/// included in M).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DampingConfig {
+    /// α in C = α M + β K, 1/s.
+    #[serde(default)]
+    pub mass_proportional_1_s: f64,
+    /// β in C = α M + β K, s.
+    #[serde(default)]
+    pub stiffness_proportional_s: f64,
+}
+
+/// One rotor: its mesh (sections), disks, bearings and torsional drive.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ShaftConfig {
+    /// Axial position of the rotor's first node, m.
+    #[serde(default)]
+    pub start_z_m: f64,
+    /// Uniform shaft sections from front to rear; each is cut into `elements` equal elements.
+    pub sections: Vec<SectionConfig>,
+    #[serde(default)]
+    pub disks: Vec<DiskConfig>,
+    #[serde(default)]
+    pub bearings: Vec<BearingConfig>,
+    /// Torsional boundary condition (design/model.md section 3.4).
+    pub drive: DriveConfig,
+}
+
+/// A uniform (cylindrical or tubular) shaft section.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SectionConfig {
+    pub length_m: f64,
+    pub outer_diameter_m: f64,
+    #[serde(default)]
+    pub inner_diameter_m: f64,
+    /// Number of equal Timoshenko elements in this section.
+    pub elements: usize,
+    /// Name of an entry of `[materials]`.
+    pub material: String,
+}
+
+/// A rigid disk lumped at a node, with its unbalance.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DiskConfig {
+    /// Name used in reports and outputs; defaults to "<rotor>-disk<i>".
+    #[serde(default)]
+    pub name: String,
+    /// 1-based node number within the rotor (give this or `z_m`).
+    #[serde(default)]
+    pub node: Option<usize>,
+    /// Axial position, m; must fall on a node (give this or `node`).
+    #[serde(default)]
+    pub z_m: Option<f64>,
+    pub mass_kg: f64,
+    pub polar_inertia_kg_m2: f64,
+    pub diametral_inertia_kg_m2: f64,
+    /// Unbalance magnitude m·e, kg·m.
+    #[serde(default)]
+    pub unbalance_kg_m: f64,
+    /// Angular position of the unbalance at t = 0, degrees, measured from +x in the rotor's spin sense.
+    #[serde(default)]
+    pub unbalance_phase_deg: f64,
+}
+
+/// A linear, uncoupled spring–damper bearing to ground (design/model.md section 3.3).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BearingConfig {
+    #[serde(default)]
+    pub name: String,
+    #[serde(default)]
+    pub node: Option<usize>,
+    #[serde(default)]
+    pub z_m: Option<f64>,
+    pub stiffness_xx_n_m: f64,
+    pub stiffness_yy_n_m: f64,
+    #[serde(default)]
+    pub damping_xx_n_s_m: f64,
+    #[serde(default)]
+    pub damping_yy_n_s_m: f64,
+}
+
+/// How the torsion angle of one node is tied to the drive.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum DriveKind {
+    /// θz = 0 at the node: ideal constant-speed drive (the DOF is removed).
+    Fixed,
+    /// A torsional spring–damper between the node and the ideal drive.
+    Spring,
+    /// No torsional restraint: the rotor has a torsional rigid-body mode.
+    Free,
+}
+
+/// Torsional drive condition of a rotor.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DriveConfig {
+    #[serde(default)]
+    pub node: Option<usize>,
+    #[serde(default)]
+    pub z_m: Option<f64>,
+    pub kind: DriveKind,
+    /// Only for `kind = "spring"`, N·m/rad.
+    #[serde(default)]
+    pub stiffness_n_m_rad: Option<f64>,
+    /// Only for `kind = "spring"`, N·m·s/rad.
+    #[serde(default)]
+    pub damping_n_m_s_rad: Option<f64>,
+}
+
+/// The inter-shaft rub section (design/model.md sections 4.2 and 4.3).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RubConfig {
+    #[serde(default)]
+    pub lpr_node: Option<usize>,
+    #[serde(default)]
+    pub lpr_z_m: Option<f64>,
+    #[serde(default)]
+    pub hpr_node: Option<usize>,
+    #[serde(default)]
+    pub hpr_z_m: Option<f64>,
+    /// Radial clearance ΔR = R_H − R_L, m.
+    pub clearance_m: f64,
+    /// Outer radius R_L of the seal on the LPR, m.
+    pub seal_radius_m: f64,
+    /// Axial length L of the seal land, m.
+    pub seal_length_m: f64,
+    pub seal_youngs_modulus_pa: f64,
+    pub seal_poisson_ratio: f64,
+    pub coating_youngs_modulus_pa: f64,
+    pub coating_poisson_ratio: f64,
+    /// Coulomb friction coefficient μ.
+    pub friction_coefficient: f64,
+    /// Penetration at which the Liu tangent stiffness is taken when the modal analysis treats the rub
+    /// as a linear spring, m.
+    pub modal_penetration_m: f64,
+}
+
+/// Which of the two rotors.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+pub enum RotorId {
+    Lpr,
+    Hpr,
+}
+
+impl RotorId {
+    pub const BOTH: [RotorId; 2] = [RotorId::Lpr, RotorId::Hpr];
+
+    /// Short name used in tables: "LPR" or "HPR".
+    pub fn name(self) -> &'static str {
+        match self {
+            RotorId::Lpr => "LPR",
+            RotorId::Hpr => "HPR",
+        }
+    }
+
+    /// Prefix of node labels: L1, L2, … and H1, H2, ….
+    pub fn node_prefix(self) -> char {
+        match self {
+            RotorId::Lpr => 'L',
+            RotorId::Hpr => 'H',
+        }
+    }
+
+    /// Key of the rotor in the configuration file.
+    pub fn key(self) -> &'static str {
+        match self {
+            RotorId::Lpr => "lpr",
+            RotorId::Hpr => "hpr",
+        }
+    }
+}
+
+impl fmt::Display for RotorId {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// One problem in a configuration: the dotted path of the field and why it is wrong.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FieldError {
+    pub field: String,
+    pub reason: String,
+}
+
+impl fmt::Display for FieldError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}: {}", self.field, self.reason)
+    }
+}
+
+/// Why a configuration could not be used.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ConfigError {
+    /// The file could not be read.
+    Io { path: String, reason: String },
+    /// Not valid TOML, a wrong type, a missing or an unknown key (the message names the key and line).
+    Parse(String),
+    /// Well-formed but physically or geometrically invalid values, all of them.
+    Invalid(Vec<FieldError>),
+}
+
+impl fmt::Display for ConfigError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ConfigError::Io { path, reason } => write!(f, "cannot read rotor file {path}: {reason}"),
+            ConfigError::Parse(message) => write!(f, "invalid rotor file: {}", message.trim_end()),
+            ConfigError::Invalid(errors) => {
+                write!(f, "invalid rotor configuration:")?;
+                for error in errors {
+                    write!(f, "\n  {error}")?;
+                }
+                Ok(())
+            }
+        }
+    }
+}
+
+impl std::error::Error for ConfigError {}
+
+impl RotorConfig {
+    /// The embedded default rotor (design/model.md section 7).
+    pub fn default_rotor() -> RotorConfig {
+        Self::from_toml_str(DEFAULT_ROTOR_TOML).expect("the embedded default rotor is valid")
+    }
+
+    /// Parses and validates a rotor file's text.
+    pub fn from_toml_str(text: &str) -> Result<RotorConfig, ConfigError> {
+        let config: RotorConfig = toml::from_str(text).map_err(|e| ConfigError::Parse(e.to_string()))?;
+        config.validate()?;
+        Ok(config)
+    }
+
+    /// Reads, parses and validates a rotor file.
+    pub fn from_file(path: &Path) -> Result<RotorConfig, ConfigError> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| ConfigError::Io { path: path.display().to_string(), reason: e.to_string() })?;
+        Self::from_toml_str(&text)
+    }
+
+    /// The configuration as TOML text (round-trips through [`RotorConfig::from_toml_str`]).
+    pub fn to_toml_string(&self) -> String {
+        toml::to_string(self).expect("a rotor configuration always serializes")
+    }
+
+    /// Checks every value; returns all problems at once.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        let errors = validate::check(self);
+        if errors.is_empty() { Ok(()) } else { Err(ConfigError::Invalid(errors)) }
+    }
+
+    /// The configuration of one rotor.
+    pub fn shaft(&self, rotor: RotorId) -> &ShaftConfig {
+        match rotor {
+            RotorId::Lpr => &self.lpr,
+            RotorId::Hpr => &self.hpr,
+        }
+    }
+
+    /// 0-based node index of the rub section on `rotor` (valid after validation).
+    pub fn rub_node(&self, rotor: RotorId) -> usize {
+        let (node, z_m) = match rotor {
+            RotorId::Lpr => (self.rub.lpr_node, self.rub.lpr_z_m),
+            RotorId::Hpr => (self.rub.hpr_node, self.rub.hpr_z_m),
+        };
+        self.shaft(rotor).locate(node, z_m).expect("rub position checked by validation")
+    }
+}

@@ -1,0 +1,206 @@
+//! Assembly: places the element matrices into the global M, K, C, G_L and G_H (design/model.md 3.4).
+//!
+//! ```text
+//! M = blkdiag(M_LPR, M_HPR)      K = blkdiag(K_LPR, K_HPR) + bearings + torsional drive springs
+//! C = bearings + drive dampers + α M + β K_shaft      G_L = blkdiag(G_LPR, 0)    G_H = blkdiag(0, G_HPR)
+//! M q̈ + (C + Ω_L G_L + Ω_H G_H) q̇ + K q = F
+//! ```
+//! The rotors share no node: they are coupled only through the rub. Fixed torsional drives remove their
+//! θz DOF; every matrix of the [`Model`] is over the free DOFs.
+
+use super::beam::BeamElement;
+use super::bearing::LinearBearing;
+use super::contact::LiuContact;
+use super::disk::RigidDisk;
+use super::dofs::{DOF_PER_NODE, Dof, DofMap};
+use super::drive::TorsionalDrive;
+use super::material::Material;
+use super::{DiskSite, Model, Node, RotorInfo, RubSite};
+use crate::config::{ConfigError, DriveKind, RotorConfig, RotorId};
+use faer::Mat;
+use nalgebra::SMatrix;
+
+/// Full-DOF matrices being assembled (before the constraints are removed).
+struct Global {
+    mass: Mat<f64>,
+    stiffness: Mat<f64>,
+    shaft_stiffness: Mat<f64>,
+    damping: Mat<f64>,
+    gyroscopic: [Mat<f64>; 2],
+}
+
+/// Adds an element matrix whose rows and columns belong to the consecutive DOFs of `nodes`.
+fn scatter<const N: usize>(target: &mut Mat<f64>, nodes: &[usize], block: &SMatrix<f64, N, N>) {
+    debug_assert_eq!(nodes.len() * DOF_PER_NODE, N);
+    let index = |local: usize| nodes[local / DOF_PER_NODE] * DOF_PER_NODE + local % DOF_PER_NODE;
+    for r in 0..N {
+        for c in 0..N {
+            let value = block[(r, c)];
+            if value != 0.0 {
+                target[(index(r), index(c))] += value;
+            }
+        }
+    }
+}
+
+/// The free-DOF submatrix of a full matrix.
+fn restrict(full: &Mat<f64>, dofs: &DofMap) -> Mat<f64> {
+    Mat::from_fn(dofs.free_count(), dofs.free_count(), |i, j| full[(dofs.full(i), dofs.full(j))])
+}
+
+fn gyro_slot(rotor: RotorId) -> usize {
+    match rotor {
+        RotorId::Lpr => 0,
+        RotorId::Hpr => 1,
+    }
+}
+
+/// Builds the model of the listed rotors (both, or one alone); the rub exists only when both are present.
+pub(super) fn assemble(config: &RotorConfig, rotors: &[RotorId]) -> Result<Model, ConfigError> {
+    config.validate()?;
+
+    let mut nodes = Vec::new();
+    let mut infos = Vec::new();
+    for &rotor in rotors {
+        let shaft = config.shaft(rotor);
+        let first_node = nodes.len();
+        for (index_in_rotor, z_m) in shaft.node_positions_m().into_iter().enumerate() {
+            nodes.push(Node { rotor, index_in_rotor, z_m });
+        }
+        let drive = &shaft.drive;
+        let drive_model = match drive.kind {
+            DriveKind::Fixed => TorsionalDrive::Fixed,
+            DriveKind::Free => TorsionalDrive::Free,
+            DriveKind::Spring => TorsionalDrive::Spring {
+                stiffness_n_m_rad: drive.stiffness_n_m_rad.unwrap_or_default(),
+                damping_n_m_s_rad: drive.damping_n_m_s_rad.unwrap_or_default(),
+            },
+        };
+        infos.push(RotorInfo {
+            id: rotor,
+            first_node,
+            node_count: nodes.len() - first_node,
+            drive_node: first_node + shaft.locate(drive.node, drive.z_m).expect("validated"),
+            drive: drive_model,
+        });
+    }
+
+    let full = nodes.len() * DOF_PER_NODE;
+    let mut global = Global {
+        mass: Mat::zeros(full, full),
+        stiffness: Mat::zeros(full, full),
+        shaft_stiffness: Mat::zeros(full, full),
+        damping: Mat::zeros(full, full),
+        gyroscopic: [Mat::zeros(full, full), Mat::zeros(full, full)],
+    };
+    let mut disks = Vec::new();
+
+    for info in &infos {
+        let shaft = config.shaft(info.id);
+        let gyro = gyro_slot(info.id);
+        let node_of = |local: usize| info.first_node + local;
+
+        for element in shaft.mesh_elements() {
+            let beam = BeamElement {
+                length_m: element.length_m,
+                outer_diameter_m: element.section.outer_diameter_m,
+                inner_diameter_m: element.section.inner_diameter_m,
+                material: Material::from(&config.materials[&element.section.material]),
+            };
+            let pair = [node_of(element.first_node), node_of(element.first_node + 1)];
+            scatter(&mut global.mass, &pair, &beam.mass_matrix());
+            scatter(&mut global.shaft_stiffness, &pair, &beam.stiffness_matrix());
+            scatter(&mut global.gyroscopic[gyro], &pair, &beam.gyroscopic_matrix());
+        }
+
+        for (i, disk_config) in shaft.disks.iter().enumerate() {
+            let node = node_of(shaft.locate(disk_config.node, disk_config.z_m).expect("validated"));
+            let disk = RigidDisk {
+                mass_kg: disk_config.mass_kg,
+                diametral_inertia_kg_m2: disk_config.diametral_inertia_kg_m2,
+                polar_inertia_kg_m2: disk_config.polar_inertia_kg_m2,
+            };
+            scatter(&mut global.mass, &[node], &disk.mass_matrix());
+            scatter(&mut global.gyroscopic[gyro], &[node], &disk.gyroscopic_matrix());
+            let name = if disk_config.name.is_empty() {
+                format!("{}-disk{}", info.id.key(), i + 1)
+            } else {
+                disk_config.name.clone()
+            };
+            disks.push(DiskSite {
+                name,
+                rotor: info.id,
+                node,
+                disk,
+                unbalance_kg_m: disk_config.unbalance_kg_m,
+                unbalance_phase_rad: disk_config.unbalance_phase_deg.to_radians(),
+            });
+        }
+
+        for bearing_config in &shaft.bearings {
+            let node = node_of(shaft.locate(bearing_config.node, bearing_config.z_m).expect("validated"));
+            let bearing = LinearBearing {
+                stiffness_xx_n_m: bearing_config.stiffness_xx_n_m,
+                stiffness_yy_n_m: bearing_config.stiffness_yy_n_m,
+                damping_xx_n_s_m: bearing_config.damping_xx_n_s_m,
+                damping_yy_n_s_m: bearing_config.damping_yy_n_s_m,
+            };
+            scatter(&mut global.stiffness, &[node], &bearing.stiffness_matrix());
+            scatter(&mut global.damping, &[node], &bearing.damping_matrix());
+        }
+
+        scatter(&mut global.stiffness, &[info.drive_node], &info.drive.stiffness_matrix());
+        scatter(&mut global.damping, &[info.drive_node], &info.drive.damping_matrix());
+    }
+
+    // Rayleigh damping of the shaft structure, C += α M + β K_shaft.
+    let alpha = config.damping.mass_proportional_1_s;
+    let beta = config.damping.stiffness_proportional_s;
+    global.damping = &global.damping + alpha * &global.mass + beta * &global.shaft_stiffness;
+    global.stiffness = &global.stiffness + &global.shaft_stiffness;
+
+    let constrained: Vec<usize> = infos
+        .iter()
+        .filter(|info| info.drive.constrains_twist())
+        .map(|info| Dof::ThetaZ.of_node(info.drive_node))
+        .collect();
+    let dofs = DofMap::new(full, &constrained);
+
+    let rub = if rotors.contains(&RotorId::Lpr) && rotors.contains(&RotorId::Hpr) {
+        let first = |rotor| infos.iter().find(|i| i.id == rotor).expect("present").first_node;
+        let r = &config.rub;
+        Some(RubSite {
+            lpr_node: first(RotorId::Lpr) + config.rub_node(RotorId::Lpr),
+            hpr_node: first(RotorId::Hpr) + config.rub_node(RotorId::Hpr),
+            contact: LiuContact::new(
+                r.seal_youngs_modulus_pa,
+                r.seal_poisson_ratio,
+                r.coating_youngs_modulus_pa,
+                r.coating_poisson_ratio,
+                r.seal_length_m,
+                r.clearance_m,
+            ),
+            seal_radius_m: r.seal_radius_m,
+            friction_coefficient: r.friction_coefficient,
+            modal_penetration_m: r.modal_penetration_m,
+        })
+    } else {
+        None
+    };
+
+    let [gyro_lpr, gyro_hpr] = &global.gyroscopic;
+    Ok(Model {
+        title: config.title.clone(),
+        speed_ratio: config.speed_ratio,
+        mass: restrict(&global.mass, &dofs),
+        stiffness: restrict(&global.stiffness, &dofs),
+        damping: restrict(&global.damping, &dofs),
+        gyroscopic_lpr: restrict(gyro_lpr, &dofs),
+        gyroscopic_hpr: restrict(gyro_hpr, &dofs),
+        dofs,
+        nodes,
+        rotors: infos,
+        disks,
+        rub,
+    })
+}

@@ -1,0 +1,140 @@
+//! CSV tables of the analyses: one header line, comma separated, one row per observation (long format,
+//! so that pandas, a spreadsheet or gnuplot read them without reshaping).
+
+use crate::analysis::campbell::BranchPoint;
+use crate::analysis::mode_shapes::ModeShape;
+use crate::analysis::study::CampbellCase;
+use crate::solve::modal::ModeKind;
+use std::fmt::Write;
+
+/// Campbell table of every case: one row per (case, speed, branch).
+pub fn campbell_table(cases: &[CampbellCase], speed_ratio: f64) -> String {
+    let mut out = String::from(
+        "case,lpr_speed_rpm,hpr_speed_rpm,branch,label,frequency_hz,damping_ratio,kind,dominant_rotor,\
+         lpr_energy_fraction,whirl_lpr,whirl_hpr\n",
+    );
+    for case in cases {
+        let diagram = &case.diagram;
+        for (i, rpm) in diagram.speeds_rpm.iter().enumerate() {
+            for (b, branch) in diagram.branches.iter().enumerate() {
+                let p = &branch.points[i];
+                let _ = writeln!(
+                    out,
+                    "{},{},{},{},{},{},{}",
+                    case.key,
+                    rpm,
+                    speed_ratio * rpm,
+                    b + 1,
+                    branch.label(),
+                    p.frequency_hz,
+                    point_columns(p)
+                );
+            }
+        }
+    }
+    out
+}
+
+/// Damping ratio, kind, dominant rotor, LPR energy share and whirl per rotor.
+fn point_columns(p: &BranchPoint) -> String {
+    format!(
+        "{},{},{},{},{},{}",
+        p.damping_ratio,
+        p.kind.name(),
+        p.dominant_rotor,
+        p.lpr_energy_fraction,
+        p.whirl[0].short(),
+        p.whirl[1].short()
+    )
+}
+
+/// Every excitation crossing of every case, with the critical ones flagged.
+pub fn crossings_table(cases: &[CampbellCase]) -> String {
+    let mut out = String::from(
+        "case,excitation,critical,lpr_speed_rpm,exciting_rotor_speed_rpm,frequency_hz,whirl_vs_exciting_rotor,\
+         damping_ratio,kind,dominant_rotor,lpr_energy_fraction,whirl_lpr,whirl_hpr\n",
+    );
+    for case in cases {
+        for c in &case.crossings {
+            let _ = writeln!(
+                out,
+                "{},{},{},{},{},{},{},{}",
+                case.key,
+                c.excitation,
+                c.is_critical(),
+                c.lpr_speed_rpm,
+                c.exciting_rotor_speed_rpm,
+                c.frequency_hz,
+                c.whirl().short(),
+                point_columns(&c.mode)
+            );
+        }
+    }
+    out
+}
+
+/// Node-by-node table of mode shapes.
+pub fn mode_shapes_table(shapes: &[ModeShape]) -> String {
+    let mut out = String::from(
+        "mode,frequency_hz,damping_ratio,kind,dominant_rotor,whirl,node,rotor,z_m,x_re,x_im,y_re,y_im,\
+         theta_z_re,theta_z_im,orbit_major,orbit_minor_signed,deflection\n",
+    );
+    for shape in shapes {
+        let whirl = if shape.kind == ModeKind::Lateral { shape.whirl.short() } else { "-" };
+        for n in &shape.nodes {
+            let _ = writeln!(
+                out,
+                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+                shape.number,
+                shape.frequency_hz,
+                shape.damping_ratio,
+                shape.kind.name(),
+                shape.dominant_rotor,
+                whirl,
+                n.label,
+                n.rotor,
+                n.z_m,
+                n.x.re,
+                n.x.im,
+                n.y.re,
+                n.y.im,
+                n.theta_z.re,
+                n.theta_z.im,
+                n.orbit_major,
+                n.orbit_minor,
+                n.deflection
+            );
+        }
+    }
+    out
+}
+
+/// A text table of the critical speeds of every case, for the terminal.
+pub fn critical_speed_summary(cases: &[CampbellCase]) -> String {
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "Critical speeds (unbalance-excited: lateral modes whirling forward in the exciting rotor's sense)"
+    );
+    let _ = writeln!(
+        out,
+        "{:<40} {:<11} {:>12} {:>13} {:>9}  {:<8} {:>10}",
+        "case", "excitation", "LPR rpm", "exciting rpm", "f Hz", "dominant", "LPR energy"
+    );
+    for case in cases {
+        for c in case.crossings.iter().filter(|c| c.is_critical()) {
+            let _ = writeln!(
+                out,
+                "{:<40} {:<11} {:>12.1} {:>13.1} {:>9.2}  {:<8} {:>10.3}",
+                case.name,
+                format!("{} unb.", c.excitation),
+                c.lpr_speed_rpm,
+                c.exciting_rotor_speed_rpm,
+                c.frequency_hz,
+                c.mode.dominant_rotor,
+                c.mode.lpr_energy_fraction
+            );
+        }
+    }
+    out
+}

@@ -1,0 +1,3 @@
+//! Reports: CSV tables and SVG pictures of the analyses' results.
+pub mod csv;
+pub mod plot;

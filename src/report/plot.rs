@@ -1,0 +1,281 @@
+//! Pictures as SVG text (plotters' SVG backend): the Campbell diagram and the mode shapes.
+
+use crate::analysis::campbell::BranchPoint;
+use crate::analysis::critical::excitation_frequency_hz;
+use crate::analysis::mode_shapes::ModeShape;
+use crate::analysis::study::CampbellCase;
+use crate::config::RotorId;
+use crate::solve::modal::{ModeKind, Whirl};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+const LPR_COLOR: RGBColor = RGBColor(31, 119, 180);
+const HPR_COLOR: RGBColor = RGBColor(214, 39, 40);
+const TORSION_COLOR: RGBColor = RGBColor(44, 160, 44);
+const PLANAR_COLOR: RGBColor = RGBColor(127, 127, 127);
+const FONT: &str = "sans-serif";
+
+/// How a branch segment is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Trace {
+    Whirl(RotorId, Whirl),
+    Torsion(RotorId),
+}
+
+impl Trace {
+    fn of(point: &BranchPoint) -> Trace {
+        match point.kind {
+            ModeKind::Torsional => Trace::Torsion(point.dominant_rotor),
+            ModeKind::Lateral => Trace::Whirl(point.dominant_rotor, point.whirl_of_dominant()),
+        }
+    }
+
+    fn color(self) -> RGBColor {
+        match self {
+            Trace::Torsion(_) => TORSION_COLOR,
+            Trace::Whirl(_, Whirl::Planar | Whirl::None) => PLANAR_COLOR,
+            Trace::Whirl(RotorId::Lpr, _) => LPR_COLOR,
+            Trace::Whirl(RotorId::Hpr, _) => HPR_COLOR,
+        }
+    }
+
+    fn dashed(self) -> bool {
+        matches!(self, Trace::Whirl(_, Whirl::Backward) | Trace::Torsion(_))
+    }
+
+    fn legend(self) -> String {
+        match self {
+            Trace::Torsion(rotor) => format!("{rotor} torsion"),
+            Trace::Whirl(rotor, whirl) => match whirl {
+                Whirl::Forward => format!("{rotor}-dominated, forward whirl"),
+                Whirl::Backward => format!("{rotor}-dominated, backward whirl"),
+                _ => format!("{rotor}-dominated, planar"),
+            },
+        }
+    }
+}
+
+fn error(e: impl std::fmt::Debug) -> String {
+    format!("drawing failed: {e:?}")
+}
+
+/// Clips the segment (x0, y0)–(x1, y1) to y in [0, y_max]; `None` when it lies outside.
+fn clip(mut a: (f64, f64), mut b: (f64, f64), y_max: f64) -> Option<[(f64, f64); 2]> {
+    for limit in [0.0, y_max] {
+        let inside = |p: (f64, f64)| if limit == 0.0 { p.1 >= 0.0 } else { p.1 <= y_max };
+        match (inside(a), inside(b)) {
+            (true, true) => {}
+            (false, false) => return None,
+            (ia, _) => {
+                let t = (limit - a.1) / (b.1 - a.1);
+                let cut = (a.0 + t * (b.0 - a.0), limit);
+                if ia { b = cut } else { a = cut }
+            }
+        }
+    }
+    Some([a, b])
+}
+
+/// The Campbell diagram of one case: branches coloured by dominant rotor, solid for forward and dashed
+/// for backward whirl, the excitation lines, and the critical speeds marked.
+pub fn campbell_svg(case: &CampbellCase, title: &str) -> Result<String, String> {
+    let diagram = &case.diagram;
+    let speeds = &diagram.speeds_rpm;
+    let (x_min, x_max) = (speeds[0], *speeds.last().expect("speeds"));
+    let y_max = diagram.max_frequency_hz;
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (1000, 700)).into_drawing_area();
+        root.fill(&WHITE).map_err(error)?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, (FONT, 22))
+            .margin(15)
+            .x_label_area_size(50)
+            .y_label_area_size(65)
+            .build_cartesian_2d(x_min..x_max, 0.0..y_max)
+            .map_err(error)?;
+        chart
+            .configure_mesh()
+            .x_desc("LPR speed (rpm)")
+            .y_desc("Frequency (Hz)")
+            .x_labels(13)
+            .y_labels(11)
+            .x_label_formatter(&|v| format!("{v:.0}"))
+            .y_label_formatter(&|v| format!("{v:.0}"))
+            .label_style((FONT, 15))
+            .axis_desc_style((FONT, 17))
+            .light_line_style(RGBColor(235, 235, 235))
+            .draw()
+            .map_err(error)?;
+
+        // Each branch is drawn as runs of segments with the same look (dominant rotor, whirl).
+        let mut runs: Vec<(Trace, Vec<(f64, f64)>)> = Vec::new();
+        for branch in &diagram.branches {
+            let mut current: Option<(Trace, Vec<(f64, f64)>)> = None;
+            for i in 0..speeds.len() - 1 {
+                let trace = Trace::of(&branch.points[i + 1]);
+                let a = (speeds[i], branch.points[i].frequency_hz);
+                let b = (speeds[i + 1], branch.points[i + 1].frequency_hz);
+                let segment = clip(a, b, y_max);
+                match (&mut current, segment) {
+                    (Some((t, points)), Some([start, end]))
+                        if *t == trace && points.last() == Some(&start) =>
+                    {
+                        points.push(end);
+                    }
+                    (_, segment) => {
+                        runs.extend(current.take());
+                        current = segment.map(|[start, end]| (trace, vec![start, end]));
+                    }
+                }
+            }
+            runs.extend(current);
+        }
+        let mut traces: Vec<Trace> = runs.iter().map(|(t, _)| *t).collect();
+        traces.sort_by_key(|t| t.legend());
+        traces.dedup();
+        for trace in traces {
+            let style = trace.color().stroke_width(2);
+            for (index, (_, points)) in runs.iter().filter(|(t, _)| *t == trace).enumerate() {
+                let drawn = if trace.dashed() {
+                    chart.draw_series(DashedLineSeries::new(points.iter().copied(), 6, 4, style))
+                } else {
+                    chart.draw_series(LineSeries::new(points.iter().copied(), style))
+                }
+                .map_err(error)?;
+                if index == 0 {
+                    let end = if trace.dashed() { 8 } else { 20 };
+                    drawn.label(trace.legend()).legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + end, y)], trace.color().stroke_width(2))
+                    });
+                }
+            }
+        }
+
+        for rotor in RotorId::BOTH.into_iter().filter(|r| diagram.rotors.contains(r)) {
+            let line = |rpm: f64| excitation_frequency_hz(diagram.speed_ratio, rotor, rpm);
+            let end = if line(x_max) > y_max { x_max * y_max / line(x_max) } else { x_max };
+            let points = [(x_min, line(x_min)), (end, line(end))];
+            let style = BLACK.stroke_width(1);
+            let label = match rotor {
+                RotorId::Lpr => "LPR unbalance, f = Ω_L/2π".to_string(),
+                RotorId::Hpr => format!("HPR unbalance, f = {:.3}·Ω_L/2π", diagram.speed_ratio.abs()),
+            };
+            let series = match rotor {
+                RotorId::Lpr => chart.draw_series(LineSeries::new(points, style)),
+                RotorId::Hpr => chart.draw_series(DashedLineSeries::new(points, 10, 5, style)),
+            }
+            .map_err(error)?;
+            let dashed = rotor == RotorId::Hpr;
+            series.label(label).legend(move |(x, y)| {
+                PathElement::new(
+                    vec![(x, y), (if dashed { x + 10 } else { x + 20 }, y)],
+                    BLACK.stroke_width(1),
+                )
+            });
+        }
+
+        let critical: Vec<_> = case.crossings.iter().filter(|c| c.is_critical()).collect();
+        chart
+            .draw_series(
+                critical.iter().map(|c| Circle::new((c.lpr_speed_rpm, c.frequency_hz), 5, BLACK.filled())),
+            )
+            .map_err(error)?
+            .label("critical speed")
+            .legend(|(x, y)| Circle::new((x + 10, y), 4, BLACK.filled()));
+        chart
+            .draw_series(critical.iter().map(|c| {
+                Text::new(
+                    format!("{:.0}", c.lpr_speed_rpm),
+                    (c.lpr_speed_rpm, c.frequency_hz + 0.015 * y_max),
+                    (FONT, 13),
+                )
+            }))
+            .map_err(error)?;
+
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperLeft)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font((FONT, 14))
+            .draw()
+            .map_err(error)?;
+        root.present().map_err(error)?;
+    }
+    Ok(svg)
+}
+
+/// Mode shapes in a grid of panels: the deflected line of each rotor along z (torsion for torsional modes).
+pub fn mode_shapes_svg(shapes: &[ModeShape], title: &str) -> Result<String, String> {
+    let columns = 2usize;
+    let rows = shapes.len().div_ceil(columns).max(1);
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (1100, 60 + 260 * rows as u32)).into_drawing_area();
+        root.fill(&WHITE).map_err(error)?;
+        let root = root.titled(title, (FONT, 22)).map_err(error)?;
+        let panels = root.split_evenly((rows, columns));
+        let z_all: Vec<f64> = shapes.iter().flat_map(|s| s.nodes.iter().map(|n| n.z_m)).collect();
+        let z_min = z_all.iter().copied().fold(f64::INFINITY, f64::min);
+        let z_max = z_all.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        for (shape, panel) in shapes.iter().zip(panels.iter()) {
+            draw_mode_panel(panel, shape, z_min, z_max)?;
+        }
+        root.present().map_err(error)?;
+    }
+    Ok(svg)
+}
+
+fn draw_mode_panel(
+    panel: &DrawingArea<SVGBackend<'_>, Shift>,
+    shape: &ModeShape,
+    z_min: f64,
+    z_max: f64,
+) -> Result<(), String> {
+    let mut chart = ChartBuilder::on(panel)
+        .caption(shape.title(), (FONT, 16))
+        .margin(8)
+        .x_label_area_size(35)
+        .y_label_area_size(45)
+        .build_cartesian_2d(z_min..z_max, -1.15..1.15)
+        .map_err(error)?;
+    let y_desc = match shape.kind {
+        ModeKind::Lateral => "deflection",
+        ModeKind::Torsional => "twist",
+    };
+    chart
+        .configure_mesh()
+        .x_desc("z (m)")
+        .y_desc(y_desc)
+        .label_style((FONT, 12))
+        .axis_desc_style((FONT, 13))
+        .light_line_style(RGBColor(240, 240, 240))
+        .draw()
+        .map_err(error)?;
+    // Deflections are normalised to the largest translation; rescale so the largest plotted value is 1.
+    let largest = shape.nodes.iter().map(|n| n.deflection.abs()).fold(0.0, f64::max);
+    let scale = if largest > 0.0 { 1.0 / largest } else { 1.0 };
+    for (rotor, color) in [(RotorId::Lpr, LPR_COLOR), (RotorId::Hpr, HPR_COLOR)] {
+        let points: Vec<(f64, f64)> =
+            shape.nodes.iter().filter(|n| n.rotor == rotor).map(|n| (n.z_m, n.deflection * scale)).collect();
+        if points.is_empty() {
+            continue;
+        }
+        chart
+            .draw_series(LineSeries::new(points.clone(), color.stroke_width(2)))
+            .map_err(error)?
+            .label(rotor.name())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+        chart.draw_series(points.iter().map(|&p| Circle::new(p, 2, color.filled()))).map_err(error)?;
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::LowerRight)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font((FONT, 12))
+        .draw()
+        .map_err(error)?;
+    Ok(())
+}

@@ -1,0 +1,479 @@
+//! Complex modal analysis of the first-order form (design/model.md section 5).
+//!
+//! The equations `M q̈ + (C + Ω_L G_L + Ω_H G_H) q̇ + K q = 0` are first written in the modes of the
+//! undamped, non-rotating system, `q = T η` with `Tᵀ M T = I` and `Tᵀ K T = W² = diag(ω_i²)`
+//! (a complete basis, not a truncation: only rigid-body modes are left out), then in first order
+//! with the state `y = [W η; η̇]`:
+//!
+//! ```text
+//! ẏ = A y,   A = [  0     W              ]      Ĉ = Tᵀ C T,  Ĝ_r = Tᵀ G_r T
+//!                [ −W    −(Ĉ + Ω_L Ĝ_L + Ω_H Ĝ_H) ]
+//! ```
+//! Without damping A is real skew-symmetric, so `iA` is Hermitian: the undamped problem is solved by a
+//! Hermitian eigendecomposition, whose eigenvalues are exactly real (pure whirl frequencies), whose
+//! eigenvectors are orthonormal and which always converges. With damping A is only slightly non-normal
+//! and a general (real Schur) eigendecomposition is used. Both are far better conditioned than the
+//! textbook `[[0, I], [−M⁻¹K, −M⁻¹C_t]]`, whose low modes lose digits to the stiff ones.
+//!
+//! Eigenvalues s = −σ ± iω_d come in conjugate pairs; each mode is reported once, with ω_d > 0, its
+//! damping ratio ζ = −Re(s)/|s| and its shape q̂ = T η̂ on all DOFs.
+//!
+//! Whirl: a node moving as `Re[(x̂, ŷ) e^{iω t}]` whirls about +z when `Im(conj(x̂) ŷ) < 0` (y lags x).
+//! A mode's whirl index over one rotor's nodes is
+//! `w = −2 Σ Im(conj(x̂) ŷ) / Σ (|x̂|² + |ŷ|²)` ∈ [−1, 1], +1 for circular whirl about +z. The mode is
+//! forward for that rotor when the sign of w matches the rotor's spin sense (the HPR spins about −z in
+//! counter-rotation, so its forward modes whirl about −z).
+//!
+//! ```
+//! use rubsim::{config::RotorConfig, model::Model, solve::modal::{ModalOptions, ModalProblem}};
+//! let model = Model::single_rotor(&RotorConfig::default_rotor(), rubsim::config::RotorId::Lpr).unwrap();
+//! let problem = ModalProblem::new(&model, &ModalOptions::default()).unwrap();
+//! let first = problem.frequencies_hz(0.0).unwrap()[0];
+//! assert!((first - 53.0).abs() < 0.5); // design/model.md section 8.2: LPR alone, 53.0 Hz at rest
+//! ```
+
+use super::eigen;
+use crate::config::RotorId;
+use crate::model::{Dof, Model};
+use faer::{Mat, Side, c64};
+use std::f64::consts::PI;
+use std::fmt;
+
+/// How to set up the eigenproblem.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ModalOptions {
+    /// Include the damping matrix C (bearings, Rayleigh); `false` gives the undamped Campbell diagram.
+    pub damped: bool,
+    /// Linear rub spring between the rub nodes, N/m (0: no rub spring). Needs both rotors.
+    pub rub_spring_n_m: f64,
+}
+
+/// Why a modal analysis failed.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ModalError {
+    /// The mass matrix is not positive definite (a node without mass or inertia).
+    MassNotPositiveDefinite,
+    /// K is singular beyond its rigid-body modes, or not positive semi-definite.
+    StiffnessSingular,
+    /// A rub spring was asked of a model without a rub section.
+    NoRubSection,
+    /// The eigenvalue iteration did not converge.
+    EigenSolverFailed(String),
+    /// A speed that is not a finite number.
+    InvalidSpeed(f64),
+}
+
+impl fmt::Display for ModalError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ModalError::MassNotPositiveDefinite => {
+                write!(f, "the mass matrix is not positive definite: every DOF needs mass or inertia")
+            }
+            ModalError::StiffnessSingular => write!(
+                f,
+                "the stiffness matrix is singular or indefinite beyond its rigid-body modes \
+                 (a rotor without enough bearings?)"
+            ),
+            ModalError::NoRubSection => write!(f, "a rub spring needs a model with both rotors"),
+            ModalError::EigenSolverFailed(reason) => write!(f, "the eigenvalue solver failed: {reason}"),
+            ModalError::InvalidSpeed(speed) => write!(f, "the speed must be finite, got {speed} rad/s"),
+        }
+    }
+}
+
+impl std::error::Error for ModalError {}
+
+/// Whirl of a mode over one rotor, relative to that rotor's spin.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Whirl {
+    /// Whirls in the rotor's spin sense.
+    Forward,
+    /// Whirls against the rotor's spin.
+    Backward,
+    /// No definite sense: straight-line orbits, or any lateral mode at standstill (degenerate pairs).
+    Planar,
+    /// The rotor has no lateral motion in this mode.
+    None,
+}
+
+impl Whirl {
+    /// "FW", "BW", "planar" or "-".
+    pub fn short(self) -> &'static str {
+        match self {
+            Whirl::Forward => "FW",
+            Whirl::Backward => "BW",
+            Whirl::Planar => "planar",
+            Whirl::None => "-",
+        }
+    }
+}
+
+/// Lateral (bending) or torsional, by kinetic energy.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum ModeKind {
+    Lateral,
+    Torsional,
+}
+
+impl ModeKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            ModeKind::Lateral => "lateral",
+            ModeKind::Torsional => "torsional",
+        }
+    }
+}
+
+/// One mode at one speed.
+#[derive(Debug, Clone)]
+pub struct Mode {
+    /// Eigenvalue s = −σ + iω_d, 1/s.
+    pub eigenvalue: c64,
+    /// Damped frequency ω_d/2π, Hz.
+    pub frequency_hz: f64,
+    /// ζ = −Re(s)/|s|.
+    pub damping_ratio: f64,
+    /// q̂ on every DOF of the full numbering (constrained DOFs are 0), scaled to max |q̂_i| = 1 on the
+    /// translations (or on the twists for a torsional mode) with that entry real and positive.
+    pub shape: Vec<c64>,
+    /// Share of the modal kinetic energy q̂ᴴ M q̂ in each rotor, indexed by [`rotor_slot`].
+    pub rotor_energy_fraction: [f64; 2],
+    /// Share of the kinetic energy in the lateral DOFs (the rest is torsion).
+    pub lateral_fraction: f64,
+    /// Whirl index about +z over each rotor's nodes, in [−1, 1] (NaN when the rotor does not move).
+    pub whirl_index: [f64; 2],
+    /// Whirl relative to each rotor's own spin.
+    pub whirl: [Whirl; 2],
+}
+
+/// Index of a rotor in the two-element per-rotor arrays of [`Mode`].
+pub fn rotor_slot(rotor: RotorId) -> usize {
+    match rotor {
+        RotorId::Lpr => 0,
+        RotorId::Hpr => 1,
+    }
+}
+
+impl Mode {
+    pub fn kind(&self) -> ModeKind {
+        if self.lateral_fraction >= 0.5 { ModeKind::Lateral } else { ModeKind::Torsional }
+    }
+
+    /// The rotor holding most of the modal kinetic energy.
+    pub fn dominant_rotor(&self) -> RotorId {
+        if self.rotor_energy_fraction[1] > self.rotor_energy_fraction[0] {
+            RotorId::Hpr
+        } else {
+            RotorId::Lpr
+        }
+    }
+
+    /// Whirl relative to `rotor`'s spin.
+    pub fn whirl_for(&self, rotor: RotorId) -> Whirl {
+        self.whirl[rotor_slot(rotor)]
+    }
+
+    /// Whirl relative to the dominant rotor's spin.
+    pub fn whirl_of_dominant(&self) -> Whirl {
+        self.whirl_for(self.dominant_rotor())
+    }
+
+    /// Mode shape entry of a DOF of a global node.
+    pub fn at(&self, node: usize, dof: Dof) -> c64 {
+        self.shape[dof.of_node(node)]
+    }
+}
+
+/// All modes at one speed, sorted by frequency.
+#[derive(Debug, Clone)]
+pub struct ModalResult {
+    pub lpr_speed_rad_s: f64,
+    pub hpr_speed_rad_s: f64,
+    pub modes: Vec<Mode>,
+}
+
+/// The eigenproblem of one model with fixed options; evaluate it at any speed.
+pub struct ModalProblem<'a> {
+    model: &'a Model,
+    /// The basis T (free DOFs × modes): q = T η.
+    basis: Mat<f64>,
+    /// ω_i of the basis modes, rad/s.
+    basis_frequencies_rad_s: Vec<f64>,
+    /// Tᵀ C T, or `None` when undamped.
+    damping: Option<Mat<f64>>,
+    /// Tᵀ G_L T
+    gyroscopic_lpr: Mat<f64>,
+    /// Tᵀ G_H T
+    gyroscopic_hpr: Mat<f64>,
+}
+
+/// Whirl indices closer to zero than this count as planar.
+const PLANAR_WHIRL_INDEX: f64 = 0.05;
+/// A rotor whose share of a mode's energy is below this has no whirl in it.
+const NEGLIGIBLE_ENERGY: f64 = 1e-9;
+
+impl<'a> ModalProblem<'a> {
+    pub fn new(model: &'a Model, options: &ModalOptions) -> Result<Self, ModalError> {
+        let stiffness = if options.rub_spring_n_m != 0.0 {
+            if model.rub.is_none() {
+                return Err(ModalError::NoRubSection);
+            }
+            model.stiffness_with_rub_spring(options.rub_spring_n_m)
+        } else {
+            model.stiffness.clone()
+        };
+        model.mass.llt(Side::Lower).map_err(|_| ModalError::MassNotPositiveDefinite)?;
+        let rigid = rigid_body_modes(&stiffness)?;
+        let (basis, basis_frequencies_rad_s) = undamped_modes(&model.mass, &stiffness, rigid)?;
+
+        let project = |matrix: &Mat<f64>| -> Mat<f64> { basis.transpose() * matrix * &basis };
+        Ok(ModalProblem {
+            model,
+            damping: options.damped.then(|| project(&model.damping)),
+            gyroscopic_lpr: project(&model.gyroscopic_lpr),
+            gyroscopic_hpr: project(&model.gyroscopic_hpr),
+            basis_frequencies_rad_s,
+            basis,
+        })
+    }
+
+    pub fn model(&self) -> &Model {
+        self.model
+    }
+
+    /// The first-order matrix A of the module documentation at an LPR speed (the HPR turns at the
+    /// model's speed ratio times it).
+    pub fn state_matrix(&self, lpr_speed_rad_s: f64) -> Mat<f64> {
+        let m = self.basis_frequencies_rad_s.len();
+        let hpr_speed_rad_s = self.model.speed_ratio * lpr_speed_rad_s;
+        let w = &self.basis_frequencies_rad_s;
+        Mat::from_fn(2 * m, 2 * m, |i, j| match (i < m, j < m) {
+            (true, true) => 0.0,
+            (true, false) => {
+                if j - m == i {
+                    w[i]
+                } else {
+                    0.0
+                }
+            }
+            (false, true) => {
+                if i - m == j {
+                    -w[j]
+                } else {
+                    0.0
+                }
+            }
+            (false, false) => {
+                let (r, c) = (i - m, j - m);
+                let damping = self.damping.as_ref().map_or(0.0, |d| d[(r, c)]);
+                -(damping
+                    + lpr_speed_rad_s * self.gyroscopic_lpr[(r, c)]
+                    + hpr_speed_rad_s * self.gyroscopic_hpr[(r, c)])
+            }
+        })
+    }
+
+    /// Eigenvalues (all of them) and, when asked, right eigenvectors of A.
+    fn eigen(&self, lpr_speed_rad_s: f64, vectors: bool) -> Result<(Vec<c64>, Option<Mat<c64>>), ModalError> {
+        check_speed(lpr_speed_rad_s)?;
+        let a = self.state_matrix(lpr_speed_rad_s);
+        if self.damping.is_some() {
+            return eigen::eigen(a.as_ref(), vectors).map_err(solver_failed);
+        }
+        // iA is Hermitian; iA v = μ v means A v = −iμ v.
+        let hermitian = Mat::from_fn(a.nrows(), a.ncols(), |i, j| c64::new(0.0, a[(i, j)]));
+        let to_eigenvalue = |mu: f64| c64::new(0.0, -mu);
+        if vectors {
+            let decomposition = hermitian.self_adjoint_eigen(Side::Lower).map_err(solver_failed)?;
+            let values = decomposition.S().column_vector().iter().map(|mu| to_eigenvalue(mu.re)).collect();
+            Ok((values, Some(decomposition.U().to_owned())))
+        } else {
+            let values = hermitian.self_adjoint_eigenvalues(Side::Lower).map_err(solver_failed)?;
+            Ok((values.into_iter().map(to_eigenvalue).collect(), None))
+        }
+    }
+
+    /// Damped frequencies at an LPR speed, Hz, ascending (eigenvalues only: cheaper than [`Self::modes`],
+    /// and the same list).
+    pub fn frequencies_hz(&self, lpr_speed_rad_s: f64) -> Result<Vec<f64>, ModalError> {
+        let (eigenvalues, _) = self.eigen(lpr_speed_rad_s, false)?;
+        Ok(oscillatory(&eigenvalues).into_iter().map(|k| eigenvalues[k].im / (2.0 * PI)).collect())
+    }
+
+    /// Every oscillatory mode at an LPR speed, ascending in frequency.
+    pub fn modes(&self, lpr_speed_rad_s: f64) -> Result<ModalResult, ModalError> {
+        let (eigenvalues, vectors) = self.eigen(lpr_speed_rad_s, true)?;
+        let vectors = vectors.expect("eigenvectors requested");
+        let m = self.basis_frequencies_rad_s.len();
+        let standstill = lpr_speed_rad_s == 0.0;
+        let modes = oscillatory(&eigenvalues)
+            .into_iter()
+            .map(|k| {
+                // The lower half of y is η̇ = s η.
+                let eta = Mat::from_fn(m, 1, |i, _| vectors[(m + i, k)] / eigenvalues[k]);
+                let free: Vec<c64> = (0..self.model.dof_count())
+                    .map(|i| (0..m).map(|j| eta[(j, 0)] * self.basis[(i, j)]).sum())
+                    .collect();
+                self.describe(eigenvalues[k], &free, standstill)
+            })
+            .collect();
+        Ok(ModalResult { lpr_speed_rad_s, hpr_speed_rad_s: self.model.speed_ratio * lpr_speed_rad_s, modes })
+    }
+
+    /// Energies, whirl and normalised shape of one eigenpair.
+    fn describe(&self, eigenvalue: c64, free_shape: &[c64], standstill: bool) -> Mode {
+        let model = self.model;
+        let n = model.dof_count();
+
+        // Kinetic-energy split: e_i = Re(conj(q̂_i) (M q̂)_i); M couples neither rotors nor lateral/torsion.
+        let mut rotor_energy = [0.0; 2];
+        let mut lateral_energy = 0.0;
+        for i in 0..n {
+            let m_q: c64 = (0..n).map(|j| free_shape[j] * model.mass[(i, j)]).sum();
+            let e = (free_shape[i].conj() * m_q).re;
+            rotor_energy[rotor_slot(model.rotor_of_dof(i))] += e;
+            if model.dofs.node_dof(i).1.is_lateral() {
+                lateral_energy += e;
+            }
+        }
+        let total = rotor_energy[0] + rotor_energy[1];
+        let rotor_energy_fraction = rotor_energy.map(|e| e / total);
+        let lateral_fraction = lateral_energy / total;
+
+        let mut shape = vec![c64::new(0.0, 0.0); model.dofs.full_count()];
+        for (i, value) in free_shape.iter().enumerate() {
+            shape[model.dofs.full(i)] = *value;
+        }
+        normalise(&mut shape, lateral_fraction >= 0.5);
+
+        let mut whirl_index = [f64::NAN; 2];
+        let mut whirl = [Whirl::None; 2];
+        for info in &model.rotors {
+            let slot = rotor_slot(info.id);
+            let (mut turning, mut size) = (0.0, 0.0);
+            for node in info.nodes() {
+                let (x, y) = (shape[Dof::X.of_node(node)], shape[Dof::Y.of_node(node)]);
+                turning += -2.0 * (x.conj() * y).im;
+                size += x.norm_sqr() + y.norm_sqr();
+            }
+            let lateral_share = rotor_energy_fraction[slot] * lateral_fraction;
+            if size > 0.0 && lateral_share > NEGLIGIBLE_ENERGY {
+                let index = turning / size;
+                whirl_index[slot] = index;
+                whirl[slot] = if standstill || index.abs() < PLANAR_WHIRL_INDEX {
+                    Whirl::Planar
+                } else if index * model.spin_sense(info.id) > 0.0 {
+                    Whirl::Forward
+                } else {
+                    Whirl::Backward
+                };
+            }
+        }
+
+        Mode {
+            eigenvalue,
+            frequency_hz: eigenvalue.im / (2.0 * PI),
+            // + 0.0 turns the −0.0 of an undamped root into 0.0.
+            damping_ratio: -eigenvalue.re / eigenvalue.norm() + 0.0,
+            shape,
+            rotor_energy_fraction,
+            lateral_fraction,
+            whirl_index,
+            whirl,
+        }
+    }
+}
+
+fn check_speed(speed: f64) -> Result<(), ModalError> {
+    if speed.is_finite() { Ok(()) } else { Err(ModalError::InvalidSpeed(speed)) }
+}
+
+fn solver_failed(e: faer::linalg::evd::EvdError) -> ModalError {
+    ModalError::EigenSolverFailed(format!("{e:?}"))
+}
+
+/// The modes of the undamped, non-rotating system without its `rigid` rigid-body modes: the basis T
+/// (columns M-orthonormal, ascending in frequency) and the frequencies ω_i, rad/s.
+///
+/// Solved in flexibility form: with K_σ = K + σM = L Lᵀ, the eigenvalues of L⁻¹ M L⁻ᵀ are
+/// μ_i = 1/(ω_i² + σ). The low modes, which matter, are then the largest eigenvalues and come out to
+/// full relative precision; the stiffness form L_M⁻¹ K L_M⁻ᵀ would lose (ω_max/ω_min)² · ε on them.
+/// The shift σ = 1 rad²/s² is used only when rigid-body modes make K singular (the eigenvectors do
+/// not depend on it).
+fn undamped_modes(
+    mass: &Mat<f64>,
+    stiffness: &Mat<f64>,
+    rigid: usize,
+) -> Result<(Mat<f64>, Vec<f64>), ModalError> {
+    use faer::linalg::triangular_solve::{solve_lower_triangular_in_place, solve_upper_triangular_in_place};
+    let shift = if rigid > 0 { 1.0 } else { 0.0 };
+    let shifted = stiffness + shift * mass;
+    let llt = shifted.llt(Side::Lower).map_err(|_| ModalError::StiffnessSingular)?;
+    let l = llt.L();
+    let mut half = mass.clone(); // → L⁻¹ M
+    solve_lower_triangular_in_place(l, half.as_mut(), faer::Par::Seq);
+    let mut flexibility = half.transpose().to_owned(); // M L⁻ᵀ, then L⁻¹ M L⁻ᵀ
+    solve_lower_triangular_in_place(l, flexibility.as_mut(), faer::Par::Seq);
+    let eigen = flexibility.self_adjoint_eigen(Side::Lower).map_err(solver_failed)?;
+    let n = mass.nrows();
+    // μ ascending; the largest belong to the rigid-body modes (μ = 1/σ), then the lowest ω.
+    let kept: Vec<usize> = (0..n - rigid).rev().collect();
+    let mu: Vec<f64> = kept.iter().map(|&k| eigen.S()[k]).collect();
+    if mu.iter().any(|&m| m <= 0.0) {
+        return Err(ModalError::StiffnessSingular);
+    }
+    // φ = L⁻ᵀ v has φᵀ M φ = μ; T = φ / sqrt(μ) is M-orthonormal.
+    let mut basis = Mat::from_fn(n, kept.len(), |i, j| eigen.U()[(i, kept[j])]);
+    solve_upper_triangular_in_place(l.transpose(), basis.as_mut(), faer::Par::Seq);
+    for (j, m) in mu.iter().enumerate() {
+        let scale = 1.0 / m.sqrt();
+        for i in 0..n {
+            basis[(i, j)] *= scale;
+        }
+    }
+    let frequencies = mu.iter().map(|m| (1.0 / m - shift).max(0.0).sqrt()).collect();
+    Ok((basis, frequencies))
+}
+
+/// Number of rigid-body modes: the dimension of the null space of K, counted as the eigenvalues of the
+/// Jacobi-scaled stiffness D^(−1/2) K D^(−1/2) (D = diag K, unit diagonal) below 1e-11. The scaling
+/// makes the count independent of units and of how light or heavy the model is; rigid-body motions
+/// (a free torsional drive) are exact null vectors of K, so their eigenvalues sit at round-off. They
+/// are the lowest modes of the mass-normalised stiffness too, and are left out of the modal basis.
+fn rigid_body_modes(stiffness: &Mat<f64>) -> Result<usize, ModalError> {
+    let n = stiffness.nrows();
+    let scale: Vec<f64> = (0..n).map(|i| 1.0 / stiffness[(i, i)].abs().sqrt()).collect();
+    if scale.iter().any(|s| !s.is_finite()) {
+        // A DOF without any stiffness is a rigid-body mode of its own.
+        return Ok(scale.iter().filter(|s| !s.is_finite()).count());
+    }
+    let scaled = Mat::from_fn(n, n, |i, j| stiffness[(i, j)] * scale[i] * scale[j]);
+    let eigenvalues = scaled.self_adjoint_eigenvalues(Side::Lower).map_err(solver_failed)?;
+    Ok(eigenvalues.iter().filter(|w| w.abs() <= 1e-11).count())
+}
+
+/// Indices of the eigenvalues that are one of an oscillatory pair (Im s > 0), sorted by frequency;
+/// overdamped real roots are left out.
+fn oscillatory(eigenvalues: &[c64]) -> Vec<usize> {
+    let mut kept: Vec<usize> = (0..eigenvalues.len()).filter(|&k| eigenvalues[k].im > 0.0).collect();
+    kept.sort_by(|&a, &b| eigenvalues[a].im.total_cmp(&eigenvalues[b].im));
+    kept
+}
+
+/// Scales a shape so that its largest translation (lateral mode) or twist (torsional mode) is 1.
+fn normalise(shape: &mut [c64], lateral: bool) {
+    let pick = |i: usize| {
+        let dof = i % crate::model::dofs::DOF_PER_NODE;
+        if lateral { dof == Dof::X as usize || dof == Dof::Y as usize } else { dof == Dof::ThetaZ as usize }
+    };
+    let reference = (0..shape.len())
+        .filter(|&i| pick(i))
+        .max_by(|&a, &b| shape[a].norm().total_cmp(&shape[b].norm()))
+        .map(|i| shape[i]);
+    if let Some(reference) = reference.filter(|r| r.norm() > 0.0) {
+        let scale = reference.inv();
+        for value in shape.iter_mut() {
+            *value *= scale;
+        }
+    }
+}

@@ -1,0 +1,96 @@
+//! The `rubsim` program end to end: it writes the tables and pictures it promises, and bad input gives
+//! a non-zero exit with a message naming the field.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn rubsim() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_rubsim"))
+}
+
+fn scratch_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("rubsim-cli-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+#[test]
+fn campbell_writes_tables_and_pictures() {
+    let out = scratch_dir("campbell");
+    let run = rubsim()
+        .args(["campbell", "--max-rpm", "10000", "--points", "21", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    assert!(run.status.success(), "{stdout}{}", String::from_utf8_lossy(&run.stderr));
+    assert!(stdout.contains("3373.8"), "LPR first critical speed in the summary:\n{stdout}");
+
+    let table = std::fs::read_to_string(out.join("campbell.csv")).unwrap();
+    let mut lines = table.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(header[0], "case");
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert!(rows.iter().all(|r| r.len() == header.len()));
+    for case in ["lpr_alone", "hpr_alone", "coupled_rub"] {
+        assert!(rows.iter().any(|r| r[0] == case), "{case} rows");
+        let svg = std::fs::read_to_string(out.join(format!("campbell_{case}.svg"))).unwrap();
+        assert!(svg.starts_with("<svg") && svg.contains("LPR speed (rpm)") && svg.contains("critical speed"));
+    }
+    let critical = std::fs::read_to_string(out.join("critical_speeds.csv")).unwrap();
+    assert!(critical.lines().filter(|l| l.contains(",true,")).count() >= 6);
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn modes_writes_shapes() {
+    let out = scratch_dir("modes");
+    let run =
+        rubsim().args(["modes", "--speed-rpm", "3000", "--count", "4", "--out"]).arg(&out).output().unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let table = std::fs::read_to_string(out.join("modes_3000rpm.csv")).unwrap();
+    // 4 modes × 30 nodes, plus the header.
+    assert_eq!(table.lines().count(), 1 + 4 * 30);
+    assert!(
+        std::fs::read_to_string(out.join("modes_3000rpm.svg")).unwrap().contains("Mode shapes at 3000 rpm")
+    );
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn bad_rotor_file_is_reported_with_the_field() {
+    let dir = scratch_dir("bad");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("bad.toml");
+    let text = rubsim::config::DEFAULT_ROTOR_TOML.replacen(
+        "outer_diameter_m = 0.040",
+        "outer_diameter_m = -0.040",
+        1,
+    );
+    std::fs::write(&file, text).unwrap();
+    let run = rubsim().args(["campbell", "--config"]).arg(&file).arg("--out").arg(&dir).output().unwrap();
+    assert!(!run.status.success());
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(stderr.contains("lpr.sections[0].outer_diameter_m: must be positive"), "{stderr}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn config_prints_a_file_that_reads_back() {
+    let run = rubsim().arg("config").output().unwrap();
+    assert!(run.status.success());
+    let printed = String::from_utf8(run.stdout).unwrap();
+    assert_eq!(
+        rubsim::config::RotorConfig::from_toml_str(&printed).unwrap(),
+        rubsim::config::RotorConfig::default_rotor()
+    );
+}
+
+#[test]
+fn help_explains_every_command() {
+    let run = rubsim().arg("--help").output().unwrap();
+    let help = String::from_utf8(run.stdout).unwrap();
+    for command in ["campbell", "modes", "config"] {
+        assert!(help.contains(command), "{help}");
+    }
+}

@@ -1,0 +1,114 @@
+//! Helpers shared by the integration tests: rotor files for single-shaft reference cases.
+#![allow(dead_code)]
+
+use rubsim::config::RotorConfig;
+
+/// A uniform steel-like shaft studied alone (as `Model::single_rotor(.., RotorId::Lpr)`).
+pub struct Shaft {
+    pub length_m: f64,
+    pub diameter_m: f64,
+    pub elements: usize,
+    pub youngs_modulus_pa: f64,
+    pub density_kg_m3: f64,
+    pub poisson_ratio: f64,
+}
+
+impl Shaft {
+    pub fn steel(length_m: f64, diameter_m: f64, elements: usize) -> Shaft {
+        Shaft {
+            length_m,
+            diameter_m,
+            elements,
+            youngs_modulus_pa: 2.1e11,
+            density_kg_m3: 7850.0,
+            poisson_ratio: 0.3,
+        }
+    }
+
+    /// A rotor file whose LPR is this shaft, with `lpr_extra` (disks, bearings, drive) appended to the
+    /// `[lpr]` table. The file format needs an HPR and a rub section: a short tube around the shaft's
+    /// front end, which single-rotor models leave out.
+    pub fn rotor_file(&self, lpr_extra: &str) -> String {
+        let seal_radius = self.diameter_m / 2.0 + 0.005;
+        format!(
+            r#"
+speed_ratio = -1.0
+[materials.shaft]
+youngs_modulus_pa = {e}
+density_kg_m3 = {rho}
+poisson_ratio = {nu}
+
+[lpr]
+start_z_m = 0.0
+[[lpr.sections]]
+length_m = {length}
+outer_diameter_m = {diameter}
+elements = {elements}
+material = "shaft"
+{lpr_extra}
+
+[hpr]
+start_z_m = 0.0
+[[hpr.sections]]
+length_m = 0.1
+outer_diameter_m = {hpr_outer}
+inner_diameter_m = {hpr_inner}
+elements = 2
+material = "shaft"
+[hpr.drive]
+node = 1
+kind = "fixed"
+
+[rub]
+lpr_z_m = 0.0
+hpr_z_m = 0.0
+clearance_m = 1e-3
+seal_radius_m = {seal_radius}
+seal_length_m = 0.01
+seal_youngs_modulus_pa = 2.1e11
+seal_poisson_ratio = 0.3
+coating_youngs_modulus_pa = 1e10
+coating_poisson_ratio = 0.3
+friction_coefficient = 0.1
+modal_penetration_m = 1e-5
+"#,
+            e = self.youngs_modulus_pa,
+            rho = self.density_kg_m3,
+            nu = self.poisson_ratio,
+            length = self.length_m,
+            diameter = self.diameter_m,
+            elements = self.elements,
+            hpr_inner = 2.0 * (seal_radius + 1e-3),
+            hpr_outer = 2.0 * (seal_radius + 1e-3) + 0.02,
+        )
+    }
+
+    pub fn config(&self, lpr_extra: &str) -> RotorConfig {
+        RotorConfig::from_toml_str(&self.rotor_file(lpr_extra)).expect("test rotor file is valid")
+    }
+
+    /// Section properties: A, I, shear modulus G and the Hutchinson shear coefficient κ of a solid section.
+    pub fn area_m2(&self) -> f64 {
+        std::f64::consts::PI * self.diameter_m.powi(2) / 4.0
+    }
+    pub fn second_moment_m4(&self) -> f64 {
+        std::f64::consts::PI * self.diameter_m.powi(4) / 64.0
+    }
+    pub fn shear_modulus_pa(&self) -> f64 {
+        self.youngs_modulus_pa / (2.0 * (1.0 + self.poisson_ratio))
+    }
+    pub fn shear_coefficient(&self) -> f64 {
+        6.0 * (1.0 + self.poisson_ratio) / (7.0 + 6.0 * self.poisson_ratio)
+    }
+}
+
+/// Two bearings stiff enough to act as pins (x and y held, rotations free) at both ends of a shaft of
+/// `nodes` nodes, and the torsion held at node 1 (fixed–free).
+pub fn pinned_ends(nodes: usize) -> String {
+    let mut text = String::from("[lpr.drive]\nnode = 1\nkind = \"fixed\"\n");
+    for node in [1, nodes] {
+        text +=
+            &format!("[[lpr.bearings]]\nnode = {node}\nstiffness_xx_n_m = 1e13\nstiffness_yy_n_m = 1e13\n");
+    }
+    text
+}
