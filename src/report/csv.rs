@@ -4,6 +4,7 @@
 use crate::analysis::campbell::BranchPoint;
 use crate::analysis::mode_shapes::ModeShape;
 use crate::analysis::study::CampbellCase;
+use crate::config::RotorId;
 use crate::solve::modal::ModeKind;
 use std::fmt::Write;
 
@@ -134,6 +135,33 @@ pub fn critical_speed_summary(cases: &[CampbellCase]) -> String {
                 c.mode.dominant_rotor,
                 c.mode.lpr_energy_fraction
             );
+        }
+    }
+
+    // The paper's Table 2 view: per exciting rotor, the critical speeds without rub (that rotor alone)
+    // and with the rub spring (coupled).
+    if let Some(with_rub) = cases.iter().find(|c| c.rub_spring_n_m != 0.0) {
+        let _ = writeln!(out, "\nWith and without rubbing (LPR speed, rpm; H marks an HPR-dominated mode)");
+        let title = format!("with rub spring {:.3e} N/m", with_rub.rub_spring_n_m);
+        let _ = writeln!(out, "{:<16} {:<30} {title}", "excitation", "without rub (rotor alone)");
+        let list = |case: &CampbellCase, rotor: RotorId| -> String {
+            let coupled = case.diagram.rotors.len() > 1;
+            let speeds: Vec<String> = case
+                .crossings
+                .iter()
+                .filter(|c| c.excitation == rotor && c.is_critical())
+                .map(|c| {
+                    let mark = if coupled && c.mode.dominant_rotor == RotorId::Hpr { "H" } else { "" };
+                    format!("{:.0}{mark}", c.lpr_speed_rpm)
+                })
+                .collect();
+            if speeds.is_empty() { "-".into() } else { speeds.join(", ") }
+        };
+        for rotor in RotorId::BOTH {
+            let alone = cases.iter().find(|c| c.rub_spring_n_m == 0.0 && c.diagram.rotors == [rotor]);
+            let without = alone.map_or_else(|| "-".to_string(), |case| list(case, rotor));
+            let _ =
+                writeln!(out, "{:<16} {without:<30} {}", format!("{rotor} unbalance"), list(with_rub, rotor));
         }
     }
     out
