@@ -72,7 +72,7 @@ impl BranchPoint {
 
     /// Whirl relative to the spin of the rotor that dominates the mode.
     pub fn whirl_of_dominant(&self) -> Whirl {
-        self.whirl[crate::solve::modal::rotor_slot(self.dominant_rotor)]
+        self.whirl[self.dominant_rotor.index()]
     }
 }
 

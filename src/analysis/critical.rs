@@ -29,7 +29,7 @@ pub struct Crossing {
 impl Crossing {
     /// Whirl of the mode relative to the exciting rotor's spin.
     pub fn whirl(&self) -> Whirl {
-        self.mode.whirl[crate::solve::modal::rotor_slot(self.excitation)]
+        self.mode.whirl[self.excitation.index()]
     }
 
     /// True when the exciting rotor's unbalance drives this mode: lateral, forward in its sense.

@@ -50,6 +50,12 @@ pub struct RotorConfig {
     pub hpr: ShaftConfig,
     /// Inter-shaft rub section (seal on the LPR, coated bore on the HPR).
     pub rub: RubConfig,
+    /// Couplings of the time response.
+    #[serde(default)]
+    pub dynamics: DynamicsConfig,
+    /// Settings of the Newmark-β time integration.
+    #[serde(default)]
+    pub integrator: IntegratorConfig,
 }
 
 /// Isotropic linear elastic material.
@@ -203,6 +209,80 @@ pub struct RubConfig {
     /// Penetration at which the Liu tangent stiffness is taken when the modal analysis treats the rub
     /// as a linear spring, m.
     pub modal_penetration_m: f64,
+    /// v_ε of the regularised friction sign tanh(v_slip/v_ε), m/s. Only matters near zero slip
+    /// (co-rotation); counter-rotating rotors slip at several m/s.
+    #[serde(default = "default_slip_regularisation")]
+    pub friction_regularisation_m_s: f64,
+    /// Coefficient of restitution of the optional Lankarani–Nikravesh hysteresis damping of the normal
+    /// force; absent means purely elastic contact, as in the paper.
+    #[serde(default)]
+    pub hysteresis_restitution: Option<f64>,
+}
+
+fn default_slip_regularisation() -> f64 {
+    1e-3
+}
+
+/// Couplings of the time response.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DynamicsConfig {
+    /// Include the torque T_z = m e (ẍ sin ψ − ÿ cos ψ) of each unbalance on its disk's twist
+    /// (design/model.md section 4.1): lateral vibration then drives torsion even without rub.
+    #[serde(default = "default_true")]
+    pub unbalance_torque: bool,
+}
+
+fn default_true() -> bool {
+    true
+}
+
+impl Default for DynamicsConfig {
+    fn default() -> Self {
+        DynamicsConfig { unbalance_torque: true }
+    }
+}
+
+/// Newmark-β with Newton iterations (design/model.md section 6).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct IntegratorConfig {
+    /// γ; 1/2 gives second order without numerical damping.
+    #[serde(default = "default_gamma")]
+    pub newmark_gamma: f64,
+    /// β; 1/4 (average acceleration) is unconditionally stable.
+    #[serde(default = "default_beta")]
+    pub newmark_beta: f64,
+    /// Newton stops when ‖Δa‖ ≤ tolerance · (1 + ‖a‖).
+    #[serde(default = "default_newton_tolerance")]
+    pub newton_tolerance: f64,
+    /// A step that needs more Newton iterations fails with an error.
+    #[serde(default = "default_newton_iterations")]
+    pub newton_max_iterations: usize,
+}
+
+fn default_gamma() -> f64 {
+    0.5
+}
+fn default_beta() -> f64 {
+    0.25
+}
+fn default_newton_tolerance() -> f64 {
+    1e-9
+}
+fn default_newton_iterations() -> usize {
+    50
+}
+
+impl Default for IntegratorConfig {
+    fn default() -> Self {
+        IntegratorConfig {
+            newmark_gamma: default_gamma(),
+            newmark_beta: default_beta(),
+            newton_tolerance: default_newton_tolerance(),
+            newton_max_iterations: default_newton_iterations(),
+        }
+    }
 }
 
 /// Which of the two rotors.
@@ -214,6 +294,14 @@ pub enum RotorId {
 
 impl RotorId {
     pub const BOTH: [RotorId; 2] = [RotorId::Lpr, RotorId::Hpr];
+
+    /// Index in per-rotor arrays: 0 for the LPR, 1 for the HPR.
+    pub fn index(self) -> usize {
+        match self {
+            RotorId::Lpr => 0,
+            RotorId::Hpr => 1,
+        }
+    }
 
     /// Short name used in tables: "LPR" or "HPR".
     pub fn name(self) -> &'static str {

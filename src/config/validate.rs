@@ -84,6 +84,7 @@ pub(super) fn check(config: &RotorConfig) -> Vec<FieldError> {
     }
 
     check_rub(&mut c, config, meshes_valid);
+    check_integrator(&mut c, config);
     c.errors
 }
 
@@ -182,6 +183,13 @@ fn check_rub(c: &mut Checker, config: &RotorConfig, meshes_valid: bool) {
     c.poisson("rub.coating_poisson_ratio", rub.coating_poisson_ratio);
     c.non_negative("rub.friction_coefficient", rub.friction_coefficient);
     c.non_negative("rub.modal_penetration_m", rub.modal_penetration_m);
+    c.positive("rub.friction_regularisation_m_s", rub.friction_regularisation_m_s);
+    if let Some(restitution) = rub.hysteresis_restitution
+        && c.finite("rub.hysteresis_restitution", restitution)
+        && !(restitution > 0.0 && restitution <= 1.0)
+    {
+        c.fail("rub.hysteresis_restitution", format!("must lie in (0, 1], got {restitution}"));
+    }
     if !meshes_valid {
         return;
     }
@@ -234,5 +242,27 @@ fn check_rub(c: &mut Checker, config: &RotorConfig, meshes_valid: bool) {
                 ),
             );
         }
+    }
+}
+
+fn check_integrator(c: &mut Checker, config: &RotorConfig) {
+    let integrator = &config.integrator;
+    let gamma = integrator.newmark_gamma;
+    if c.finite("integrator.newmark_gamma", gamma) && !(0.5..=1.0).contains(&gamma) {
+        c.fail(
+            "integrator.newmark_gamma",
+            format!("must lie in [0.5, 1] (below 1/2 the scheme is unstable), got {gamma}"),
+        );
+    }
+    let beta = integrator.newmark_beta;
+    if c.finite("integrator.newmark_beta", beta) && !(beta > 0.0 && beta <= 0.5) {
+        c.fail("integrator.newmark_beta", format!("must lie in (0, 0.5] (an implicit scheme), got {beta}"));
+    }
+    let tolerance = integrator.newton_tolerance;
+    if c.finite("integrator.newton_tolerance", tolerance) && !(tolerance > 0.0 && tolerance < 1.0) {
+        c.fail("integrator.newton_tolerance", format!("must lie in (0, 1), got {tolerance}"));
+    }
+    if integrator.newton_max_iterations == 0 {
+        c.fail("integrator.newton_max_iterations", "must be at least 1");
     }
 }

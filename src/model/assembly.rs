@@ -15,6 +15,7 @@ use super::disk::RigidDisk;
 use super::dofs::{DOF_PER_NODE, Dof, DofMap};
 use super::drive::TorsionalDrive;
 use super::material::Material;
+use super::rub::{Hysteresis, RubLaw};
 use super::{DiskSite, Model, Node, RotorInfo, RubSite};
 use crate::config::{ConfigError, DriveKind, RotorConfig, RotorId};
 use faer::Mat;
@@ -172,16 +173,20 @@ pub(super) fn assemble(config: &RotorConfig, rotors: &[RotorId]) -> Result<Model
         Some(RubSite {
             lpr_node: first(RotorId::Lpr) + config.rub_node(RotorId::Lpr),
             hpr_node: first(RotorId::Hpr) + config.rub_node(RotorId::Hpr),
-            contact: LiuContact::new(
-                r.seal_youngs_modulus_pa,
-                r.seal_poisson_ratio,
-                r.coating_youngs_modulus_pa,
-                r.coating_poisson_ratio,
-                r.seal_length_m,
-                r.clearance_m,
-            ),
-            seal_radius_m: r.seal_radius_m,
-            friction_coefficient: r.friction_coefficient,
+            law: RubLaw {
+                contact: LiuContact::new(
+                    r.seal_youngs_modulus_pa,
+                    r.seal_poisson_ratio,
+                    r.coating_youngs_modulus_pa,
+                    r.coating_poisson_ratio,
+                    r.seal_length_m,
+                    r.clearance_m,
+                ),
+                seal_radius_m: r.seal_radius_m,
+                friction_coefficient: r.friction_coefficient,
+                slip_regularisation_m_s: r.friction_regularisation_m_s,
+                hysteresis: r.hysteresis_restitution.map(|restitution| Hysteresis { restitution }),
+            },
             modal_penetration_m: r.modal_penetration_m,
         })
     } else {
@@ -202,5 +207,6 @@ pub(super) fn assemble(config: &RotorConfig, rotors: &[RotorId]) -> Result<Model
         rotors: infos,
         disks,
         rub,
+        unbalance_torque: config.dynamics.unbalance_torque,
     })
 }

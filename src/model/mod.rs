@@ -17,16 +17,19 @@ pub mod contact;
 pub mod disk;
 pub mod dofs;
 pub mod drive;
+pub mod forces;
 mod material;
+pub mod rub;
+pub mod unbalance;
 
 pub use dofs::{Dof, DofMap};
 pub use material::Material;
 
 use crate::config::{ConfigError, RotorConfig, RotorId};
-use contact::LiuContact;
 use disk::RigidDisk;
 use drive::TorsionalDrive;
 use faer::Mat;
+use rub::RubLaw;
 
 /// A mesh node.
 #[derive(Debug, Clone, PartialEq)]
@@ -77,6 +80,15 @@ pub struct DiskSite {
     pub unbalance_phase_rad: f64,
 }
 
+impl DiskSite {
+    pub fn unbalance(&self) -> unbalance::Unbalance {
+        unbalance::Unbalance {
+            mass_eccentricity_kg_m: self.unbalance_kg_m,
+            phase_rad: self.unbalance_phase_rad,
+        }
+    }
+}
+
 /// The inter-shaft rub section.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RubSite {
@@ -84,10 +96,8 @@ pub struct RubSite {
     pub lpr_node: usize,
     /// Global node index of the coated ring on the HPR.
     pub hpr_node: usize,
-    pub contact: LiuContact,
-    /// Seal outer radius R_L, m; the coated bore is R_H = R_L + ΔR.
-    pub seal_radius_m: f64,
-    pub friction_coefficient: f64,
+    /// Normal force, friction and torques.
+    pub law: RubLaw,
     /// Penetration for the linearised rub spring of the modal analysis, m.
     pub modal_penetration_m: f64,
 }
@@ -96,7 +106,7 @@ impl RubSite {
     /// The rub treated as a linear spring (design/model.md section 5): Liu's tangent stiffness at the
     /// configured penetration, N/m.
     pub fn modal_spring_n_m(&self) -> f64 {
-        self.contact.tangent_stiffness_n_m(self.modal_penetration_m)
+        self.law.contact.tangent_stiffness_n_m(self.modal_penetration_m)
     }
 }
 
@@ -121,6 +131,8 @@ pub struct Model {
     pub disks: Vec<DiskSite>,
     /// Present only when both rotors are.
     pub rub: Option<RubSite>,
+    /// Whether each unbalance also applies its torque to the disk's twist.
+    pub unbalance_torque: bool,
 }
 
 impl Model {

@@ -1,3 +1,7 @@
-//! Solvers over an assembled [`crate::model::Model`]: the complex eigenproblem ([`modal`]).
+//! Solvers over an assembled [`crate::model::Model`]: the complex eigenproblem ([`modal`], with the
+//! robust dense decomposition of [`eigen`]) and the Newmark-β time integration ([`newmark`], on the
+//! band matrices of [`banded`]).
+pub mod banded;
 pub mod eigen;
 pub mod modal;
+pub mod newmark;

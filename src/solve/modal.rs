@@ -136,7 +136,7 @@ pub struct Mode {
     /// q̂ on every DOF of the full numbering (constrained DOFs are 0), scaled to max |q̂_i| = 1 on the
     /// translations (or on the twists for a torsional mode) with that entry real and positive.
     pub shape: Vec<c64>,
-    /// Share of the modal kinetic energy q̂ᴴ M q̂ in each rotor, indexed by [`rotor_slot`].
+    /// Share of the modal kinetic energy q̂ᴴ M q̂ in each rotor, indexed by [`RotorId::index`].
     pub rotor_energy_fraction: [f64; 2],
     /// Share of the kinetic energy in the lateral DOFs (the rest is torsion).
     pub lateral_fraction: f64,
@@ -144,14 +144,6 @@ pub struct Mode {
     pub whirl_index: [f64; 2],
     /// Whirl relative to each rotor's own spin.
     pub whirl: [Whirl; 2],
-}
-
-/// Index of a rotor in the two-element per-rotor arrays of [`Mode`].
-pub fn rotor_slot(rotor: RotorId) -> usize {
-    match rotor {
-        RotorId::Lpr => 0,
-        RotorId::Hpr => 1,
-    }
 }
 
 impl Mode {
@@ -170,7 +162,7 @@ impl Mode {
 
     /// Whirl relative to `rotor`'s spin.
     pub fn whirl_for(&self, rotor: RotorId) -> Whirl {
-        self.whirl[rotor_slot(rotor)]
+        self.whirl[rotor.index()]
     }
 
     /// Whirl relative to the dominant rotor's spin.
@@ -331,7 +323,7 @@ impl<'a> ModalProblem<'a> {
         for i in 0..n {
             let m_q: c64 = (0..n).map(|j| free_shape[j] * model.mass[(i, j)]).sum();
             let e = (free_shape[i].conj() * m_q).re;
-            rotor_energy[rotor_slot(model.rotor_of_dof(i))] += e;
+            rotor_energy[model.rotor_of_dof(i).index()] += e;
             if model.dofs.node_dof(i).1.is_lateral() {
                 lateral_energy += e;
             }
@@ -349,7 +341,7 @@ impl<'a> ModalProblem<'a> {
         let mut whirl_index = [f64::NAN; 2];
         let mut whirl = [Whirl::None; 2];
         for info in &model.rotors {
-            let slot = rotor_slot(info.id);
+            let slot = info.id.index();
             let (mut turning, mut size) = (0.0, 0.0);
             for node in info.nodes() {
                 let (x, y) = (shape[Dof::X.of_node(node)], shape[Dof::Y.of_node(node)]);

@@ -1,0 +1,502 @@
+//! Newmark-β time integration with Newton iterations on the nonlinear forces (design/model.md section 6).
+//!
+//! The equations of motion, with the rotor speeds Ω_L(t), Ω_H(t) as inputs:
+//!
+//! ```text
+//! M q̈ + (C + Ω_L G_L + Ω_H G_H) q̇ + K q = F(t, q, q̇, q̈)       F: unbalance (with torsion) and rub
+//! ```
+//! Each step from t to t + Δt solves for a = q̈(t + Δt) with
+//!
+//! ```text
+//! q = q̃ + βΔt² a,   q̇ = ṽ + γΔt a,   q̃ = q_n + Δt q̇_n + (½ − β)Δt² q̈_n,   ṽ = q̇_n + (1 − γ)Δt q̈_n
+//! R(a) = M a + C_t q̇ + K q − F(t + Δt, q, q̇, a) = 0,    C_t = C + Ω_L G_L + Ω_H G_H at t + Δt
+//! ```
+//! by Newton's method. F acts only on a small DOF set S (rub nodes and disks), so the Newton matrix is
+//! the banded linear part J = M + γΔt C_t + βΔt² K minus a low-rank term E D Eᵀ, where
+//! D = ∂F_S/∂a + γΔt ∂F_S/∂q̇ + βΔt² ∂F_S/∂q is |S|×|S|. It is inverted with the Woodbury identity
+//! from one band LU of J and Z = J⁻¹E (computed with the factorisation):
+//!
+//! ```text
+//! (J − E D Eᵀ)⁻¹ R = y + Z (I − D Z_S)⁻¹ D y_S,   y = J⁻¹ R,  Z_S = Eᵀ Z
+//! ```
+//! At constant speed J is exact and factorised once. During speed changes it is built at the speeds
+//! rounded to a 0.1 % grid and refactored when a rounded speed changes; the residual always uses the
+//! exact speeds, so the iteration converges to the exact step either way.
+//! The speeds vary linearly within a step, so the rotor angles Θ = ∫Ω dt are exact (trapezoid) for
+//! the piecewise-linear speed profiles a run-up is made of.
+//!
+//! Stop: ‖Δa‖ ≤ tolerance · (1 + ‖a‖) (Euclidean norms). A step that does not converge within the
+//! iteration limit, or that produces a non-finite number, fails with an error and leaves the state
+//! as it was.
+
+use super::banded::{BandLu, BandMatrix};
+use crate::config::IntegratorConfig;
+use crate::model::Model;
+use crate::model::forces::{ForceEvaluation, NonlinearForces, RotorMotion};
+use nalgebra::DMatrix;
+use std::fmt;
+
+/// γ, β and the Newton settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NewmarkSettings {
+    pub gamma: f64,
+    pub beta: f64,
+    pub tolerance: f64,
+    pub max_iterations: usize,
+}
+
+impl From<&IntegratorConfig> for NewmarkSettings {
+    fn from(config: &IntegratorConfig) -> Self {
+        NewmarkSettings {
+            gamma: config.newmark_gamma,
+            beta: config.newmark_beta,
+            tolerance: config.newton_tolerance,
+            max_iterations: config.newton_max_iterations,
+        }
+    }
+}
+
+impl Default for NewmarkSettings {
+    fn default() -> Self {
+        NewmarkSettings::from(&IntegratorConfig::default())
+    }
+}
+
+/// Everything that evolves: copy it to save a state, assign it back to restore one exactly.
+#[derive(Debug, Clone, PartialEq)]
+pub struct State {
+    pub time_s: f64,
+    /// Free-DOF displacements, rates and accelerations.
+    pub q: Vec<f64>,
+    pub v: Vec<f64>,
+    pub a: Vec<f64>,
+    /// Rigid rotation of both rotors (angle, signed speed, acceleration over the last step).
+    pub rotors: RotorMotion,
+    /// Radial speed of the rub nodes when the current contact began (`None` out of contact).
+    pub rub_approach_speed_m_s: Option<f64>,
+}
+
+/// How a step converged.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct StepReport {
+    pub iterations: usize,
+    /// ‖Δa‖ / (1 + ‖a‖) at the last iteration.
+    pub increment: f64,
+    /// ‖R‖ at the last iterate, N (generalised).
+    pub residual: f64,
+    /// Whether the step refactored the iteration matrix.
+    pub refactored: bool,
+}
+
+/// Why a step failed.
+#[derive(Debug, Clone, PartialEq)]
+pub enum StepError {
+    NotConverged { time_s: f64, iterations: usize, increment: f64 },
+    NonFinite { time_s: f64 },
+    InvalidStep { time_s: f64, reason: String },
+    SingularMatrix { time_s: f64 },
+}
+
+impl fmt::Display for StepError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            StepError::NotConverged { time_s, iterations, increment } => write!(
+                f,
+                "Newton did not converge in {iterations} iterations at t = {time_s} s (last relative \
+                 increment {increment:.3e}); reduce the time step"
+            ),
+            StepError::NonFinite { time_s } => {
+                write!(f, "the response became non-finite at t = {time_s} s (diverged)")
+            }
+            StepError::InvalidStep { time_s, reason } => {
+                write!(f, "invalid step at t = {time_s} s: {reason}")
+            }
+            StepError::SingularMatrix { time_s } => {
+                write!(f, "the iteration matrix is singular at t = {time_s} s")
+            }
+        }
+    }
+}
+
+impl std::error::Error for StepError {}
+
+/// The factorised iteration matrix and Z = J⁻¹E for one (Δt, speeds).
+struct Factorization {
+    dt: f64,
+    speeds: [f64; 2],
+    lu: BandLu,
+    /// Z column by column (n × |S|).
+    z: Vec<Vec<f64>>,
+    /// Z_S = Eᵀ Z.
+    z_s: DMatrix<f64>,
+}
+
+/// The integrator of one model.
+pub struct Newmark<'a> {
+    model: &'a Model,
+    settings: NewmarkSettings,
+    mass: BandMatrix,
+    stiffness: BandMatrix,
+    damping: BandMatrix,
+    gyroscopic: [BandMatrix; 2],
+    forces: NonlinearForces,
+    factorization: Option<Factorization>,
+    /// Forces at the last accepted state.
+    evaluation: ForceEvaluation,
+    scratch: Scratch,
+}
+
+/// Work vectors reused from step to step.
+struct Scratch {
+    q: Vec<f64>,
+    v: Vec<f64>,
+    a: Vec<f64>,
+    q_pred: Vec<f64>,
+    v_pred: Vec<f64>,
+    residual: Vec<f64>,
+    q_s: Vec<f64>,
+    v_s: Vec<f64>,
+    a_s: Vec<f64>,
+    evaluation: ForceEvaluation,
+    damping_now: BandMatrix,
+}
+
+impl<'a> Newmark<'a> {
+    pub fn new(model: &'a Model, settings: NewmarkSettings) -> Newmark<'a> {
+        let (mut lower, mut upper) = (0, 0);
+        for matrix in
+            [&model.mass, &model.stiffness, &model.damping, &model.gyroscopic_lpr, &model.gyroscopic_hpr]
+        {
+            let (l, u) = BandMatrix::bandwidths(matrix);
+            lower = lower.max(l);
+            upper = upper.max(u);
+        }
+        let band = |m| BandMatrix::from_dense(m, lower, upper);
+        let n = model.dof_count();
+        let forces = NonlinearForces::new(model);
+        let s = forces.dofs().len();
+        let damping = band(&model.damping);
+        Newmark {
+            model,
+            settings,
+            mass: band(&model.mass),
+            stiffness: band(&model.stiffness),
+            gyroscopic: [band(&model.gyroscopic_lpr), band(&model.gyroscopic_hpr)],
+            evaluation: forces.new_evaluation(),
+            scratch: Scratch {
+                q: vec![0.0; n],
+                v: vec![0.0; n],
+                a: vec![0.0; n],
+                q_pred: vec![0.0; n],
+                v_pred: vec![0.0; n],
+                residual: vec![0.0; n],
+                q_s: vec![0.0; s],
+                v_s: vec![0.0; s],
+                a_s: vec![0.0; s],
+                evaluation: forces.new_evaluation(),
+                damping_now: damping.clone(),
+            },
+            damping,
+            forces,
+            factorization: None,
+        }
+    }
+
+    pub fn model(&self) -> &Model {
+        self.model
+    }
+
+    pub fn settings(&self) -> &NewmarkSettings {
+        &self.settings
+    }
+
+    /// The DOFs the nonlinear forces act on.
+    pub fn nonlinear_dofs(&self) -> &[usize] {
+        self.forces.dofs()
+    }
+
+    /// Forces (unbalance, rub) at the last accepted state.
+    pub fn forces(&self) -> &ForceEvaluation {
+        &self.evaluation
+    }
+
+    /// A state at rest (q = q̇ = 0) at time `time_s`, with the rotors at the given signed speeds and
+    /// angles zero, and the consistent acceleration M a = F − C_t q̇ − K q.
+    pub fn state_at_rest(&mut self, time_s: f64, speeds_rad_s: [f64; 2]) -> Result<State, StepError> {
+        let n = self.model.dof_count();
+        let mut state = State {
+            time_s,
+            q: vec![0.0; n],
+            v: vec![0.0; n],
+            a: vec![0.0; n],
+            rotors: RotorMotion {
+                angle_rad: [0.0; 2],
+                speed_rad_s: speeds_rad_s,
+                acceleration_rad_s2: [0.0; 2],
+            },
+            rub_approach_speed_m_s: None,
+        };
+        self.initialize(&mut state)?;
+        Ok(state)
+    }
+
+    /// Recomputes the acceleration of `state` from its displacements and rates (M a = F − C_t q̇ − K q)
+    /// and the forces reported by [`Self::forces`].
+    pub fn initialize(&mut self, state: &mut State) -> Result<(), StepError> {
+        let sc = &mut self.scratch;
+        sc.q_pred.copy_from_slice(&state.q);
+        sc.v_pred.copy_from_slice(&state.v);
+        sc.a.copy_from_slice(&state.a);
+        // With q and q̇ given, the Newton matrix is M alone.
+        let lu = BandLu::factor(self.mass.clone())
+            .map_err(|_| StepError::SingularMatrix { time_s: state.time_s })?;
+        let z = nonlinear_influence(&lu, self.forces.dofs());
+        let factorization = Factorization {
+            dt: 0.0,
+            speeds: state.rotors.speed_rad_s,
+            z_s: z_s(&z, self.forces.dofs()),
+            z,
+            lu,
+        };
+        self.solve_acceleration(
+            &factorization,
+            &state.rotors,
+            state.rub_approach_speed_m_s,
+            0.0,
+            0.0,
+            state.time_s,
+        )?;
+        state.a.copy_from_slice(&self.scratch.a);
+        self.accept(state);
+        Ok(())
+    }
+
+    /// Advances `state` by `dt` while the rotor speeds go linearly to `end_speeds_rad_s` (signed, LPR
+    /// then HPR). On error the state is unchanged.
+    pub fn step(
+        &mut self,
+        state: &mut State,
+        dt: f64,
+        end_speeds_rad_s: [f64; 2],
+    ) -> Result<StepReport, StepError> {
+        let time_s = state.time_s + dt;
+        if !(dt > 0.0 && dt.is_finite()) {
+            return Err(StepError::InvalidStep {
+                time_s: state.time_s,
+                reason: format!("Δt must be positive, got {dt}"),
+            });
+        }
+        if end_speeds_rad_s.iter().any(|s| !s.is_finite()) {
+            return Err(StepError::InvalidStep {
+                time_s: state.time_s,
+                reason: format!("the speeds must be finite, got {end_speeds_rad_s:?}"),
+            });
+        }
+        let start = state.rotors.speed_rad_s;
+        let rotors = RotorMotion {
+            angle_rad: [0, 1]
+                .map(|r| state.rotors.angle_rad[r] + 0.5 * dt * (start[r] + end_speeds_rad_s[r])),
+            speed_rad_s: end_speeds_rad_s,
+            acceleration_rad_s2: [0, 1].map(|r| (end_speeds_rad_s[r] - start[r]) / dt),
+        };
+
+        let refactored = self.ensure_factorization(dt, start, end_speeds_rad_s, time_s)?;
+        let (beta, gamma) = (self.settings.beta, self.settings.gamma);
+        let sc = &mut self.scratch;
+        for i in 0..state.q.len() {
+            sc.q_pred[i] = state.q[i] + dt * state.v[i] + (0.5 - beta) * dt * dt * state.a[i];
+            sc.v_pred[i] = state.v[i] + (1.0 - gamma) * dt * state.a[i];
+        }
+        sc.a.copy_from_slice(&state.a);
+        let factorization = self.factorization.take().expect("ensured");
+        let result = self.solve_acceleration(
+            &factorization,
+            &rotors,
+            state.rub_approach_speed_m_s,
+            beta * dt * dt,
+            gamma * dt,
+            time_s,
+        );
+        self.factorization = Some(factorization);
+        let mut report = result?;
+        report.refactored = refactored;
+
+        state.time_s = time_s;
+        state.rotors = rotors;
+        state.q.copy_from_slice(&self.scratch.q);
+        state.v.copy_from_slice(&self.scratch.v);
+        state.a.copy_from_slice(&self.scratch.a);
+        self.accept(state);
+        Ok(report)
+    }
+
+    /// Evaluates the forces at an accepted state and updates the contact memory.
+    fn accept(&mut self, state: &mut State) {
+        gather(self.forces.dofs(), &state.q, &mut self.scratch.q_s);
+        gather(self.forces.dofs(), &state.v, &mut self.scratch.v_s);
+        gather(self.forces.dofs(), &state.a, &mut self.scratch.a_s);
+        let sc = &self.scratch;
+        self.forces.evaluate(
+            &state.rotors,
+            &sc.q_s,
+            &sc.v_s,
+            &sc.a_s,
+            state.rub_approach_speed_m_s,
+            &mut self.evaluation,
+        );
+        state.rub_approach_speed_m_s = match &self.evaluation.rub {
+            Some(rub) if rub.in_contact => Some(state.rub_approach_speed_m_s.unwrap_or(rub.radial_speed_m_s)),
+            _ => None,
+        };
+    }
+
+    /// Makes sure the factorisation fits Δt and the speeds; returns whether it was refactored.
+    ///
+    /// At constant speed J is exact (Newton converges quadratically). While the speeds change, J is
+    /// built at the end speeds rounded to a grid of relative spacing 1e-3 ([`reference_speed`]) so that
+    /// a run-up does not refactor every step. Either way which J a step uses depends only on that
+    /// step's Δt and speeds, never on the history: a saved and restored state replays bit for bit.
+    fn ensure_factorization(
+        &mut self,
+        dt: f64,
+        start_speeds: [f64; 2],
+        speeds: [f64; 2],
+        time_s: f64,
+    ) -> Result<bool, StepError> {
+        let speeds = if start_speeds == speeds { speeds } else { speeds.map(reference_speed) };
+        if let Some(f) = &self.factorization
+            && f.dt == dt
+            && f.speeds == speeds
+        {
+            return Ok(false);
+        }
+        let (beta, gamma) = (self.settings.beta, self.settings.gamma);
+        let mut j = self.mass.clone();
+        j.add_scaled(beta * dt * dt, &self.stiffness);
+        j.add_scaled(gamma * dt, &self.damping);
+        j.add_scaled(gamma * dt * speeds[0], &self.gyroscopic[0]);
+        j.add_scaled(gamma * dt * speeds[1], &self.gyroscopic[1]);
+        let lu = BandLu::factor(j).map_err(|_| StepError::SingularMatrix { time_s })?;
+        let z = nonlinear_influence(&lu, self.forces.dofs());
+        self.factorization = Some(Factorization { dt, speeds, z_s: z_s(&z, self.forces.dofs()), z, lu });
+        Ok(true)
+    }
+
+    /// Newton iterations for the acceleration; the starting guess is in `scratch.a` and the predictors
+    /// in `scratch.q_pred`, `scratch.v_pred`; q = q̃ + c_q a and q̇ = ṽ + c_v a.
+    fn solve_acceleration(
+        &mut self,
+        factorization: &Factorization,
+        rotors: &RotorMotion,
+        approach_speed: Option<f64>,
+        c_q: f64,
+        c_v: f64,
+        time_s: f64,
+    ) -> Result<StepReport, StepError> {
+        let sc = &mut self.scratch;
+        let dofs = self.forces.dofs();
+        let s = dofs.len();
+        // C_t at the end of the step.
+        sc.damping_now.clone_from(&self.damping);
+        sc.damping_now.add_scaled(rotors.speed_rad_s[0], &self.gyroscopic[0]);
+        sc.damping_now.add_scaled(rotors.speed_rad_s[1], &self.gyroscopic[1]);
+
+        let mut report = StepReport::default();
+        for iteration in 1..=self.settings.max_iterations {
+            for i in 0..sc.a.len() {
+                sc.q[i] = sc.q_pred[i] + c_q * sc.a[i];
+                sc.v[i] = sc.v_pred[i] + c_v * sc.a[i];
+            }
+            // R = M a + C_t q̇ + K q − E F_S
+            sc.residual.fill(0.0);
+            self.mass.mul_add(1.0, &sc.a, &mut sc.residual);
+            sc.damping_now.mul_add(1.0, &sc.v, &mut sc.residual);
+            self.stiffness.mul_add(1.0, &sc.q, &mut sc.residual);
+            gather(dofs, &sc.q, &mut sc.q_s);
+            gather(dofs, &sc.v, &mut sc.v_s);
+            gather(dofs, &sc.a, &mut sc.a_s);
+            self.forces.evaluate(rotors, &sc.q_s, &sc.v_s, &sc.a_s, approach_speed, &mut sc.evaluation);
+            for (k, &dof) in dofs.iter().enumerate() {
+                sc.residual[dof] -= sc.evaluation.force[k];
+            }
+            report.residual = norm(&sc.residual);
+
+            // y = J⁻¹ R, then the Woodbury correction for the nonlinear part.
+            factorization.lu.solve_in_place(&mut sc.residual);
+            let y = &mut sc.residual;
+            if s > 0 {
+                let e = &sc.evaluation;
+                let d = &e.d_acceleration + c_v * &e.d_rate + c_q * &e.d_displacement;
+                let y_s = DMatrix::from_fn(s, 1, |k, _| y[dofs[k]]);
+                let system = DMatrix::identity(s, s) - &d * &factorization.z_s;
+                let correction =
+                    system.lu().solve(&(&d * &y_s)).ok_or(StepError::SingularMatrix { time_s })?;
+                for (k, column) in factorization.z.iter().enumerate() {
+                    let w = correction[(k, 0)];
+                    if w != 0.0 {
+                        for (yi, zi) in y.iter_mut().zip(column) {
+                            *yi += w * zi;
+                        }
+                    }
+                }
+            }
+            // a ← a − Δ
+            let mut increment = 0.0;
+            for (ai, yi) in sc.a.iter_mut().zip(y.iter()) {
+                *ai -= yi;
+                increment += yi * yi;
+            }
+            let relative = increment.sqrt() / (1.0 + norm(&sc.a));
+            report.iterations = iteration;
+            report.increment = relative;
+            if !relative.is_finite() {
+                return Err(StepError::NonFinite { time_s });
+            }
+            if relative <= self.settings.tolerance {
+                for i in 0..sc.a.len() {
+                    sc.q[i] = sc.q_pred[i] + c_q * sc.a[i];
+                    sc.v[i] = sc.v_pred[i] + c_v * sc.a[i];
+                }
+                if sc.q.iter().chain(&sc.v).any(|x| !x.is_finite()) {
+                    return Err(StepError::NonFinite { time_s });
+                }
+                return Ok(report);
+            }
+        }
+        Err(StepError::NotConverged { time_s, iterations: report.iterations, increment: report.increment })
+    }
+}
+
+/// The speed at which the iteration matrix is built for a step at `speed`: the nearest point of a
+/// geometric grid with ratio 1 + 1e-3 (on ln(1 + |Ω|), so that it also covers standstill).
+fn reference_speed(speed_rad_s: f64) -> f64 {
+    const SPACING: f64 = 1e-3;
+    let level = ((speed_rad_s.abs()).ln_1p() / SPACING).round() * SPACING;
+    speed_rad_s.signum() * level.exp_m1()
+}
+
+/// Z = J⁻¹ E: the response of the linear system to a unit load on each DOF of S.
+fn nonlinear_influence(lu: &BandLu, dofs: &[usize]) -> Vec<Vec<f64>> {
+    dofs.iter()
+        .map(|&dof| {
+            let mut column = vec![0.0; lu.size()];
+            column[dof] = 1.0;
+            lu.solve_in_place(&mut column);
+            column
+        })
+        .collect()
+}
+
+fn z_s(z: &[Vec<f64>], dofs: &[usize]) -> DMatrix<f64> {
+    DMatrix::from_fn(dofs.len(), dofs.len(), |i, j| z[j][dofs[i]])
+}
+
+fn gather(dofs: &[usize], full: &[f64], out: &mut [f64]) {
+    for (o, &d) in out.iter_mut().zip(dofs) {
+        *o = full[d];
+    }
+}
+
+fn norm(x: &[f64]) -> f64 {
+    x.iter().map(|v| v * v).sum::<f64>().sqrt()
+}

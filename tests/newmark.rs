@@ -1,0 +1,439 @@
+//! The Newmark-β integrator against independent references: energy conservation of undamped free
+//! vibration, second-order convergence in Δt, the harmonic steady state of the linear system, the
+//! torsion driven by the unbalance torque (design/model.md 4.1), rub-driven torsion, exact replay from
+//! a saved state, and the band solver against a dense LU.
+
+use faer::{Mat, c64};
+use rubsim::config::{RotorConfig, RotorId};
+use rubsim::model::{Dof, Model};
+use rubsim::rpm_to_rad_s;
+use rubsim::solve::banded::{BandLu, BandMatrix};
+use rubsim::solve::modal::{ModalOptions, ModalProblem};
+use rubsim::solve::newmark::{Newmark, NewmarkSettings, State};
+use std::f64::consts::PI;
+
+/// The default rotor with the seal far from the bore (10 mm clearance): a linear system.
+fn without_contact() -> RotorConfig {
+    let mut config = RotorConfig::default_rotor();
+    config.rub.seal_radius_m = 0.020;
+    config.rub.clearance_m = 0.010;
+    config
+}
+
+fn without_damping(config: &mut RotorConfig) {
+    config.damping.stiffness_proportional_s = 0.0;
+    config.damping.mass_proportional_1_s = 0.0;
+    for rotor in [&mut config.lpr, &mut config.hpr] {
+        for bearing in &mut rotor.bearings {
+            bearing.damping_xx_n_s_m = 0.0;
+            bearing.damping_yy_n_s_m = 0.0;
+        }
+    }
+}
+
+fn without_unbalance(config: &mut RotorConfig) {
+    for rotor in [&mut config.lpr, &mut config.hpr] {
+        for disk in &mut rotor.disks {
+            disk.unbalance_kg_m = 0.0;
+        }
+    }
+}
+
+fn quadratic(matrix: &Mat<f64>, x: &[f64]) -> f64 {
+    let n = x.len();
+    (0..n).map(|i| x[i] * (0..n).map(|j| matrix[(i, j)] * x[j]).sum::<f64>()).sum()
+}
+
+/// The first mode at standstill as a real free-DOF vector, scaled to `amplitude` m.
+fn first_mode(model: &Model, amplitude: f64) -> Vec<f64> {
+    let problem = ModalProblem::new(model, &ModalOptions::default()).unwrap();
+    let mode = problem.modes(0.0).unwrap().modes.remove(0);
+    (0..model.dof_count()).map(|i| amplitude * mode.shape[model.dofs.full(i)].re).collect()
+}
+
+fn speeds(config: &RotorConfig, lpr_rpm: f64) -> [f64; 2] {
+    let w = rpm_to_rad_s(lpr_rpm);
+    [w, config.speed_ratio * w]
+}
+
+/// A state with given displacements and rates and the consistent acceleration.
+fn state_from(newmark: &mut Newmark, q: Vec<f64>, v: Vec<f64>, speeds: [f64; 2]) -> State {
+    let mut state = newmark.state_at_rest(0.0, speeds).unwrap();
+    state.q = q;
+    state.v = v;
+    newmark.initialize(&mut state).unwrap();
+    state
+}
+
+#[test]
+fn undamped_free_vibration_conserves_energy_with_gyroscopics() {
+    let mut config = without_contact();
+    without_damping(&mut config);
+    without_unbalance(&mut config);
+    let model = Model::new(&config).unwrap();
+    let mut newmark = Newmark::new(&model, NewmarkSettings::from(&config.integrator));
+    let spin = speeds(&config, 6000.0);
+    // Both rotors deflected in their first modes (the LPR's is the first of the coupled system, the
+    // HPR's comes from its own), plus a twist, so that every kind of DOF moves.
+    let mut q = first_mode(&model, 1e-4);
+    for (i, x) in q.iter_mut().enumerate() {
+        *x += 1e-6 * ((i as f64) * 0.37).sin();
+    }
+    let mut state = state_from(&mut newmark, q, vec![0.0; model.dof_count()], spin);
+    let energy = |s: &State| 0.5 * quadratic(&model.mass, &s.v) + 0.5 * quadratic(&model.stiffness, &s.q);
+    let initial = energy(&state);
+    let mut worst: f64 = 0.0;
+    for _ in 0..3000 {
+        newmark.step(&mut state, 2e-5, spin).unwrap();
+        worst = worst.max((energy(&state) / initial - 1.0).abs());
+    }
+    // The average-acceleration rule conserves ½q̇ᵀMq̇ + ½qᵀKq of an undamped linear system exactly,
+    // gyroscopic terms included (they do no work); what is left is round-off and the Newton tolerance.
+    assert!(worst < 1e-9, "relative energy drift {worst:e}");
+}
+
+#[test]
+fn newmark_is_second_order_in_the_time_step() {
+    let mut config = without_contact();
+    without_unbalance(&mut config);
+    let model = Model::new(&config).unwrap();
+    let spin = speeds(&config, 5000.0);
+    let end_time = 0.02;
+    let run = |dt: f64| -> Vec<f64> {
+        let mut newmark = Newmark::new(&model, NewmarkSettings::from(&config.integrator));
+        let mut state =
+            state_from(&mut newmark, first_mode(&model, 1e-4), vec![0.0; model.dof_count()], spin);
+        let steps = (end_time / dt).round() as usize;
+        for _ in 0..steps {
+            newmark.step(&mut state, dt, spin).unwrap();
+        }
+        state.q
+    };
+    let reference = run(1e-4 / 64.0);
+    let error = |q: &[f64]| q.iter().zip(&reference).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt();
+    let errors: Vec<f64> = [1e-4, 5e-5, 2.5e-5].iter().map(|&dt| error(&run(dt))).collect();
+    for pair in errors.windows(2) {
+        let order = (pair[0] / pair[1]).log2();
+        assert!((order - 2.0).abs() < 0.1, "observed order {order:.3} (errors {errors:?})");
+    }
+}
+
+/// Complex amplitudes X of the steady unbalance response of the linear model, one per exciting rotor:
+/// (K − Ω²M + iΩ C_t) X = F with Ω the rotor's signed speed, so that q(t) = Re(X e^{iΩt}).
+fn harmonic_response(model: &Model, spin: [f64; 2]) -> [(f64, Vec<c64>); 2] {
+    let n = model.dof_count();
+    [RotorId::Lpr, RotorId::Hpr].map(|rotor| {
+        let omega = spin[rotor.index()];
+        let dynamic = Mat::<c64>::from_fn(n, n, |i, j| {
+            let damping = model.damping[(i, j)]
+                + spin[0] * model.gyroscopic_lpr[(i, j)]
+                + spin[1] * model.gyroscopic_hpr[(i, j)];
+            c64::new(model.stiffness[(i, j)] - omega * omega * model.mass[(i, j)], omega * damping)
+        });
+        let mut force = Mat::<c64>::zeros(n, 1);
+        for disk in model.disks.iter().filter(|d| d.rotor == rotor) {
+            let amplitude = disk.unbalance_kg_m * omega * omega;
+            let phase = c64::new(disk.unbalance_phase_rad.cos(), disk.unbalance_phase_rad.sin());
+            force[(model.free_dof(disk.node, Dof::X).unwrap(), 0)] += phase * amplitude;
+            force[(model.free_dof(disk.node, Dof::Y).unwrap(), 0)] += phase * c64::new(0.0, -amplitude);
+        }
+        use faer::linalg::solvers::Solve;
+        let x = dynamic.partial_piv_lu().solve(&force);
+        (omega, (0..n).map(|i| x[(i, 0)]).collect())
+    })
+}
+
+/// Complex amplitude at `omega` of samples x(t_k) covering whole periods: (2/N) Σ x e^{−iΩt}.
+fn amplitude_at(samples: &[(f64, f64)], omega: f64) -> c64 {
+    let sum: c64 = samples.iter().map(|&(t, x)| c64::new((omega * t).cos(), -(omega * t).sin()) * x).sum();
+    sum * (2.0 / samples.len() as f64)
+}
+
+#[test]
+fn linear_steady_state_equals_the_harmonic_solution() {
+    let mut config = without_contact();
+    config.dynamics.unbalance_torque = false; // the linear system exactly
+    let model = Model::new(&config).unwrap();
+    let spin = speeds(&config, 5000.0);
+    let [(w_l, x_l), (w_h, x_h)] = harmonic_response(&model, spin);
+    let n = model.dof_count();
+    // Start on the harmonic solution: the time integration must stay on it.
+    let q0: Vec<f64> = (0..n).map(|i| (x_l[i] + x_h[i]).re).collect();
+    let v0: Vec<f64> =
+        (0..n).map(|i| (x_l[i] * c64::new(0.0, w_l) + x_h[i] * c64::new(0.0, w_h)).re).collect();
+    let mut newmark = Newmark::new(&model, NewmarkSettings::from(&config.integrator));
+    let mut state = state_from(&mut newmark, q0, v0, spin);
+    // |λ| = 6/5: 5 LPR revolutions are 6 HPR revolutions, the common period.
+    let revolution = 2.0 * PI / w_l;
+    let per_revolution = 512;
+    let dt = revolution / per_revolution as f64;
+    let watched: Vec<usize> = model
+        .disks
+        .iter()
+        .flat_map(|d| [Dof::X, Dof::Y].map(|dof| model.free_dof(d.node, dof).unwrap()))
+        .collect();
+    let mut samples: Vec<Vec<(f64, f64)>> = vec![Vec::new(); watched.len()];
+    for step in 0..20 * per_revolution {
+        newmark.step(&mut state, dt, spin).unwrap();
+        if step >= 15 * per_revolution {
+            for (k, &dof) in watched.iter().enumerate() {
+                samples[k].push((state.time_s, state.q[dof]));
+            }
+        }
+    }
+    for (k, &dof) in watched.iter().enumerate() {
+        for (omega, expected) in [(w_l, x_l[dof]), (w_h, x_h[dof])] {
+            if expected.norm() < 1e-9 {
+                continue; // the other rotor's unbalance does not reach this disk (no rub)
+            }
+            let measured = amplitude_at(&samples[k], omega);
+            let relative = (measured - expected).norm() / expected.norm();
+            assert!(
+                relative < 5e-3,
+                "DOF {dof} at {omega:.1} rad/s: time integration {measured:.4e} vs harmonic {expected:.4e} ({relative:.2e})"
+            );
+        }
+    }
+}
+
+/// θz DOFs of one rotor and the torsional submatrices over them.
+fn torsion_block(model: &Model, rotor: RotorId) -> (Vec<usize>, [Mat<f64>; 3]) {
+    let dofs: Vec<usize> = (0..model.dof_count())
+        .filter(|&i| model.rotor_of_dof(i) == rotor && model.dofs.node_dof(i).1 == Dof::ThetaZ)
+        .collect();
+    let pick = |m: &Mat<f64>| Mat::from_fn(dofs.len(), dofs.len(), |i, j| m[(dofs[i], dofs[j])]);
+    let blocks = [pick(&model.stiffness), pick(&model.mass), pick(&model.damping)];
+    (dofs, blocks)
+}
+
+#[test]
+fn unbalance_torque_drives_the_torsion_section_4_1_predicts() {
+    // Anisotropic LPR bearings make the orbits elliptical, so the unbalance torque
+    // T_z = m e (ẍ sin ψ − ÿ cos ψ) has a steady part and a 2Ω part. Predicted from the harmonic lateral
+    // response and the torsional subsystem (K_θ + i2Ω C_θ − 4Ω² M_θ) Θ = T̂, compared with the full
+    // time integration (μ irrelevant: no contact).
+    let mut config = without_contact();
+    for bearing in &mut config.lpr.bearings {
+        bearing.stiffness_yy_n_m = 2.0 * bearing.stiffness_xx_n_m;
+    }
+    for bearing in &mut config.hpr.bearings {
+        bearing.stiffness_yy_n_m = 1.5 * bearing.stiffness_xx_n_m;
+    }
+    let model = Model::new(&config).unwrap();
+    let spin = speeds(&config, 3300.0); // near the LPR's first critical: large orbits, large torque
+    let [(w_l, x_l), (w_h, x_h)] = harmonic_response(&model, spin);
+    let n = model.dof_count();
+
+    // Predicted torsion of each rotor: steady part and 2Ω amplitude.
+    let mut twist_static = vec![0.0; n];
+    let mut twist_double = vec![c64::new(0.0, 0.0); n];
+    for (rotor, omega, x) in [(RotorId::Lpr, w_l, &x_l), (RotorId::Hpr, w_h, &x_h)] {
+        let (dofs, [k, m, c]) = torsion_block(&model, rotor);
+        let samples = 512;
+        let period = 2.0 * PI / omega.abs();
+        let mut torque_dc = vec![0.0; dofs.len()];
+        let mut torque_2w = vec![c64::new(0.0, 0.0); dofs.len()];
+        for disk in model.disks.iter().filter(|d| d.rotor == rotor) {
+            // A disk on the drive node (D2 on H1) has no twist: its torque goes into the drive.
+            let Some(theta) = model.free_dof(disk.node, Dof::ThetaZ) else { continue };
+            let row = dofs.iter().position(|&d| d == theta).unwrap();
+            let (ax, ay) = (
+                x[model.free_dof(disk.node, Dof::X).unwrap()],
+                x[model.free_dof(disk.node, Dof::Y).unwrap()],
+            );
+            for k in 0..samples {
+                let t = period * k as f64 / samples as f64;
+                let e = c64::new((omega * t).cos(), (omega * t).sin());
+                let (xdd, ydd) = ((ax * e).re * -omega * omega, (ay * e).re * -omega * omega);
+                let psi = omega * t + disk.unbalance_phase_rad;
+                let torque = disk.unbalance_kg_m * (xdd * psi.sin() - ydd * psi.cos());
+                torque_dc[row] += torque / samples as f64;
+                torque_2w[row] += c64::new((2.0 * omega * t).cos(), -(2.0 * omega * t).sin())
+                    * (torque * 2.0 / samples as f64);
+            }
+        }
+        use faer::linalg::solvers::Solve;
+        let dc = k.partial_piv_lu().solve(&Mat::from_fn(dofs.len(), 1, |i, _| torque_dc[i]));
+        let w2 = 2.0 * omega;
+        let dynamic = Mat::<c64>::from_fn(dofs.len(), dofs.len(), |i, j| {
+            c64::new(k[(i, j)] - w2 * w2 * m[(i, j)], w2 * c[(i, j)])
+        });
+        let ac = dynamic.partial_piv_lu().solve(&Mat::from_fn(dofs.len(), 1, |i, _| torque_2w[i]));
+        for (i, &dof) in dofs.iter().enumerate() {
+            twist_static[dof] = dc[(i, 0)];
+            twist_double[dof] = ac[(i, 0)];
+        }
+    }
+
+    // Start on the predicted steady state and integrate.
+    let q0: Vec<f64> = (0..n).map(|i| (x_l[i] + x_h[i]).re + twist_static[i] + twist_double[i].re).collect();
+    let v0: Vec<f64> = (0..n)
+        .map(|i| {
+            let twist_rate = (twist_double[i]
+                * c64::new(0.0, 2.0 * if model.rotor_of_dof(i) == RotorId::Lpr { w_l } else { w_h }))
+            .re;
+            (x_l[i] * c64::new(0.0, w_l) + x_h[i] * c64::new(0.0, w_h)).re + twist_rate
+        })
+        .collect();
+    let mut newmark = Newmark::new(&model, NewmarkSettings::from(&config.integrator));
+    let mut state = state_from(&mut newmark, q0, v0, spin);
+    let dt = 2.0 * PI / w_l / 512.0;
+    let d4 = model.free_dof(model.disks.iter().find(|d| d.name == "D4").unwrap().node, Dof::ThetaZ).unwrap();
+    let d3 = model.free_dof(model.disks.iter().find(|d| d.name == "D3").unwrap().node, Dof::ThetaZ).unwrap();
+    let (mut lpr, mut hpr) = (Vec::new(), Vec::new());
+    for step in 0..20 * 512 {
+        newmark.step(&mut state, dt, spin).unwrap();
+        if step >= 15 * 512 {
+            lpr.push((state.time_s, state.q[d4]));
+            hpr.push((state.time_s, state.q[d3]));
+        }
+    }
+    for (name, samples, dof, omega) in [("LPR D4", &lpr, d4, w_l), ("HPR D3", &hpr, d3, w_h)] {
+        let mean = samples.iter().map(|s| s.1).sum::<f64>() / samples.len() as f64;
+        assert!(twist_static[dof].abs() > 1e-12, "{name}: a steady twist is predicted");
+        assert!(
+            (mean / twist_static[dof] - 1.0).abs() < 0.01,
+            "{name}: mean twist {mean:e} vs predicted {:e}",
+            twist_static[dof]
+        );
+        let measured = amplitude_at(samples, 2.0 * omega);
+        let expected = twist_double[dof];
+        assert!(expected.norm() > 1e-11, "{name}: a 2Ω twist is predicted");
+        let relative = (measured - expected).norm() / expected.norm();
+        assert!(relative < 0.02, "{name}: 2Ω twist {measured:e} vs predicted {expected:e}");
+    }
+}
+
+/// RMS and mean of the LPR twist at D4 over the last half of a 0.6 s run from rest at 5600 rpm.
+fn rub_torsion(friction: f64) -> (f64, f64, bool) {
+    let mut config = RotorConfig::default_rotor();
+    config.rub.friction_coefficient = friction;
+    let model = Model::new(&config).unwrap();
+    let mut newmark = Newmark::new(&model, NewmarkSettings::from(&config.integrator));
+    let spin = speeds(&config, 5600.0);
+    let mut state = newmark.state_at_rest(0.0, spin).unwrap();
+    let dt = 2.0 * PI / spin[0] / 512.0;
+    let d4 = model.free_dof(model.disks.iter().find(|d| d.name == "D4").unwrap().node, Dof::ThetaZ).unwrap();
+    let steps = (0.6 / dt) as usize;
+    let (mut sum, mut sum_sq, mut count, mut touched) = (0.0, 0.0, 0, false);
+    for step in 0..steps {
+        newmark.step(&mut state, dt, spin).unwrap();
+        touched |= newmark.forces().rub.as_ref().unwrap().in_contact;
+        if step > steps / 2 {
+            sum += state.q[d4];
+            sum_sq += state.q[d4].powi(2);
+            count += 1;
+        }
+    }
+    let mean = sum / count as f64;
+    ((sum_sq / count as f64 - mean * mean).max(0.0).sqrt(), mean, touched)
+}
+
+#[test]
+fn friction_of_the_rub_drives_torsional_vibration() {
+    let (rms_dry, mean_dry, touched_dry) = rub_torsion(0.0);
+    let (rms, mean, touched) = rub_torsion(0.1);
+    assert!(touched && touched_dry, "the rotor rubs at 5600 rpm");
+    // The friction torque brakes the LPR: the twist at D4 (beyond the rub node, the drive at L1)
+    // is negative, and far larger than what the unbalance torque alone produces.
+    assert!(mean < 0.0, "mean twist {mean:e}");
+    assert!(mean.abs() > 100.0 * mean_dry.abs(), "mean twist {mean:e} vs {mean_dry:e} without friction");
+    assert!(rms > 10.0 * rms_dry, "torsional vibration {rms:e} rad RMS vs {rms_dry:e} without friction");
+}
+
+#[test]
+fn a_saved_state_replays_bit_for_bit() {
+    let config = RotorConfig::default_rotor();
+    let model = Model::new(&config).unwrap();
+    let mut newmark = Newmark::new(&model, NewmarkSettings::from(&config.integrator));
+    let mut state = newmark.state_at_rest(0.0, speeds(&config, 5000.0)).unwrap();
+    let dt = 1e-5;
+    // A run-up, so that the factorisation changes along the way.
+    let ramp = |k: usize| speeds(&config, 5000.0 + 2.0 * k as f64);
+    for k in 0..500 {
+        newmark.step(&mut state, dt, ramp(k)).unwrap();
+    }
+    let saved = state.clone();
+    let mut first = Vec::new();
+    for k in 500..1500 {
+        newmark.step(&mut state, dt, ramp(k)).unwrap();
+        first.push(state.q.clone());
+    }
+    // A fresh integrator (no cached factorisation) continues from the saved state identically.
+    let mut other = Newmark::new(&model, NewmarkSettings::from(&config.integrator));
+    let mut replay = saved.clone();
+    for (i, k) in (500..1500).enumerate() {
+        other.step(&mut replay, dt, ramp(k)).unwrap();
+        assert_eq!(replay.q, first[i], "step {k}");
+    }
+    assert_eq!(replay, state);
+}
+
+#[test]
+fn bad_steps_fail_and_leave_the_state_unchanged() {
+    let config = RotorConfig::default_rotor();
+    let model = Model::new(&config).unwrap();
+    let mut newmark = Newmark::new(&model, NewmarkSettings::from(&config.integrator));
+    let spin = speeds(&config, 5000.0);
+    let mut state = newmark.state_at_rest(0.0, spin).unwrap();
+    newmark.step(&mut state, 1e-5, spin).unwrap();
+    let before = state.clone();
+    for (dt, s) in [
+        (-1e-5, spin),
+        (0.0, spin),
+        (f64::NAN, spin),
+        (1e-5, [f64::NAN, spin[1]]),
+        (1e-5, [spin[0], f64::INFINITY]),
+    ] {
+        let error = newmark.step(&mut state, dt, s).unwrap_err();
+        assert!(error.to_string().contains("invalid step"), "{error}");
+        assert_eq!(state, before);
+    }
+}
+
+#[test]
+fn run_up_integrates_the_rotor_angle_exactly() {
+    let config = RotorConfig::default_rotor();
+    let model = Model::new(&config).unwrap();
+    let mut newmark = Newmark::new(&model, NewmarkSettings::from(&config.integrator));
+    let mut state = newmark.state_at_rest(0.0, [0.0, 0.0]).unwrap();
+    // Ω_L = α t from rest: Θ_L = α t²/2, exactly with the trapezoid rule for a linear speed.
+    let alpha = 200.0; // rad/s²
+    let dt = 2e-5;
+    for k in 1..=5000 {
+        let t = k as f64 * dt;
+        newmark.step(&mut state, dt, [alpha * t, config.speed_ratio * alpha * t]).unwrap();
+    }
+    let t: f64 = 5000.0 * dt;
+    assert!((state.rotors.angle_rad[0] - alpha * t * t / 2.0).abs() < 1e-9);
+    assert!((state.rotors.angle_rad[1] - config.speed_ratio * alpha * t * t / 2.0).abs() < 1e-9);
+    assert!((state.rotors.acceleration_rad_s2[0] - alpha).abs() < 1e-6);
+}
+
+#[test]
+fn band_lu_matches_a_dense_solve() {
+    let config = RotorConfig::default_rotor();
+    let model = Model::new(&config).unwrap();
+    let (dt, w) = (1e-5, 600.0);
+    let dense = Mat::from_fn(model.dof_count(), model.dof_count(), |i, j| {
+        model.mass[(i, j)]
+            + 0.25 * dt * dt * model.stiffness[(i, j)]
+            + 0.5
+                * dt
+                * (model.damping[(i, j)] + w * model.gyroscopic_lpr[(i, j)]
+                    - 1.2 * w * model.gyroscopic_hpr[(i, j)])
+    });
+    let (lower, upper) = BandMatrix::bandwidths(&dense);
+    // Neighbouring nodes only: x of one node couples θy of the next at most, 8 DOFs away.
+    assert_eq!((lower, upper), (8, 8));
+    let lu = BandLu::factor(BandMatrix::from_dense(&dense, lower, upper)).unwrap();
+    let rhs: Vec<f64> = (0..model.dof_count()).map(|i| (i as f64 * 0.1).cos()).collect();
+    let mut x = rhs.clone();
+    lu.solve_in_place(&mut x);
+    use faer::linalg::solvers::Solve;
+    let reference = dense.partial_piv_lu().solve(&Mat::from_fn(rhs.len(), 1, |i, _| rhs[i]));
+    let scale = (0..rhs.len()).map(|i| reference[(i, 0)].abs()).fold(0.0, f64::max);
+    for (i, xi) in x.iter().enumerate() {
+        assert!((xi - reference[(i, 0)]).abs() < 1e-12 * scale, "entry {i}");
+    }
+}
