@@ -437,3 +437,34 @@ fn band_lu_matches_a_dense_solve() {
         assert!((xi - reference[(i, 0)]).abs() < 1e-12 * scale, "entry {i}");
     }
 }
+
+#[test]
+fn condensed_newton_agrees_with_the_full_residual_reference() {
+    // Through a rubbing transient at 5600 rpm, with friction, hysteresis off: both paths converge to
+    // the same steps within the Newton tolerance.
+    let mut config = RotorConfig::default_rotor();
+    config.integrator.newton_tolerance = 1e-11;
+    let model = Model::new(&config).unwrap();
+    let spin = speeds(&config, 5600.0);
+    let dt = 2.0 * PI / spin[0] / 512.0;
+    let mut fast = Newmark::new(&model, NewmarkSettings::from(&config.integrator));
+    let mut reference = Newmark::new(&model, NewmarkSettings::from(&config.integrator));
+    reference.use_reference_path(true);
+    let mut a = fast.state_at_rest(0.0, spin).unwrap();
+    let mut b = reference.state_at_rest(0.0, spin).unwrap();
+    let mut contact_steps = 0;
+    let mut worst: f64 = 0.0;
+    // 0.1 s: contact begins after 2 ms; longer, the rubbing motion's sensitivity to initial
+    // conditions would amplify the round-off difference between the two paths.
+    for _ in 0..8_000 {
+        fast.step(&mut a, dt, spin).unwrap();
+        reference.step(&mut b, dt, spin).unwrap();
+        contact_steps += usize::from(fast.forces().rub.as_ref().unwrap().in_contact);
+        let scale = a.q.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let difference = a.q.iter().zip(&b.q).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+        worst = worst.max(difference / scale);
+    }
+    assert!(contact_steps > 1000, "the run must rub ({contact_steps} steps in contact)");
+    // Measured: 3e-13.
+    assert!(worst < 1e-10, "largest relative difference {worst:e}");
+}

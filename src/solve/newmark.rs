@@ -19,6 +19,12 @@
 //! ```text
 //! (J − E D Eᵀ)⁻¹ R = y + Z (I − D Z_S)⁻¹ D y_S,   y = J⁻¹ R,  Z_S = Eᵀ Z
 //! ```
+//! When J is exact (constant speed) the linear part is solved once a step and Newton runs on the
+//! nonlinear forces alone: with a_lin = −J⁻¹(C_t ṽ + K q̃), a = a_lin + Z f and f = F(a_S) is a
+//! system of |S| unknowns (iteration matrix I − D Z_S), after which a = a_lin + Z f costs one
+//! n × |S| product. The general path above, on the full residual, is kept for steps whose J is not
+//! exact and as the reference it is tested against.
+//!
 //! At constant speed J is exact and factorised once. During speed changes it is built at the speeds
 //! rounded to a 0.1 % grid and refactored when a rounded speed changes; the residual always uses the
 //! exact speeds, so the iteration converges to the exact step either way.
@@ -125,8 +131,8 @@ struct Factorization {
     dt: f64,
     speeds: [f64; 2],
     lu: BandLu,
-    /// Z column by column (n × |S|).
-    z: Vec<Vec<f64>>,
+    /// Z = J⁻¹E (n × |S|).
+    z: Influence,
     /// Z_S = Eᵀ Z.
     z_s: DMatrix<f64>,
 }
@@ -144,6 +150,8 @@ pub struct Newmark<'a> {
     /// Forces at the last accepted state.
     evaluation: ForceEvaluation,
     scratch: Scratch,
+    /// Always take the general (full-residual) Newton path; for tests of the condensed one.
+    reference_path: bool,
 }
 
 /// Work vectors reused from step to step.
@@ -159,6 +167,8 @@ struct Scratch {
     a_s: Vec<f64>,
     evaluation: ForceEvaluation,
     damping_now: BandMatrix,
+    /// Nonlinear forces being iterated on by the condensed path.
+    force: Vec<f64>,
 }
 
 impl<'a> Newmark<'a> {
@@ -195,14 +205,22 @@ impl<'a> Newmark<'a> {
                 a_s: vec![0.0; s],
                 evaluation: forces.new_evaluation(),
                 damping_now: damping.clone(),
+                force: vec![0.0; s],
             },
             damping,
             forces,
             factorization: None,
+            reference_path: false,
         }
     }
 
-    pub fn model(&self) -> &Model {
+    /// Makes every step take the general Newton path on the full residual instead of the condensed
+    /// one (the reference the condensed path is tested against; slower).
+    pub fn use_reference_path(&mut self, on: bool) {
+        self.reference_path = on;
+    }
+
+    pub fn model(&self) -> &'a Model {
         self.model
     }
 
@@ -250,15 +268,11 @@ impl<'a> Newmark<'a> {
         // With q and q̇ given, the Newton matrix is M alone.
         let lu = BandLu::factor(self.mass.clone())
             .map_err(|_| StepError::SingularMatrix { time_s: state.time_s })?;
-        let z = nonlinear_influence(&lu, self.forces.dofs());
-        let factorization = Factorization {
-            dt: 0.0,
-            speeds: state.rotors.speed_rad_s,
-            z_s: z_s(&z, self.forces.dofs()),
-            z,
-            lu,
-        };
-        self.solve_acceleration(
+        let z = Influence::new(&lu, self.forces.dofs());
+        let factorization =
+            Factorization { dt: 0.0, speeds: state.rotors.speed_rad_s, z_s: z.on(self.forces.dofs()), z, lu };
+        self.scratch.force.copy_from_slice(&self.evaluation.force);
+        self.solve_condensed(
             &factorization,
             &state.rotors,
             state.rub_approach_speed_m_s,
@@ -309,14 +323,15 @@ impl<'a> Newmark<'a> {
         }
         sc.a.copy_from_slice(&state.a);
         let factorization = self.factorization.take().expect("ensured");
-        let result = self.solve_acceleration(
-            &factorization,
-            &rotors,
-            state.rub_approach_speed_m_s,
-            beta * dt * dt,
-            gamma * dt,
-            time_s,
-        );
+        let (c_q, c_v, approach) = (beta * dt * dt, gamma * dt, state.rub_approach_speed_m_s);
+        // The condensed path needs J at exactly this step's speeds; otherwise (a run-up between
+        // refactorisations) iterate on the full residual.
+        let result = if factorization.speeds == end_speeds_rad_s && !self.reference_path {
+            self.scratch.force.copy_from_slice(&self.evaluation.force);
+            self.solve_condensed(&factorization, &rotors, approach, c_q, c_v, time_s)
+        } else {
+            self.solve_acceleration(&factorization, &rotors, approach, c_q, c_v, time_s)
+        };
         self.factorization = Some(factorization);
         let mut report = result?;
         report.refactored = refactored;
@@ -377,9 +392,85 @@ impl<'a> Newmark<'a> {
         j.add_scaled(gamma * dt * speeds[0], &self.gyroscopic[0]);
         j.add_scaled(gamma * dt * speeds[1], &self.gyroscopic[1]);
         let lu = BandLu::factor(j).map_err(|_| StepError::SingularMatrix { time_s })?;
-        let z = nonlinear_influence(&lu, self.forces.dofs());
-        self.factorization = Some(Factorization { dt, speeds, z_s: z_s(&z, self.forces.dofs()), z, lu });
+        let z = Influence::new(&lu, self.forces.dofs());
+        self.factorization = Some(Factorization { dt, speeds, z_s: z.on(self.forces.dofs()), z, lu });
         Ok(true)
+    }
+
+    /// The condensed Newton iteration (J exact): the linear part is solved once, then Newton runs on
+    /// the nonlinear forces f of S, starting from `scratch.force`. Predictors in `scratch.q_pred`,
+    /// `scratch.v_pred`; q = q̃ + c_q a and q̇ = ṽ + c_v a. The result is left in `scratch`.
+    fn solve_condensed(
+        &mut self,
+        factorization: &Factorization,
+        rotors: &RotorMotion,
+        approach_speed: Option<f64>,
+        c_q: f64,
+        c_v: f64,
+        time_s: f64,
+    ) -> Result<StepReport, StepError> {
+        let sc = &mut self.scratch;
+        let dofs = self.forces.dofs();
+        let s = dofs.len();
+        // a_lin = −J⁻¹ (C_t ṽ + K q̃), kept in `residual`.
+        sc.damping_now.clone_from(&self.damping);
+        sc.damping_now.add_scaled(rotors.speed_rad_s[0], &self.gyroscopic[0]);
+        sc.damping_now.add_scaled(rotors.speed_rad_s[1], &self.gyroscopic[1]);
+        sc.residual.fill(0.0);
+        sc.damping_now.mul_add(-1.0, &sc.v_pred, &mut sc.residual);
+        self.stiffness.mul_add(-1.0, &sc.q_pred, &mut sc.residual);
+        factorization.lu.solve_in_place(&mut sc.residual);
+        let a_lin = &sc.residual;
+
+        let mut report = StepReport::default();
+        for iteration in 1..=self.settings.max_iterations {
+            // a = a_lin + Z f on all DOFs (needed for the convergence measure), and on S.
+            sc.a.copy_from_slice(a_lin);
+            factorization.z.add_product(&sc.force, &mut sc.a);
+            for (k, &dof) in dofs.iter().enumerate() {
+                sc.a_s[k] = sc.a[dof];
+                sc.q_s[k] = sc.q_pred[dof] + c_q * sc.a[dof];
+                sc.v_s[k] = sc.v_pred[dof] + c_v * sc.a[dof];
+            }
+            if s == 0 {
+                report.iterations = iteration;
+                break;
+            }
+            self.forces.evaluate(rotors, &sc.q_s, &sc.v_s, &sc.a_s, approach_speed, &mut sc.evaluation);
+            let e = &sc.evaluation;
+            // g(f) = f − F(a_S(f)); ∂g/∂f = I − D Z_S.
+            let g = DMatrix::from_fn(s, 1, |k, _| sc.force[k] - e.force[k]);
+            report.residual = g.norm();
+            let d = &e.d_acceleration + c_v * &e.d_rate + c_q * &e.d_displacement;
+            let system = DMatrix::identity(s, s) - &d * &factorization.z_s;
+            let step = system.lu().solve(&g).ok_or(StepError::SingularMatrix { time_s })?;
+            let increment = factorization.z.norm_of_product(step.as_slice());
+            for (f, df) in sc.force.iter_mut().zip(step.iter()) {
+                *f -= df;
+            }
+            let relative = increment / (1.0 + norm(&sc.a));
+            report.iterations = iteration;
+            report.increment = relative;
+            if !relative.is_finite() {
+                return Err(StepError::NonFinite { time_s });
+            }
+            if relative <= self.settings.tolerance {
+                sc.a.copy_from_slice(a_lin);
+                factorization.z.add_product(&sc.force, &mut sc.a);
+                break;
+            }
+            if iteration == self.settings.max_iterations {
+                return Err(StepError::NotConverged { time_s, iterations: iteration, increment: relative });
+            }
+        }
+        for i in 0..sc.a.len() {
+            sc.q[i] = sc.q_pred[i] + c_q * sc.a[i];
+            sc.v[i] = sc.v_pred[i] + c_v * sc.a[i];
+        }
+        if sc.a.iter().chain(&sc.q).chain(&sc.v).any(|x| !x.is_finite()) {
+            return Err(StepError::NonFinite { time_s });
+        }
+        Ok(report)
     }
 
     /// Newton iterations for the acceleration; the starting guess is in `scratch.a` and the predictors
@@ -431,14 +522,7 @@ impl<'a> Newmark<'a> {
                 let system = DMatrix::identity(s, s) - &d * &factorization.z_s;
                 let correction =
                     system.lu().solve(&(&d * &y_s)).ok_or(StepError::SingularMatrix { time_s })?;
-                for (k, column) in factorization.z.iter().enumerate() {
-                    let w = correction[(k, 0)];
-                    if w != 0.0 {
-                        for (yi, zi) in y.iter_mut().zip(column) {
-                            *yi += w * zi;
-                        }
-                    }
-                }
+                factorization.z.add_product(correction.as_slice(), y);
             }
             // a ← a − Δ
             let mut increment = 0.0;
@@ -475,20 +559,56 @@ fn reference_speed(speed_rad_s: f64) -> f64 {
     speed_rad_s.signum() * level.exp_m1()
 }
 
-/// Z = J⁻¹ E: the response of the linear system to a unit load on each DOF of S.
-fn nonlinear_influence(lu: &BandLu, dofs: &[usize]) -> Vec<Vec<f64>> {
-    dofs.iter()
-        .map(|&dof| {
-            let mut column = vec![0.0; lu.size()];
-            column[dof] = 1.0;
-            lu.solve_in_place(&mut column);
-            column
-        })
-        .collect()
+/// Z = J⁻¹ E, the response of the linear system to a unit load on each DOF of S, stored by rows so
+/// that Z c is a run of short contiguous dot products.
+struct Influence {
+    columns: usize,
+    rows: Vec<f64>,
 }
 
-fn z_s(z: &[Vec<f64>], dofs: &[usize]) -> DMatrix<f64> {
-    DMatrix::from_fn(dofs.len(), dofs.len(), |i, j| z[j][dofs[i]])
+impl Influence {
+    fn new(lu: &BandLu, dofs: &[usize]) -> Influence {
+        let (n, s) = (lu.size(), dofs.len());
+        let mut rows = vec![0.0; n * s];
+        let mut column = vec![0.0; n];
+        for (k, &dof) in dofs.iter().enumerate() {
+            column.fill(0.0);
+            column[dof] = 1.0;
+            lu.solve_in_place(&mut column);
+            for (i, value) in column.iter().enumerate() {
+                rows[i * s + k] = *value;
+            }
+        }
+        Influence { columns: s, rows }
+    }
+
+    /// out += Z c.
+    fn add_product(&self, c: &[f64], out: &mut [f64]) {
+        if self.columns == 0 {
+            return;
+        }
+        for (o, row) in out.iter_mut().zip(self.rows.chunks_exact(self.columns)) {
+            *o += row.iter().zip(c).map(|(z, x)| z * x).sum::<f64>();
+        }
+    }
+
+    /// ‖Z c‖.
+    fn norm_of_product(&self, c: &[f64]) -> f64 {
+        if self.columns == 0 {
+            return 0.0;
+        }
+        self.rows
+            .chunks_exact(self.columns)
+            .map(|row| row.iter().zip(c).map(|(z, x)| z * x).sum::<f64>().powi(2))
+            .sum::<f64>()
+            .sqrt()
+    }
+
+    /// Z_S = Eᵀ Z.
+    fn on(&self, dofs: &[usize]) -> DMatrix<f64> {
+        let s = self.columns;
+        DMatrix::from_fn(dofs.len(), s, |i, k| self.rows[dofs[i] * s + k])
+    }
 }
 
 fn gather(dofs: &[usize], full: &[f64], out: &mut [f64]) {

@@ -1,0 +1,310 @@
+//! Time response: drive the Newmark integrator through a speed profile and record what an engineer
+//! looks at — the watched nodes' x, y, θz, the rub's forces and state, the rotor angles and speeds —
+//! and the Poincaré section (the state once per LPR revolution).
+
+use crate::config::RotorId;
+use crate::model::{Dof, Model};
+use crate::rad_s_to_rpm;
+use crate::solve::newmark::{Newmark, State, StepError};
+use std::f64::consts::TAU;
+
+/// Rotor speeds against time: piecewise linear through the points, held before the first and after
+/// the last. Speeds are signed rad/s, LPR then HPR.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpeedProfile {
+    points: Vec<(f64, [f64; 2])>,
+}
+
+impl SpeedProfile {
+    pub fn constant(speeds_rad_s: [f64; 2]) -> SpeedProfile {
+        SpeedProfile { points: vec![(0.0, speeds_rad_s)] }
+    }
+
+    /// Points (time s, [LPR, HPR] rad/s) with strictly increasing times.
+    pub fn piecewise_linear(points: Vec<(f64, [f64; 2])>) -> Result<SpeedProfile, String> {
+        if points.is_empty() {
+            return Err("a speed profile needs at least one point".into());
+        }
+        if points.iter().any(|(t, s)| !t.is_finite() || s.iter().any(|v| !v.is_finite())) {
+            return Err("speed profile times and speeds must be finite".into());
+        }
+        if points.windows(2).any(|w| w[1].0 <= w[0].0) {
+            return Err("speed profile times must increase".into());
+        }
+        Ok(SpeedProfile { points })
+    }
+
+    pub fn at(&self, time_s: f64) -> [f64; 2] {
+        let p = &self.points;
+        if time_s <= p[0].0 {
+            return p[0].1;
+        }
+        for w in p.windows(2) {
+            let ((t0, s0), (t1, s1)) = (w[0], w[1]);
+            if time_s <= t1 {
+                let f = (time_s - t0) / (t1 - t0);
+                return [0, 1].map(|r| s0[r] + f * (s1[r] - s0[r]));
+            }
+        }
+        p[p.len() - 1].1
+    }
+
+    /// The largest |LPR speed| anywhere on the profile, rad/s.
+    pub fn max_lpr_speed_rad_s(&self) -> f64 {
+        self.points.iter().map(|(_, s)| s[0].abs()).fold(0.0, f64::max)
+    }
+}
+
+/// A node whose motion is recorded.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Watch {
+    pub label: String,
+    /// Global node index.
+    pub node: usize,
+}
+
+/// The default watch list: every disk, then the two rub nodes.
+pub fn default_watches(model: &Model) -> Vec<Watch> {
+    let mut watches: Vec<Watch> =
+        model.disks.iter().map(|d| Watch { label: d.name.clone(), node: d.node }).collect();
+    if let Some(rub) = &model.rub {
+        for (name, node) in [("rub_lpr", rub.lpr_node), ("rub_hpr", rub.hpr_node)] {
+            watches.push(Watch { label: format!("{name}_{}", model.nodes[node].label()), node });
+        }
+    }
+    watches
+}
+
+/// Motion of one watched node over time.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct NodeHistory {
+    pub label: String,
+    pub x_m: Vec<f64>,
+    pub y_m: Vec<f64>,
+    pub theta_z_rad: Vec<f64>,
+}
+
+/// The rub over time.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct RubHistory {
+    pub normal_force_n: Vec<f64>,
+    pub friction_force_n: Vec<f64>,
+    pub lpr_torque_n_m: Vec<f64>,
+    pub hpr_torque_n_m: Vec<f64>,
+    pub penetration_m: Vec<f64>,
+    pub radial_displacement_m: Vec<f64>,
+    pub in_contact: Vec<bool>,
+}
+
+/// One Poincaré sample: every watched node's (x, y, θz) and rates when Θ_L crossed a multiple of 2π.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PoincareSample {
+    pub time_s: f64,
+    /// Per watched node: [x, y, θz, ẋ, ẏ, θ̇z].
+    pub nodes: Vec<[f64; 6]>,
+}
+
+/// A recorded time history.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct TimeHistory {
+    pub time_s: Vec<f64>,
+    pub lpr_speed_rpm: Vec<f64>,
+    pub hpr_speed_rpm: Vec<f64>,
+    pub lpr_angle_rad: Vec<f64>,
+    pub hpr_angle_rad: Vec<f64>,
+    pub nodes: Vec<NodeHistory>,
+    pub rub: RubHistory,
+    pub poincare: Vec<PoincareSample>,
+    pub stats: RunStats,
+}
+
+/// Work done by a run.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct RunStats {
+    pub steps: usize,
+    pub newton_iterations: usize,
+    pub max_newton_iterations: usize,
+    pub factorizations: usize,
+}
+
+/// What to record.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Recording {
+    pub watches: Vec<Watch>,
+    /// Nothing is recorded before this time, s.
+    pub from_s: f64,
+    /// Keep every n-th step (Poincaré samples are always kept).
+    pub every: usize,
+}
+
+/// The free DOF of a node, if not constrained.
+fn dof_value(model: &Model, values: &[f64], node: usize, dof: Dof) -> f64 {
+    model.free_dof(node, dof).map_or(0.0, |i| values[i])
+}
+
+/// Steps `state` until `until_s` with the speeds of `profile`, at most `dt` a step (the last step is
+/// shortened to land on `until_s`), calling `observe` after every accepted step with the state before
+/// and after it. Returns the work done.
+pub fn run(
+    newmark: &mut Newmark<'_>,
+    state: &mut State,
+    profile: &SpeedProfile,
+    dt: f64,
+    until_s: f64,
+    mut observe: impl FnMut(&Newmark<'_>, &State, &State),
+) -> Result<RunStats, StepError> {
+    let mut stats = RunStats::default();
+    let mut previous = state.clone();
+    // Count steps from the start so that times are multiples of dt, not an accumulated sum.
+    let start = state.time_s;
+    let steps = ((until_s - start) / dt - 1e-9).ceil().max(0.0) as usize;
+    for k in 1..=steps {
+        let target = if k == steps { until_s } else { start + k as f64 * dt };
+        let report = newmark.step(state, target - state.time_s, profile.at(target))?;
+        stats.steps += 1;
+        stats.newton_iterations += report.iterations;
+        stats.max_newton_iterations = stats.max_newton_iterations.max(report.iterations);
+        stats.factorizations += usize::from(report.refactored);
+        observe(newmark, &previous, state);
+        previous.clone_from(state);
+    }
+    Ok(stats)
+}
+
+/// The fraction f in (0, 1] of the step from `before` to `after` at which Θ_L crosses a multiple of
+/// 2π, if it does: a step that ends on one counts, one that starts on it does not. Angles within
+/// 1e-9 revolution of a multiple count as on it, so that exact strobing (an integer number of steps a
+/// revolution) is not thrown off by round-off in the accumulated angle.
+pub fn revolution_crossing(before: &State, after: &State) -> Option<f64> {
+    let snap = |angle: f64| {
+        let revolutions = angle / TAU;
+        if (revolutions - revolutions.round()).abs() < 1e-9 { revolutions.round() } else { revolutions }
+    };
+    let (r0, r1) = (snap(before.rotors.angle_rad[0]), snap(after.rotors.angle_rad[0]));
+    let crossing = if r1 > r0 {
+        Some(r1.floor()).filter(|k| *k > r0.floor())
+    } else if r1 < r0 {
+        Some(r1.ceil()).filter(|k| *k < r0.ceil())
+    } else {
+        None
+    };
+    crossing.map(|k| ((k - r0) / (r1 - r0)).clamp(0.0, 1.0))
+}
+
+/// [x, y, θz, ẋ, ẏ, θ̇z] of a node, interpolated linearly at fraction f between two states.
+pub fn node_state(model: &Model, node: usize, before: &State, after: &State, f: f64) -> [f64; 6] {
+    let lerp = |values: fn(&State) -> &Vec<f64>, dof| {
+        let (x0, x1) =
+            (dof_value(model, values(before), node, dof), dof_value(model, values(after), node, dof));
+        x0 + f * (x1 - x0)
+    };
+    [
+        lerp(|s| &s.q, Dof::X),
+        lerp(|s| &s.q, Dof::Y),
+        lerp(|s| &s.q, Dof::ThetaZ),
+        lerp(|s| &s.v, Dof::X),
+        lerp(|s| &s.v, Dof::Y),
+        lerp(|s| &s.v, Dof::ThetaZ),
+    ]
+}
+
+/// Runs from `state` to `until_s` and records a [`TimeHistory`].
+pub fn simulate(
+    newmark: &mut Newmark<'_>,
+    state: &mut State,
+    profile: &SpeedProfile,
+    dt: f64,
+    until_s: f64,
+    recording: &Recording,
+    mut progress: impl FnMut(f64),
+) -> Result<TimeHistory, StepError> {
+    let model = newmark.model();
+    let mut history = TimeHistory {
+        nodes: recording
+            .watches
+            .iter()
+            .map(|w| NodeHistory { label: w.label.clone(), ..Default::default() })
+            .collect(),
+        ..Default::default()
+    };
+    let mut step = 0usize;
+    let every = recording.every.max(1);
+    let stats = run(newmark, state, profile, dt, until_s, |newmark, before, after| {
+        step += 1;
+        progress(after.time_s);
+        if after.time_s < recording.from_s {
+            return;
+        }
+        if let Some(f) = revolution_crossing(before, after) {
+            history.poincare.push(PoincareSample {
+                time_s: before.time_s + f * (after.time_s - before.time_s),
+                nodes: recording
+                    .watches
+                    .iter()
+                    .map(|w| node_state(model, w.node, before, after, f))
+                    .collect(),
+            });
+        }
+        if !step.is_multiple_of(every) {
+            return;
+        }
+        history.time_s.push(after.time_s);
+        history.lpr_speed_rpm.push(rad_s_to_rpm(after.rotors.speed(RotorId::Lpr)));
+        history.hpr_speed_rpm.push(rad_s_to_rpm(after.rotors.speed(RotorId::Hpr)));
+        history.lpr_angle_rad.push(after.rotors.angle_rad[0]);
+        history.hpr_angle_rad.push(after.rotors.angle_rad[1]);
+        for (watch, node) in recording.watches.iter().zip(history.nodes.iter_mut()) {
+            node.x_m.push(dof_value(model, &after.q, watch.node, Dof::X));
+            node.y_m.push(dof_value(model, &after.q, watch.node, Dof::Y));
+            node.theta_z_rad.push(dof_value(model, &after.q, watch.node, Dof::ThetaZ));
+        }
+        if let Some(rub) = &newmark.forces().rub {
+            let h = &mut history.rub;
+            h.normal_force_n.push(rub.normal_force_n);
+            h.friction_force_n.push(rub.friction_force_n);
+            h.lpr_torque_n_m.push(rub.torque_on_lpr_n_m);
+            h.hpr_torque_n_m.push(rub.torque_on_hpr_n_m);
+            h.penetration_m.push(rub.penetration_m);
+            h.radial_displacement_m.push(rub.radial_displacement_m);
+            h.in_contact.push(rub.in_contact);
+        }
+    })?;
+    history.stats = stats;
+    Ok(history)
+}
+
+impl TimeHistory {
+    /// Every recorded channel as (name with unit, values), in CSV column order.
+    pub fn channels(&self) -> Vec<(String, Vec<f64>)> {
+        let mut columns: Vec<(String, Vec<f64>)> = vec![
+            ("time_s".into(), self.time_s.clone()),
+            ("lpr_speed_rpm".into(), self.lpr_speed_rpm.clone()),
+            ("hpr_speed_rpm".into(), self.hpr_speed_rpm.clone()),
+            ("lpr_angle_rad".into(), self.lpr_angle_rad.clone()),
+            ("hpr_angle_rad".into(), self.hpr_angle_rad.clone()),
+        ];
+        for node in &self.nodes {
+            columns.push((format!("{}_x_m", node.label), node.x_m.clone()));
+            columns.push((format!("{}_y_m", node.label), node.y_m.clone()));
+            columns.push((format!("{}_theta_z_rad", node.label), node.theta_z_rad.clone()));
+        }
+        let r = &self.rub;
+        if !r.normal_force_n.is_empty() {
+            columns.extend([
+                ("rub_normal_force_n".to_string(), r.normal_force_n.clone()),
+                ("rub_friction_force_n".to_string(), r.friction_force_n.clone()),
+                ("rub_lpr_torque_n_m".to_string(), r.lpr_torque_n_m.clone()),
+                ("rub_hpr_torque_n_m".to_string(), r.hpr_torque_n_m.clone()),
+                ("rub_penetration_m".to_string(), r.penetration_m.clone()),
+                ("rub_radial_displacement_m".to_string(), r.radial_displacement_m.clone()),
+                ("rub_contact".to_string(), r.in_contact.iter().map(|&c| f64::from(u8::from(c))).collect()),
+            ]);
+        }
+        columns
+    }
+
+    /// The history of a watched node by label.
+    pub fn node(&self, label: &str) -> Option<&NodeHistory> {
+        self.nodes.iter().find(|n| n.label == label)
+    }
+}

@@ -1,0 +1,56 @@
+//! Amplitude spectra (FFT through rustfft) and their peaks.
+//!
+//! A Hann window tames leakage; the single-sided amplitude is scaled so that a sinusoid of amplitude A
+//! on a bin shows as A (the window's coherent gain Σw/N is divided out).
+//!
+//! ```
+//! use rubsim::analysis::spectrum::amplitude_spectrum;
+//! let rate = 1000.0;
+//! let samples: Vec<f64> = (0..1000).map(|k| 2.5 * (2.0 * std::f64::consts::PI * 50.0 * k as f64 / rate).sin()).collect();
+//! let spectrum = amplitude_spectrum(&samples, rate);
+//! let peak = spectrum.peaks(0.1)[0];
+//! assert!((peak.0 - 50.0).abs() < 1e-9 && (peak.1 - 2.5).abs() < 1e-9);
+//! ```
+
+use rustfft::{FftPlanner, num_complex::Complex};
+use std::f64::consts::PI;
+
+/// Single-sided amplitude spectrum.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Spectrum {
+    pub frequency_hz: Vec<f64>,
+    pub amplitude: Vec<f64>,
+}
+
+/// The amplitude spectrum of uniformly sampled data (mean removed), from 0 to the Nyquist frequency.
+pub fn amplitude_spectrum(samples: &[f64], sample_rate_hz: f64) -> Spectrum {
+    let n = samples.len();
+    if n < 2 {
+        return Spectrum::default();
+    }
+    let mean = samples.iter().sum::<f64>() / n as f64;
+    let window: Vec<f64> = (0..n).map(|k| 0.5 - 0.5 * (2.0 * PI * k as f64 / n as f64).cos()).collect();
+    let gain: f64 = window.iter().sum();
+    let mut buffer: Vec<Complex<f64>> =
+        samples.iter().zip(&window).map(|(x, w)| Complex::new((x - mean) * w, 0.0)).collect();
+    FftPlanner::new().plan_fft_forward(n).process(&mut buffer);
+    let bins = n / 2 + 1;
+    Spectrum {
+        frequency_hz: (0..bins).map(|k| k as f64 * sample_rate_hz / n as f64).collect(),
+        amplitude: (0..bins).map(|k| buffer[k].norm() * if k == 0 { 1.0 } else { 2.0 } / gain).collect(),
+    }
+}
+
+impl Spectrum {
+    /// Local maxima above `relative` × the largest amplitude, as (frequency Hz, amplitude), largest first.
+    pub fn peaks(&self, relative: f64) -> Vec<(f64, f64)> {
+        let a = &self.amplitude;
+        let largest = a.iter().copied().fold(0.0, f64::max);
+        let mut peaks: Vec<(f64, f64)> = (1..a.len().saturating_sub(1))
+            .filter(|&k| a[k] > a[k - 1] && a[k] >= a[k + 1] && a[k] >= relative * largest && a[k] > 0.0)
+            .map(|k| (self.frequency_hz[k], a[k]))
+            .collect();
+        peaks.sort_by(|x, y| y.1.total_cmp(&x.1));
+        peaks
+    }
+}
