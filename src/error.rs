@@ -1,13 +1,20 @@
 //! The crate's error type: whatever stopped an analysis, with a message for a person.
 
+use crate::analysis::sweep::SweepError;
 use crate::config::ConfigError;
 use crate::solve::modal::ModalError;
+use crate::solve::newmark::StepError;
 use std::fmt;
 
 #[derive(Debug, Clone, PartialEq)]
 pub enum Error {
     Config(ConfigError),
     Modal(ModalError),
+    /// A time step failed (no convergence, divergence, bad input).
+    Step(StepError),
+    Sweep(SweepError),
+    /// A request that cannot be carried out as given (a bad option value).
+    Usage(String),
     /// Writing a result failed.
     Output {
         path: String,
@@ -20,6 +27,9 @@ impl fmt::Display for Error {
         match self {
             Error::Config(e) => e.fmt(f),
             Error::Modal(e) => write!(f, "modal analysis: {e}"),
+            Error::Step(e) => write!(f, "time integration: {e}"),
+            Error::Sweep(e) => e.fmt(f),
+            Error::Usage(reason) => f.write_str(reason),
             Error::Output { path, reason } => write!(f, "cannot write {path}: {reason}"),
         }
     }
@@ -36,5 +46,17 @@ impl From<ConfigError> for Error {
 impl From<ModalError> for Error {
     fn from(e: ModalError) -> Self {
         Error::Modal(e)
+    }
+}
+
+impl From<StepError> for Error {
+    fn from(e: StepError) -> Self {
+        Error::Step(e)
+    }
+}
+
+impl From<SweepError> for Error {
+    fn from(e: SweepError) -> Self {
+        Error::Sweep(e)
     }
 }

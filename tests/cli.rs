@@ -90,7 +90,90 @@ fn config_prints_a_file_that_reads_back() {
 fn help_explains_every_command() {
     let run = rubsim().arg("--help").output().unwrap();
     let help = String::from_utf8(run.stdout).unwrap();
-    for command in ["campbell", "modes", "config"] {
+    for command in ["campbell", "modes", "simulate", "sweep", "study", "bench", "config"] {
         assert!(help.contains(command), "{help}");
     }
+}
+
+#[test]
+fn simulate_writes_the_time_history_and_picture() {
+    let out = scratch_dir("simulate");
+    let run = rubsim()
+        .args([
+            "simulate",
+            "--speed-rpm",
+            "5600",
+            "--duration-s",
+            "0.1",
+            "--set",
+            "rub.friction_coefficient=0.15",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    assert!(run.status.success(), "{stdout}{}", String::from_utf8_lossy(&run.stderr));
+    assert!(stdout.contains("µs/step") && stdout.contains("rub section"), "{stdout}");
+    let table = std::fs::read_to_string(out.join("response.csv")).unwrap();
+    let header: Vec<&str> = table.lines().next().unwrap().split(',').collect();
+    for column in
+        ["time_s", "D4_x_m", "D4_theta_z_rad", "rub_normal_force_n", "rub_lpr_torque_n_m", "rub_contact"]
+    {
+        assert!(header.contains(&column), "{column} in {header:?}");
+    }
+    // 0.1 s at 512 steps per revolution, every 8th step kept.
+    let rows = table.lines().count() - 1;
+    let steps = (0.1f64 / (60.0 / 5600.0 / 512.0)).ceil() as usize;
+    assert_eq!(rows, steps / 8);
+    let poincare = std::fs::read_to_string(out.join("poincare.csv")).unwrap();
+    assert_eq!(poincare.lines().count() - 1, (0.1 * 5600.0 / 60.0) as usize, "one sample per revolution");
+    assert!(std::fs::read_to_string(out.join("response.svg")).unwrap().contains("Poincaré map"));
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn simulate_rejects_bad_options() {
+    for args in [
+        vec!["simulate", "--dt", "-1e-5"],
+        vec!["simulate", "--run-up", "0:3000,oops"],
+        vec!["simulate", "--node", "D9"],
+        vec!["simulate", "--set", "rub.clearance_m=-1"],
+    ] {
+        let run = rubsim().args(&args).output().unwrap();
+        assert!(!run.status.success(), "{args:?} must fail");
+        let stderr = String::from_utf8_lossy(&run.stderr);
+        assert!(stderr.starts_with("error: "), "{args:?}: {stderr}");
+    }
+}
+
+#[test]
+fn sweep_writes_summary_and_pictures() {
+    let out = scratch_dir("sweep");
+    let run = rubsim()
+        .args([
+            "sweep",
+            "--min-rpm",
+            "5000",
+            "--max-rpm",
+            "5600",
+            "--points",
+            "2",
+            "--transient-revs",
+            "10",
+            "--record-revs",
+            "10",
+        ])
+        .args(["--steps-per-rev", "256", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let summary = std::fs::read_to_string(out.join("sweep_summary.csv")).unwrap();
+    // Two speeds, up and down.
+    assert_eq!(summary.lines().count(), 1 + 4);
+    for name in ["bifurcation.svg", "rub_map.svg", "waterfall.svg", "sweep_poincare.csv", "waterfall.csv"] {
+        assert!(out.join(name).exists(), "{name}");
+    }
+    let _ = std::fs::remove_dir_all(&out);
 }

@@ -9,7 +9,8 @@
 //!    the correlation method) on the first coordinate: K ≈ 0 for regular (quasi-periodic) motion,
 //!    K ≈ 1 for chaos; K > 0.5 is called chaotic. It is computed for 100 fixed frequencies c in
 //!    (π/5, 4π/5) and the median taken. With the ~100–200 samples of a sweep point the estimate is
-//!    rough near the threshold; more revolutions sharpen it.
+//!    rough near the threshold; more revolutions sharpen it. Below 50 samples the motion is only
+//!    called aperiodic.
 //!
 //! ```
 //! use rubsim::analysis::motion::{classify, Motion};
@@ -31,6 +32,8 @@ pub enum Motion {
     },
     QuasiPeriodic,
     Chaotic,
+    /// Not periodic, but too few samples (under 50) to tell quasi-periodic from chaotic.
+    Aperiodic,
 }
 
 impl fmt::Display for Motion {
@@ -39,6 +42,7 @@ impl fmt::Display for Motion {
             Motion::Periodic { period } => write!(f, "period-{period}"),
             Motion::QuasiPeriodic => write!(f, "quasi-periodic"),
             Motion::Chaotic => write!(f, "chaotic"),
+            Motion::Aperiodic => write!(f, "aperiodic"),
         }
     }
 }
@@ -79,7 +83,13 @@ pub fn classify(samples: &[Vec<f64>], max_period: usize, tolerance: f64) -> Moti
     }
     let series: Vec<f64> = samples.iter().map(|p| p[0]).collect();
     let k = zero_one_test(&series);
-    let motion = if k > 0.5 { Motion::Chaotic } else { Motion::QuasiPeriodic };
+    let motion = if k.is_nan() {
+        Motion::Aperiodic
+    } else if k > 0.5 {
+        Motion::Chaotic
+    } else {
+        Motion::QuasiPeriodic
+    };
     MotionClass { motion, distinct_points, zero_one_k: k }
 }
 
@@ -94,10 +104,11 @@ fn scale_by_size(samples: &[Vec<f64>]) -> Vec<Vec<f64>> {
         .collect()
 }
 
-/// K of the 0–1 test (correlation method) for a scalar series; NaN below 20 samples.
+/// K of the 0–1 test (correlation method) for a scalar series; NaN below 50 samples (the correlation
+/// over n/10 lags means nothing with fewer).
 pub fn zero_one_test(series: &[f64]) -> f64 {
     let n = series.len();
-    if n < 20 {
+    if n < 50 {
         return f64::NAN;
     }
     let mean = series.iter().sum::<f64>() / n as f64;

@@ -142,9 +142,9 @@ fn dof_value(model: &Model, values: &[f64], node: usize, dof: Dof) -> f64 {
     model.free_dof(node, dof).map_or(0.0, |i| values[i])
 }
 
-/// Steps `state` until `until_s` with the speeds of `profile`, at most `dt` a step (the last step is
-/// shortened to land on `until_s`), calling `observe` after every accepted step with the state before
-/// and after it. Returns the work done.
+/// Steps `state` until `until_s` with the speeds of `profile`, in steps of exactly `dt` (one factorised
+/// iteration matrix serves them all) and a last, shorter step that lands on `until_s`, calling
+/// `observe` after every accepted step with the state before and after it. Returns the work done.
 pub fn run(
     newmark: &mut Newmark<'_>,
     state: &mut State,
@@ -155,12 +155,14 @@ pub fn run(
 ) -> Result<RunStats, StepError> {
     let mut stats = RunStats::default();
     let mut previous = state.clone();
-    // Count steps from the start so that times are multiples of dt, not an accumulated sum.
-    let start = state.time_s;
-    let steps = ((until_s - start) / dt - 1e-9).ceil().max(0.0) as usize;
-    for k in 1..=steps {
-        let target = if k == steps { until_s } else { start + k as f64 * dt };
-        let report = newmark.step(state, target - state.time_s, profile.at(target))?;
+    loop {
+        let remaining = until_s - state.time_s;
+        // A remainder below a millionth of a step is round-off in the accumulated time, not a step.
+        if remaining <= 1e-6 * dt {
+            break;
+        }
+        let h = if remaining < dt * (1.0 + 1e-6) { remaining } else { dt };
+        let report = newmark.step(state, h, profile.at(state.time_s + h))?;
         stats.steps += 1;
         stats.newton_iterations += report.iterations;
         stats.max_newton_iterations = stats.max_newton_iterations.max(report.iterations);

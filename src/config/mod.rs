@@ -20,6 +20,7 @@
 //! ```
 
 mod mesh;
+mod overrides;
 mod validate;
 
 use serde::{Deserialize, Serialize};

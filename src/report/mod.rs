@@ -1,3 +1,5 @@
 //! Reports: CSV tables and SVG pictures of the analyses' results.
 pub mod csv;
 pub mod plot;
+pub mod response;
+pub mod sweep;

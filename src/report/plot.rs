@@ -9,11 +9,11 @@ use crate::solve::modal::{ModeKind, Whirl};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-const LPR_COLOR: RGBColor = RGBColor(31, 119, 180);
-const HPR_COLOR: RGBColor = RGBColor(214, 39, 40);
-const TORSION_COLOR: RGBColor = RGBColor(44, 160, 44);
-const PLANAR_COLOR: RGBColor = RGBColor(127, 127, 127);
-const FONT: &str = "sans-serif";
+pub(crate) const LPR_COLOR: RGBColor = RGBColor(31, 119, 180);
+pub(crate) const HPR_COLOR: RGBColor = RGBColor(214, 39, 40);
+pub(crate) const TORSION_COLOR: RGBColor = RGBColor(44, 160, 44);
+pub(crate) const PLANAR_COLOR: RGBColor = RGBColor(127, 127, 127);
+pub(crate) const FONT: &str = "sans-serif";
 
 /// How a branch segment is drawn.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -55,8 +55,24 @@ impl Trace {
     }
 }
 
-fn error(e: impl std::fmt::Debug) -> String {
+pub(crate) fn error(e: impl std::fmt::Debug) -> String {
     format!("drawing failed: {e:?}")
+}
+
+/// A plotting range covering the finite values (with 5 % margins when `pad`), never empty.
+pub(crate) fn range_of(values: &[f64], pad: bool) -> (f64, f64) {
+    let finite = values.iter().copied().filter(|v| v.is_finite());
+    let (lo, hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v), hi.max(v)));
+    if !lo.is_finite() {
+        return (0.0, 1.0);
+    }
+    let span = hi - lo;
+    if span <= 1e-12 * lo.abs().max(hi.abs()).max(f64::MIN_POSITIVE) {
+        let half = if lo == 0.0 { 1.0 } else { 0.1 * lo.abs() };
+        return (lo - half, hi + half);
+    }
+    let margin = if pad { 0.05 * span } else { 0.0 };
+    (lo - margin, hi + margin)
 }
 
 /// Clips the segment (x0, y0)–(x1, y1) to y in [0, y_max]; `None` when it lies outside.

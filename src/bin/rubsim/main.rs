@@ -1,0 +1,306 @@
+//! The `rubsim` command line: argument parsing, progress, and a thin call into the library for each
+//! command (modal.rs: campbell, modes, config; response.rs: simulate; sweep.rs: sweep, study;
+//! bench.rs: bench).
+
+mod bench;
+mod modal;
+mod progress;
+mod response;
+mod sweep;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use rubsim::Error;
+use rubsim::config::RotorConfig;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// Rotordynamics of a counter-rotating aero-engine dual rotor with inter-shaft rub-impact.
+///
+/// Every command reads a rotor file (TOML; `rubsim config` prints the default one, which is used when
+/// no --config is given), writes CSV tables and SVG pictures into --out, and prints what it wrote.
+#[derive(Parser)]
+#[command(name = "rubsim", version, about, long_about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Campbell diagrams and critical speeds: each rotor alone without rub, and the coupled dual rotor
+    /// with the rub treated as a linear spring (the paper's "with and without rubbing" comparison).
+    ///
+    /// Writes campbell.csv (every branch at every speed), critical_speeds.csv (every crossing of the
+    /// unbalance excitation lines f = Ω_L/2π and f = |λ|Ω_L/2π, critical ones flagged) and one
+    /// campbell_<case>.svg per case. Speeds are LPR speeds; the HPR turns at speed_ratio times it.
+    Campbell(CampbellArgs),
+    /// Mode shapes at one LPR speed: frequencies, damping, whirl, and each node's orbit and deflection.
+    ///
+    /// Writes modes_<speed>rpm.csv and modes_<speed>rpm.svg.
+    Modes(ModesArgs),
+    /// Time response at a constant speed or through a run-up: waveforms, orbit, spectrum, Poincaré
+    /// maps of the lateral and torsional motion, rub force.
+    ///
+    /// Writes response.csv (every channel: rotor speeds and angles; x, y, θz of each disk and rub node;
+    /// rub normal and friction force, torques, penetration, relative radial displacement, contact),
+    /// poincare.csv (once per LPR revolution) and response.svg.
+    Simulate(SimulateArgs),
+    /// Speed sweep: bifurcation diagram, rub-type map, waterfall and motion class per speed.
+    ///
+    /// At each LPR speed the transient is integrated and discarded, then a steady window recorded.
+    /// Writes sweep_summary.csv (per speed: r_min, r_max, rub type, motion class, main spectral peaks),
+    /// sweep_poincare.csv, waterfall.csv, bifurcation.svg, rub_map.svg and waterfall.svg.
+    Sweep(SweepArgs),
+    /// Parameter study: the same sweep for every combination of friction coefficients and coating
+    /// moduli, each in its own folder, plus study_summary.csv and study_rub_map.svg side by side.
+    Study(StudyArgs),
+    /// Benchmark: µs per time step, simulated seconds per wall second, and a speed sweep's wall time.
+    Bench(BenchArgs),
+    /// Checks a rotor file and prints it as the program reads it (the default rotor without --config).
+    Config(ConfigArgs),
+}
+
+#[derive(Args)]
+struct Common {
+    /// Rotor file (TOML). Without it the built-in default rotor (rotors/default.toml) is used.
+    #[arg(long, short)]
+    config: Option<PathBuf>,
+    /// Output directory (created if needed).
+    #[arg(long, short, default_value = "results")]
+    out: PathBuf,
+    /// Change one value of the rotor file, e.g. --set rub.friction_coefficient=0.2 or
+    /// --set lpr.disks[1].unbalance_kg_m=2e-4 (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    overrides: Vec<String>,
+}
+
+#[derive(Args)]
+struct CampbellArgs {
+    #[command(flatten)]
+    common: Common,
+    /// Lowest LPR speed, rpm.
+    #[arg(long, default_value_t = 0.0)]
+    min_rpm: f64,
+    /// Highest LPR speed, rpm.
+    #[arg(long, default_value_t = 12000.0)]
+    max_rpm: f64,
+    /// Number of speeds in the grid (critical speeds are refined between grid points).
+    #[arg(long, default_value_t = 121)]
+    points: usize,
+    /// Upper frequency of the diagram, Hz.
+    #[arg(long, default_value_t = 400.0)]
+    max_frequency_hz: f64,
+    /// Rub spring stiffness for the coupled case, N/m. Default: Liu's tangent stiffness at
+    /// rub.modal_penetration_m of the rotor file.
+    #[arg(long)]
+    rub_stiffness_n_m: Option<f64>,
+    /// Include damping (bearings, Rayleigh) in the eigenproblem; default is undamped.
+    #[arg(long)]
+    damped: bool,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum System {
+    /// Both rotors, coupled by the rub spring.
+    Coupled,
+    /// The low-pressure rotor alone.
+    Lpr,
+    /// The high-pressure rotor alone.
+    Hpr,
+}
+
+#[derive(Args)]
+struct ModesArgs {
+    #[command(flatten)]
+    common: Common,
+    /// LPR speed, rpm.
+    #[arg(long, default_value_t = 5000.0)]
+    speed_rpm: f64,
+    /// Number of modes, lowest first.
+    #[arg(long, default_value_t = 10)]
+    count: usize,
+    /// Which system to analyse.
+    #[arg(long, value_enum, default_value_t = System::Coupled)]
+    system: System,
+    /// Rub spring for the coupled system, N/m (0 for none). Default: Liu's tangent stiffness at
+    /// rub.modal_penetration_m.
+    #[arg(long)]
+    rub_stiffness_n_m: Option<f64>,
+    /// Include damping in the eigenproblem.
+    #[arg(long)]
+    damped: bool,
+}
+
+#[derive(Args)]
+struct SimulateArgs {
+    #[command(flatten)]
+    common: Common,
+    /// Constant LPR speed, rpm (ignored with --run-up).
+    #[arg(long, default_value_t = 5600.0)]
+    speed_rpm: f64,
+    /// LPR speed profile as time:rpm points, linear in between and held after the last, e.g.
+    /// --run-up 0:3000,2:7000. The HPR follows at the speed ratio.
+    #[arg(long, value_name = "T:RPM,...")]
+    run_up: Option<String>,
+    /// Simulated time, s (default: 1 s, or the run-up's last time).
+    #[arg(long)]
+    duration_s: Option<f64>,
+    /// Time step as steps per LPR revolution at the highest speed (exact Poincaré strobing at
+    /// constant speed).
+    #[arg(long, default_value_t = 512)]
+    steps_per_rev: usize,
+    /// Time step, s (instead of --steps-per-rev).
+    #[arg(long)]
+    dt: Option<f64>,
+    /// Start recording at this time, s (the transient before it is discarded).
+    #[arg(long, default_value_t = 0.0)]
+    record_from_s: f64,
+    /// Record every n-th step in response.csv (Poincaré samples are always exact).
+    #[arg(long, default_value_t = 8)]
+    record_every: usize,
+    /// The watched node shown in the picture (a disk name, or rub_lpr_L15 / rub_hpr_H8).
+    #[arg(long, default_value = "D4")]
+    node: String,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum Start {
+    /// Each speed from the previous speed's final state, up the grid and back down.
+    Continuation,
+    /// Each speed from rest (independent, run in parallel).
+    Rest,
+}
+
+#[derive(Args)]
+struct SweepOptions {
+    /// Lowest LPR speed, rpm.
+    #[arg(long, default_value_t = 4500.0)]
+    min_rpm: f64,
+    /// Highest LPR speed, rpm.
+    #[arg(long, default_value_t = 6500.0)]
+    max_rpm: f64,
+    /// Number of speeds.
+    #[arg(long, default_value_t = 41)]
+    points: usize,
+    /// How each speed starts.
+    #[arg(long, value_enum, default_value_t = Start::Continuation)]
+    start: Start,
+    /// LPR revolutions integrated and discarded at each speed.
+    #[arg(long, default_value_t = 150)]
+    transient_revs: usize,
+    /// LPR revolutions recorded at each speed.
+    #[arg(long, default_value_t = 100)]
+    record_revs: usize,
+    /// Time steps per LPR revolution.
+    #[arg(long, default_value_t = 512)]
+    steps_per_rev: usize,
+    /// Disk whose lateral displacement and twist make the bifurcation diagram and the waterfall.
+    #[arg(long, default_value = "D4")]
+    node: String,
+    /// Highest order of the LPR frequency in the waterfall.
+    #[arg(long, default_value_t = 4.0)]
+    max_order: f64,
+    /// Worker threads (0: all cores).
+    #[arg(long, default_value_t = 0)]
+    threads: usize,
+}
+
+#[derive(Args)]
+struct SweepArgs {
+    #[command(flatten)]
+    common: Common,
+    #[command(flatten)]
+    sweep: SweepOptions,
+}
+
+#[derive(Args)]
+struct StudyArgs {
+    #[command(flatten)]
+    common: Common,
+    #[command(flatten)]
+    sweep: SweepOptions,
+    /// Friction coefficients, comma separated.
+    #[arg(long, value_delimiter = ',', default_value = "0.1,0.2")]
+    friction: Vec<f64>,
+    /// Coating elastic moduli, Pa, comma separated.
+    #[arg(long, value_delimiter = ',', default_value = "1e10,5e10")]
+    coating_modulus_pa: Vec<f64>,
+}
+
+#[derive(Args)]
+struct BenchArgs {
+    /// Rotor file (default: the built-in rotor).
+    #[arg(long, short)]
+    config: Option<PathBuf>,
+    /// LPR speed of the stepping benchmark, rpm (5600 rubs continuously on the default rotor).
+    #[arg(long, default_value_t = 5600.0)]
+    speed_rpm: f64,
+    /// Time step, s.
+    #[arg(long, default_value_t = 1e-5)]
+    dt: f64,
+    /// Timed steps (after as many warm-up steps).
+    #[arg(long, default_value_t = 100_000)]
+    steps: usize,
+    /// Speeds of the timed sweep (from rest, 4500–6500 rpm, all cores).
+    #[arg(long, default_value_t = 50)]
+    sweep_points: usize,
+    /// Transient and recorded revolutions per speed of the timed sweep.
+    #[arg(long, default_value_t = 50)]
+    sweep_revs: usize,
+}
+
+#[derive(Args)]
+struct ConfigArgs {
+    /// Rotor file to check; without it the default rotor is printed.
+    #[arg(long, short)]
+    config: Option<PathBuf>,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let outcome = match cli.command {
+        Command::Campbell(args) => modal::run_campbell(&args),
+        Command::Modes(args) => modal::run_modes(&args),
+        Command::Simulate(args) => response::run_simulate(&args),
+        Command::Sweep(args) => sweep::run_sweep(&args),
+        Command::Study(args) => sweep::run_study(&args),
+        Command::Bench(args) => bench::run_bench(&args),
+        Command::Config(args) => modal::run_config(&args),
+    };
+    match outcome {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// The rotor file (or the default rotor) with the --set overrides applied.
+fn load(common: &Common) -> Result<RotorConfig, Error> {
+    let rotor = load_file(&common.config)?;
+    let overrides: Vec<&str> = common.overrides.iter().map(String::as_str).collect();
+    Ok(if overrides.is_empty() { rotor } else { rotor.with_overrides(&overrides)? })
+}
+
+fn load_file(config: &Option<PathBuf>) -> Result<RotorConfig, Error> {
+    Ok(match config {
+        Some(path) => RotorConfig::from_file(path)?,
+        None => RotorConfig::default_rotor(),
+    })
+}
+
+fn write(dir: &Path, name: &str, contents: &str) -> Result<PathBuf, Error> {
+    let fail = |path: &Path, e: std::io::Error| Error::Output {
+        path: path.display().to_string(),
+        reason: e.to_string(),
+    };
+    std::fs::create_dir_all(dir).map_err(|e| fail(dir, e))?;
+    let path = dir.join(name);
+    std::fs::write(&path, contents).map_err(|e| fail(&path, e))?;
+    Ok(path)
+}
+
+fn picture(result: Result<String, String>, path: &str) -> Result<String, Error> {
+    result.map_err(|reason| Error::Output { path: path.to_string(), reason })
+}

@@ -1,0 +1,100 @@
+//! The modal commands: `campbell`, `modes`, `config`.
+
+use super::{CampbellArgs, ConfigArgs, ModesArgs, System, load, picture, write};
+use rubsim::analysis::campbell::CampbellSettings;
+use rubsim::analysis::mode_shapes::mode_shapes;
+use rubsim::analysis::study::campbell_study;
+use rubsim::config::{RotorConfig, RotorId};
+use rubsim::model::Model;
+use rubsim::report::{csv, plot};
+use rubsim::solve::modal::{ModalOptions, ModalProblem};
+use rubsim::{Error, rpm_to_rad_s};
+use std::time::Instant;
+
+pub fn run_campbell(args: &CampbellArgs) -> Result<(), Error> {
+    let rotor = load(&args.common)?;
+    if !(args.min_rpm >= 0.0 && args.max_rpm > args.min_rpm && args.max_rpm.is_finite()) {
+        return Err(Error::Output {
+            path: "--min-rpm/--max-rpm".into(),
+            reason: "need 0 <= min < max, both finite".into(),
+        });
+    }
+    let mut settings = CampbellSettings::new(args.min_rpm, args.max_rpm, args.points);
+    settings.max_frequency_hz = args.max_frequency_hz;
+    let started = Instant::now();
+    let cases = campbell_study(&rotor, &settings, args.damped, args.rub_stiffness_n_m)?;
+
+    let out = &args.common.out;
+    let mut written = vec![
+        write(out, "campbell.csv", &csv::campbell_table(&cases, rotor.speed_ratio))?,
+        write(out, "critical_speeds.csv", &csv::crossings_table(&cases))?,
+    ];
+    for case in &cases {
+        let name = format!("campbell_{}.svg", case.key);
+        let title = format!("Campbell diagram: {} (speed ratio {})", case.name, rotor.speed_ratio);
+        written.push(write(out, &name, &picture(plot::campbell_svg(case, &title), &name)?)?);
+    }
+    print!("{}", csv::critical_speed_summary(&cases));
+    println!("computed in {:.1} s; wrote:", started.elapsed().as_secs_f64());
+    for path in written {
+        println!("  {}", path.display());
+    }
+    Ok(())
+}
+
+pub fn run_modes(args: &ModesArgs) -> Result<(), Error> {
+    let rotor = load(&args.common)?;
+    let model = match args.system {
+        System::Coupled => Model::new(&rotor)?,
+        System::Lpr => Model::single_rotor(&rotor, RotorId::Lpr)?,
+        System::Hpr => Model::single_rotor(&rotor, RotorId::Hpr)?,
+    };
+    let rub_spring_n_m = match (&model.rub, args.rub_stiffness_n_m) {
+        (Some(_), Some(k)) => k,
+        (Some(rub), None) => rub.modal_spring_n_m(),
+        (None, _) => 0.0,
+    };
+    let options = ModalOptions { damped: args.damped, rub_spring_n_m };
+    let problem = ModalProblem::new(&model, &options)?;
+    let result = problem.modes(rpm_to_rad_s(args.speed_rpm))?;
+    let shapes = mode_shapes(&model, &result, args.count);
+
+    let stem = format!("modes_{}rpm", args.speed_rpm);
+    let system = match args.system {
+        System::Coupled => format!("coupled, rub spring {rub_spring_n_m:.3e} N/m"),
+        System::Lpr => "LPR alone".into(),
+        System::Hpr => "HPR alone".into(),
+    };
+    let title = format!("Mode shapes at {} rpm LPR ({system})", args.speed_rpm);
+    let svg_name = format!("{stem}.svg");
+    let written = [
+        write(&args.common.out, &format!("{stem}.csv"), &csv::mode_shapes_table(&shapes))?,
+        write(&args.common.out, &svg_name, &picture(plot::mode_shapes_svg(&shapes, &title), &svg_name)?)?,
+    ];
+    println!("{title}");
+    for shape in &shapes {
+        println!(
+            "  {:<45} damping ratio {:.4}  LPR energy {:.3}",
+            shape.title(),
+            shape.damping_ratio,
+            shape.lpr_energy_fraction
+        );
+    }
+    println!("wrote:");
+    for path in written {
+        println!("  {}", path.display());
+    }
+    Ok(())
+}
+
+pub fn run_config(args: &ConfigArgs) -> Result<(), Error> {
+    match &args.config {
+        Some(path) => {
+            let rotor = RotorConfig::from_file(path)?;
+            eprintln!("{} is valid", path.display());
+            print!("{}", rotor.to_toml_string());
+        }
+        None => print!("{}", rubsim::config::DEFAULT_ROTOR_TOML),
+    }
+    Ok(())
+}

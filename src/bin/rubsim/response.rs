@@ -1,0 +1,119 @@
+//! `rubsim simulate`: one time history.
+
+use super::progress::Progress;
+use super::{SimulateArgs, load, picture, write};
+use rubsim::analysis::response::{Recording, SpeedProfile, default_watches, simulate};
+use rubsim::model::Model;
+use rubsim::report::response::{poincare_table, response_svg, time_history_table};
+use rubsim::solve::newmark::{Newmark, NewmarkSettings};
+use rubsim::{Error, rpm_to_rad_s};
+use std::f64::consts::TAU;
+
+/// Parses "t:rpm,t:rpm,..." into (time s, LPR rpm) points.
+fn parse_profile(text: &str) -> Result<Vec<(f64, f64)>, Error> {
+    text.split(',')
+        .map(|pair| {
+            let (t, rpm) = pair
+                .split_once(':')
+                .ok_or_else(|| Error::Usage(format!("--run-up: `{pair}` is not time:rpm")))?;
+            let number = |s: &str| {
+                s.trim().parse::<f64>().map_err(|_| Error::Usage(format!("--run-up: `{s}` is not a number")))
+            };
+            Ok((number(t)?, number(rpm)?))
+        })
+        .collect()
+}
+
+pub fn run_simulate(args: &SimulateArgs) -> Result<(), Error> {
+    let rotor = load(&args.common)?;
+    let model = Model::new(&rotor)?;
+    let ratio = rotor.speed_ratio;
+    let lpr_points = match &args.run_up {
+        Some(text) => parse_profile(text)?,
+        None => vec![(0.0, args.speed_rpm)],
+    };
+    let points: Vec<(f64, [f64; 2])> = lpr_points
+        .iter()
+        .map(|&(t, rpm)| {
+            let w = rpm_to_rad_s(rpm);
+            (t, [w, ratio * w])
+        })
+        .collect();
+    let profile =
+        SpeedProfile::piecewise_linear(points).map_err(|e| Error::Usage(format!("--run-up: {e}")))?;
+    let duration = args.duration_s.unwrap_or_else(|| lpr_points.last().map_or(1.0, |p| p.0).max(1.0));
+    if !(duration > 0.0 && duration.is_finite()) {
+        return Err(Error::Usage("--duration-s must be positive".into()));
+    }
+    let dt = match args.dt {
+        Some(dt) if dt > 0.0 && dt.is_finite() => dt,
+        Some(dt) => return Err(Error::Usage(format!("--dt must be positive, got {dt}"))),
+        None => {
+            let fastest = profile.max_lpr_speed_rad_s();
+            if fastest <= 0.0 || args.steps_per_rev == 0 {
+                return Err(Error::Usage("give --dt when the LPR does not turn".into()));
+            }
+            TAU / fastest / args.steps_per_rev as f64
+        }
+    };
+    let watches = default_watches(&model);
+    if !watches.iter().any(|w| w.label == args.node) {
+        let known: Vec<&str> = watches.iter().map(|w| w.label.as_str()).collect();
+        return Err(Error::Usage(format!("--node {}: not a watched node ({})", args.node, known.join(", "))));
+    }
+    let recording = Recording { watches, from_s: args.record_from_s, every: args.record_every };
+
+    let mut newmark = Newmark::new(&model, NewmarkSettings::from(&rotor.integrator));
+    let mut state = newmark.state_at_rest(0.0, profile.at(0.0))?;
+    let progress = Progress::new("simulate");
+    let history = simulate(&mut newmark, &mut state, &profile, dt, duration, &recording, |t| {
+        progress.update(t, duration, "s")
+    })?;
+    progress.finish();
+
+    let out = &args.common.out;
+    let title = format!(
+        "{} — {}",
+        args.node,
+        match &args.run_up {
+            Some(text) => format!("run-up {text} (time:rpm), speed ratio {ratio}"),
+            None => format!("{} rpm LPR, {} rpm HPR", args.speed_rpm, ratio * args.speed_rpm),
+        }
+    );
+    let written = [
+        write(out, "response.csv", &time_history_table(&history))?,
+        write(out, "poincare.csv", &poincare_table(&history))?,
+        write(out, "response.svg", &picture(response_svg(&history, &args.node, &title), "response.svg")?)?,
+    ];
+    let stats = history.stats;
+    let wall = progress.elapsed_s();
+    println!(
+        "{} steps of {:.3e} s in {wall:.1} s ({:.1} µs/step, {:.3} simulated s per wall s), Newton {:.2} \
+         iterations/step (max {}), {} factorisations",
+        stats.steps,
+        dt,
+        1e6 * wall / stats.steps.max(1) as f64,
+        duration / wall,
+        stats.newton_iterations as f64 / stats.steps.max(1) as f64,
+        stats.max_newton_iterations,
+        stats.factorizations
+    );
+    if let Some(r) = history.rub.radial_displacement_m.iter().copied().reduce(f64::max) {
+        let r_min = history.rub.radial_displacement_m.iter().copied().fold(f64::INFINITY, f64::min);
+        let clearance = model.rub.as_ref().map_or(f64::NAN, |rub| rub.law.contact.clearance_m);
+        let contact = history.rub.in_contact.iter().filter(|c| **c).count() as f64
+            / history.rub.in_contact.len() as f64;
+        println!(
+            "rub section: r from {:.1} to {:.1} µm (clearance {:.1} µm), in contact {:.1} % of the recorded time",
+            r_min * 1e6,
+            r * 1e6,
+            clearance * 1e6,
+            100.0 * contact
+        );
+    }
+    println!("wrote:");
+    for path in written {
+        println!("  {}", path.display());
+    }
+    Ok(())
+}

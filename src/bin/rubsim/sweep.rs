@@ -1,0 +1,160 @@
+//! `rubsim sweep` and `rubsim study`.
+
+use super::progress::Progress;
+use super::{Start, StudyArgs, SweepArgs, SweepOptions, load, picture, write};
+use rubsim::Error;
+use rubsim::analysis::sweep::{SweepResult, SweepSettings, SweepStart, sweep};
+use rubsim::config::RotorConfig;
+use rubsim::model::Model;
+use rubsim::report::sweep::{
+    bifurcation_svg, poincare_table, rub_map_svg, study_svg, summary_table, waterfall_svg, waterfall_table,
+};
+use rubsim::solve::newmark::NewmarkSettings;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+fn settings(options: &SweepOptions) -> Result<SweepSettings, Error> {
+    if !(options.min_rpm > 0.0 && options.max_rpm >= options.min_rpm && options.max_rpm.is_finite()) {
+        return Err(Error::Usage("need 0 < --min-rpm <= --max-rpm".into()));
+    }
+    let start = match options.start {
+        Start::Continuation => SweepStart::Continuation,
+        Start::Rest => SweepStart::Rest,
+    };
+    let mut settings = SweepSettings::new(options.min_rpm, options.max_rpm, options.points, start);
+    settings.transient_revolutions = options.transient_revs;
+    settings.record_revolutions = options.record_revs;
+    settings.steps_per_revolution = options.steps_per_rev;
+    settings.observed_disk = options.node.clone();
+    settings.threads = options.threads;
+    settings.spectrum_samples_per_revolution =
+        [32, 16, 8, 4, 2, 1].into_iter().find(|n| options.steps_per_rev.is_multiple_of(*n)).unwrap_or(1);
+    Ok(settings)
+}
+
+/// Runs one sweep with a progress line.
+fn run_one(rotor: &RotorConfig, settings: &SweepSettings, label: &str) -> Result<SweepResult, Error> {
+    let model = Model::new(rotor)?;
+    let progress = Progress::new(label);
+    let result = sweep(&model, NewmarkSettings::from(&rotor.integrator), settings, &|done, total| {
+        progress.update(done as f64, total as f64, "speeds")
+    })?;
+    progress.finish();
+    Ok(result)
+}
+
+/// Writes a sweep's tables and pictures into `dir`; returns the paths.
+fn write_sweep(dir: &Path, result: &SweepResult, max_order: f64, title: &str) -> Result<Vec<PathBuf>, Error> {
+    Ok(vec![
+        write(dir, "sweep_summary.csv", &summary_table(result))?,
+        write(dir, "sweep_poincare.csv", &poincare_table(result))?,
+        write(dir, "waterfall.csv", &waterfall_table(result, max_order))?,
+        write(
+            dir,
+            "bifurcation.svg",
+            &picture(bifurcation_svg(result, &format!("Bifurcation diagram — {title}")), "bifurcation.svg")?,
+        )?,
+        write(
+            dir,
+            "rub_map.svg",
+            &picture(rub_map_svg(result, &format!("Rub type — {title}")), "rub_map.svg")?,
+        )?,
+        write(
+            dir,
+            "waterfall.svg",
+            &picture(
+                waterfall_svg(
+                    result,
+                    max_order,
+                    &format!("Waterfall of {} x — {title}", result.observed_disk),
+                ),
+                "waterfall.svg",
+            )?,
+        )?,
+    ])
+}
+
+/// The per-speed table printed after a sweep.
+fn print_points(result: &SweepResult) {
+    println!(
+        "{:>8} {:<5} {:>9} {:>9}  {:<13} {:<15} {:>6}  main peaks (× f_L)",
+        "rpm", "dir", "r_min µm", "r_max µm", "rub", "motion", "0-1 K"
+    );
+    for p in &result.points {
+        let f_l = p.lpr_speed_rpm / 60.0;
+        let peaks: Vec<String> =
+            p.spectrum.peaks(0.05).iter().take(4).map(|(f, _)| format!("{:.2}", f / f_l)).collect();
+        println!(
+            "{:>8.0} {:<5} {:>9.1} {:>9.1}  {:<13} {:<15} {:>6.2}  {}",
+            p.lpr_speed_rpm,
+            p.direction.to_string(),
+            p.r_min_m * 1e6,
+            p.r_max_m * 1e6,
+            p.rub.name(),
+            p.motion.motion.to_string(),
+            p.motion.zero_one_k,
+            peaks.join(" ")
+        );
+    }
+}
+
+pub fn run_sweep(args: &SweepArgs) -> Result<(), Error> {
+    let rotor = load(&args.common)?;
+    let settings = settings(&args.sweep)?;
+    let result = run_one(&rotor, &settings, "sweep")?;
+    print_points(&result);
+    let title = format!(
+        "μ = {}, coating E = {:.3e} Pa",
+        rotor.rub.friction_coefficient, rotor.rub.coating_youngs_modulus_pa
+    );
+    let written = write_sweep(&args.common.out, &result, args.sweep.max_order, &title)?;
+    println!("wrote:");
+    for path in written {
+        println!("  {}", path.display());
+    }
+    Ok(())
+}
+
+pub fn run_study(args: &StudyArgs) -> Result<(), Error> {
+    let base = load(&args.common)?;
+    let settings = settings(&args.sweep)?;
+    let mut results: Vec<(String, SweepResult)> = Vec::new();
+    let mut written = Vec::new();
+    for &friction in &args.friction {
+        for &modulus in &args.coating_modulus_pa {
+            let rotor = base.with_overrides(&[
+                &format!("rub.friction_coefficient={friction}"),
+                &format!("rub.coating_youngs_modulus_pa={modulus:e}"),
+            ])?;
+            let name = format!("mu{friction}_E{modulus:e}");
+            let title = format!("μ = {friction}, coating E = {modulus:.3e} Pa");
+            let result = run_one(&rotor, &settings, &format!("study {name}"))?;
+            written.extend(write_sweep(&args.common.out.join(&name), &result, args.sweep.max_order, &title)?);
+            results.push((title, result));
+        }
+    }
+    let mut summary = String::from("case,");
+    let first_header = summary_table(&results[0].1);
+    summary.push_str(first_header.lines().next().unwrap_or_default());
+    summary.push('\n');
+    for (title, result) in &results {
+        for line in summary_table(result).lines().skip(1) {
+            let _ = writeln!(summary, "\"{title}\",{line}");
+        }
+    }
+    written.push(write(&args.common.out, "study_summary.csv", &summary)?);
+    written.push(write(
+        &args.common.out,
+        "study_rub_map.svg",
+        &picture(study_svg(&results), "study_rub_map.svg")?,
+    )?);
+    for (title, result) in &results {
+        println!("\n{title}");
+        print_points(result);
+    }
+    println!("wrote:");
+    for path in written {
+        println!("  {}", path.display());
+    }
+    Ok(())
+}

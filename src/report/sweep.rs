@@ -1,0 +1,427 @@
+//! Tables and pictures of a speed sweep: the bifurcation diagram, the rub-type map and the waterfall.
+
+use super::plot::{FONT, HPR_COLOR, LPR_COLOR, error, range_of};
+use crate::analysis::motion::Motion;
+use crate::analysis::sweep::{Direction, RubType, SweepResult};
+use plotters::prelude::*;
+use std::fmt::Write;
+
+/// One row per speed and direction: rub range and type, motion class and its evidence, main peaks.
+pub fn summary_table(result: &SweepResult) -> String {
+    let mut out = String::from(
+        "lpr_speed_rpm,direction,r_min_m,r_max_m,clearance_m,rub_type,rub_code,contact_fraction,\
+         max_normal_force_n,motion,distinct_poincare_points,zero_one_k,poincare_samples,\
+         peak1_hz,peak1_amplitude_m,peak2_hz,peak2_amplitude_m,peak3_hz,peak3_amplitude_m,mean_newton_iterations\n",
+    );
+    for p in &result.points {
+        let peaks = p.spectrum.peaks(0.01);
+        let mut peak_columns = String::new();
+        for k in 0..3 {
+            match peaks.get(k) {
+                Some((f, a)) => {
+                    let _ = write!(peak_columns, ",{f},{a}");
+                }
+                None => peak_columns.push_str(",,"),
+            }
+        }
+        let _ = writeln!(
+            out,
+            "{},{},{},{},{},{},{},{},{},{},{},{},{}{},{}",
+            p.lpr_speed_rpm,
+            p.direction,
+            p.r_min_m,
+            p.r_max_m,
+            result.clearance_m,
+            p.rub.name(),
+            p.rub.code(),
+            p.contact_fraction,
+            p.max_normal_force_n,
+            p.motion.motion,
+            p.motion.distinct_points,
+            p.motion.zero_one_k,
+            p.poincare.len(),
+            peak_columns,
+            p.mean_iterations
+        );
+    }
+    out
+}
+
+/// Every Poincaré sample of the observed disk.
+pub fn poincare_table(result: &SweepResult) -> String {
+    let mut out = String::from(
+        "lpr_speed_rpm,direction,revolution,x_m,y_m,theta_z_rad,vx_m_s,vy_m_s,theta_z_rate_rad_s\n",
+    );
+    for p in &result.points {
+        for (k, s) in p.poincare.iter().enumerate() {
+            let _ = writeln!(
+                out,
+                "{},{},{},{},{},{},{},{},{}",
+                p.lpr_speed_rpm,
+                p.direction,
+                k + 1,
+                s[0],
+                s[1],
+                s[2],
+                s[3],
+                s[4],
+                s[5]
+            );
+        }
+    }
+    out
+}
+
+/// The spectra behind the waterfall, up to `max_order` × the LPR frequency.
+pub fn waterfall_table(result: &SweepResult, max_order: f64) -> String {
+    let mut out = String::from("lpr_speed_rpm,direction,frequency_hz,order,amplitude_m\n");
+    for p in &result.points {
+        let f_l = p.lpr_speed_rpm / 60.0;
+        for (f, a) in p.spectrum.frequency_hz.iter().zip(&p.spectrum.amplitude).skip(1) {
+            if *f > max_order * f_l {
+                break;
+            }
+            let _ = writeln!(out, "{},{},{f},{},{a}", p.lpr_speed_rpm, p.direction, f / f_l);
+        }
+    }
+    out
+}
+
+fn direction_color(direction: Direction) -> RGBColor {
+    match direction {
+        Direction::Up => LPR_COLOR,
+        Direction::Down => HPR_COLOR,
+    }
+}
+
+fn speed_range(result: &SweepResult) -> (f64, f64) {
+    let speeds: Vec<f64> = result.points.iter().map(|p| p.lpr_speed_rpm).collect();
+    let (lo, hi) = range_of(&speeds, false);
+    let margin = 0.02 * (hi - lo);
+    (lo - margin, hi + margin)
+}
+
+/// Bifurcation diagram: Poincaré samples of the observed disk's x (top) and twist (bottom) against
+/// speed, blue up and red down.
+pub fn bifurcation_svg(result: &SweepResult, title: &str) -> Result<String, String> {
+    let (s0, s1) = speed_range(result);
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (1100, 900)).into_drawing_area();
+        root.fill(&WHITE).map_err(error)?;
+        let root = root.titled(title, (FONT, 22)).map_err(error)?;
+        let panels = root.split_evenly((2, 1));
+        for (panel, (coordinate, scale, name)) in
+            panels.iter().zip([(0usize, 1e6, "x (µm)"), (2usize, 1e6, "θz (µrad)")])
+        {
+            let values: Vec<f64> =
+                result.points.iter().flat_map(|p| p.poincare.iter().map(|s| s[coordinate] * scale)).collect();
+            let (v0, v1) = range_of(&values, true);
+            let caption = format!("{}: Poincaré samples of {name}", result.observed_disk);
+            let mut chart = ChartBuilder::on(panel)
+                .caption(caption, (FONT, 16))
+                .margin(10)
+                .x_label_area_size(40)
+                .y_label_area_size(65)
+                .build_cartesian_2d(s0..s1, v0..v1)
+                .map_err(error)?;
+            chart
+                .configure_mesh()
+                .x_desc("LPR speed (rpm)")
+                .y_desc(name)
+                .x_label_formatter(&|v| format!("{v:.0}"))
+                .label_style((FONT, 13))
+                .axis_desc_style((FONT, 14))
+                .light_line_style(RGBColor(240, 240, 240))
+                .draw()
+                .map_err(error)?;
+            for direction in [Direction::Up, Direction::Down] {
+                let color = direction_color(direction);
+                let dots: Vec<(f64, f64)> = result
+                    .points
+                    .iter()
+                    .filter(|p| p.direction == direction)
+                    .flat_map(|p| p.poincare.iter().map(move |s| (p.lpr_speed_rpm, s[coordinate] * scale)))
+                    .collect();
+                if dots.is_empty() {
+                    continue;
+                }
+                chart
+                    .draw_series(dots.iter().map(|&d| Circle::new(d, 1, color.filled())))
+                    .map_err(error)?
+                    .label(format!("sweep {direction}"))
+                    .legend(move |(x, y)| Circle::new((x + 10, y), 3, color.filled()));
+            }
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::UpperLeft)
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .label_font((FONT, 13))
+                .draw()
+                .map_err(error)?;
+        }
+        root.present().map_err(error)?;
+    }
+    Ok(svg)
+}
+
+fn rub_color(rub: RubType) -> RGBColor {
+    match rub {
+        RubType::None => RGBColor(230, 245, 230),
+        RubType::Intermittent => RGBColor(255, 240, 200),
+        RubType::Continuous => RGBColor(250, 215, 215),
+    }
+}
+
+/// Rub-type map: r_max and r_min at the rub section against speed with the clearance, the background
+/// coloured by rub type and the motion class written along the top (P5 period-5, QP quasi-periodic,
+/// C chaotic, A aperiodic); one panel per sweep direction.
+pub fn rub_map_svg(result: &SweepResult, title: &str) -> Result<String, String> {
+    let (s0, s1) = speed_range(result);
+    let um = 1e6;
+    let values: Vec<f64> = result
+        .points
+        .iter()
+        .flat_map(|p| [p.r_min_m * um, p.r_max_m * um])
+        .chain([result.clearance_m * um])
+        .collect();
+    let (_, top) = range_of(&values, true);
+    let (v0, v1) = (0.0, top * 1.12);
+    let directions: Vec<Direction> = [Direction::Up, Direction::Down]
+        .into_iter()
+        .filter(|d| result.points.iter().any(|p| p.direction == *d))
+        .collect();
+    let mut svg = String::new();
+    {
+        let root =
+            SVGBackend::with_string(&mut svg, (1100, 60 + 420 * directions.len() as u32)).into_drawing_area();
+        root.fill(&WHITE).map_err(error)?;
+        let root = root.titled(title, (FONT, 20)).map_err(error)?;
+        let panels = root.split_evenly((directions.len(), 1));
+        for (panel, &direction) in panels.iter().zip(&directions) {
+            let points: Vec<_> = result.points.iter().filter(|p| p.direction == direction).collect();
+            let mut chart = ChartBuilder::on(panel)
+                .caption(format!("sweep {direction}"), (FONT, 16))
+                .margin(12)
+                .x_label_area_size(42)
+                .y_label_area_size(70)
+                .build_cartesian_2d(s0..s1, v0..v1)
+                .map_err(error)?;
+            chart
+                .configure_mesh()
+                .x_desc("LPR speed (rpm)")
+                .y_desc("r at the rub section (µm)")
+                .x_label_formatter(&|v| format!("{v:.0}"))
+                .label_style((FONT, 13))
+                .axis_desc_style((FONT, 14))
+                .light_line_style(RGBColor(240, 240, 240))
+                .draw()
+                .map_err(error)?;
+            // Each point's rub type over half the distance to its neighbours.
+            for (i, p) in points.iter().enumerate() {
+                let left = if i == 0 { s0 } else { 0.5 * (points[i - 1].lpr_speed_rpm + p.lpr_speed_rpm) };
+                let right = if i + 1 == points.len() {
+                    s1
+                } else {
+                    0.5 * (points[i + 1].lpr_speed_rpm + p.lpr_speed_rpm)
+                };
+                chart
+                    .draw_series([Rectangle::new([(left, v0), (right, v1)], rub_color(p.rub).filled())])
+                    .map_err(error)?;
+            }
+            for rub in [RubType::None, RubType::Intermittent, RubType::Continuous] {
+                chart
+                    .draw_series(std::iter::empty::<Rectangle<(f64, f64)>>())
+                    .map_err(error)?
+                    .label(rub.name())
+                    .legend(move |(x, y)| {
+                        Rectangle::new([(x, y - 5), (x + 18, y + 5)], rub_color(rub).filled())
+                    });
+            }
+            let clearance = result.clearance_m * um;
+            chart
+                .draw_series(LineSeries::new([(s0, clearance), (s1, clearance)], BLACK.stroke_width(2)))
+                .map_err(error)?
+                .label("clearance ΔR")
+                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], BLACK.stroke_width(2)));
+            let color = direction_color(direction);
+            for dashed in [false, true] {
+                let line: Vec<(f64, f64)> = points
+                    .iter()
+                    .map(|p| (p.lpr_speed_rpm, if dashed { p.r_min_m } else { p.r_max_m } * um))
+                    .collect();
+                let series = if dashed {
+                    chart.draw_series(DashedLineSeries::new(line.clone(), 6, 4, color.stroke_width(2)))
+                } else {
+                    chart.draw_series(LineSeries::new(line.clone(), color.stroke_width(2)))
+                }
+                .map_err(error)?;
+                let end = if dashed { 8 } else { 18 };
+                series.label(if dashed { "r_min" } else { "r_max" }).legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + end, y)], color.stroke_width(2))
+                });
+                chart.draw_series(line.iter().map(|&d| Circle::new(d, 3, color.filled()))).map_err(error)?;
+            }
+            let labels: Vec<_> = points
+                .iter()
+                .map(|p| {
+                    let short = match p.motion.motion {
+                        Motion::Periodic { period } => format!("P{period}"),
+                        Motion::QuasiPeriodic => "QP".to_string(),
+                        Motion::Chaotic => "C".to_string(),
+                        Motion::Aperiodic => "A".to_string(),
+                    };
+                    Text::new(
+                        short,
+                        (p.lpr_speed_rpm, v1 - 0.03 * (v1 - v0)),
+                        (FONT, 11).into_font().color(&BLACK),
+                    )
+                })
+                .collect();
+            chart.draw_series(labels).map_err(error)?;
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::LowerRight)
+                .background_style(WHITE.mix(0.9))
+                .border_style(BLACK)
+                .label_font((FONT, 12))
+                .draw()
+                .map_err(error)?;
+        }
+        root.present().map_err(error)?;
+    }
+    Ok(svg)
+}
+
+/// Waterfall: the amplitude spectrum of the observed disk's x at each speed (up sweep, or the only
+/// one), frequency against speed, up to `max_order` × the LPR frequency.
+pub fn waterfall_svg(result: &SweepResult, max_order: f64, title: &str) -> Result<String, String> {
+    let points: Vec<_> = result.points.iter().filter(|p| p.direction == Direction::Up).collect();
+    let (s0, s1) = speed_range(result);
+    let f_max = points.iter().map(|p| max_order * p.lpr_speed_rpm / 60.0).fold(0.0, f64::max);
+    let a_max = points
+        .iter()
+        .flat_map(|p| {
+            p.spectrum
+                .frequency_hz
+                .iter()
+                .zip(&p.spectrum.amplitude)
+                .skip(1)
+                .filter(|(f, _)| **f <= f_max)
+                .map(|(_, a)| a * 1e6)
+        })
+        .fold(0.0, f64::max)
+        .max(1e-9);
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (1100, 850)).into_drawing_area();
+        root.fill(&WHITE).map_err(error)?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, (FONT, 20))
+            .margin(20)
+            .build_cartesian_3d(0.0..f_max, 0.0..a_max, s0..s1)
+            .map_err(error)?;
+        chart.with_projection(|mut p| {
+            p.pitch = 0.45;
+            p.yaw = 0.55;
+            p.scale = 0.85;
+            p.into_matrix()
+        });
+        chart
+            .configure_axes()
+            .label_style((FONT, 12))
+            .x_formatter(&|v| format!("{v:.0} Hz"))
+            .y_formatter(&|v| format!("{v:.1} µm"))
+            .z_formatter(&|v| format!("{v:.0} rpm"))
+            .light_grid_style(RGBColor(235, 235, 235))
+            .max_light_lines(3)
+            .draw()
+            .map_err(error)?;
+        for p in &points {
+            let line: Vec<(f64, f64, f64)> = p
+                .spectrum
+                .frequency_hz
+                .iter()
+                .zip(&p.spectrum.amplitude)
+                .skip(1)
+                .filter(|(f, _)| **f <= f_max)
+                .map(|(f, a)| (*f, a * 1e6, p.lpr_speed_rpm))
+                .collect();
+            chart.draw_series(LineSeries::new(line, LPR_COLOR.stroke_width(1))).map_err(error)?;
+        }
+        root.present().map_err(error)?;
+    }
+    Ok(svg)
+}
+
+/// r_max at the rub section against speed (up sweeps) for every case of a study, with the clearance.
+pub fn study_svg(results: &[(String, SweepResult)]) -> Result<String, String> {
+    let speeds: Vec<f64> =
+        results.iter().flat_map(|(_, r)| r.points.iter().map(|p| p.lpr_speed_rpm)).collect();
+    let values: Vec<f64> =
+        results.iter().flat_map(|(_, r)| r.points.iter().map(|p| p.r_max_m * 1e6)).collect();
+    let (s0, s1) = range_of(&speeds, true);
+    let (_, v1) = range_of(&values, true);
+    let palette = [
+        RGBColor(31, 119, 180),
+        RGBColor(214, 39, 40),
+        RGBColor(44, 160, 44),
+        RGBColor(148, 103, 189),
+        RGBColor(255, 127, 14),
+        RGBColor(23, 190, 207),
+    ];
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (1100, 650)).into_drawing_area();
+        root.fill(&WHITE).map_err(error)?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(
+                "Parameter study: largest relative radial displacement at the rub section (up sweeps)",
+                (FONT, 18),
+            )
+            .margin(15)
+            .x_label_area_size(45)
+            .y_label_area_size(70)
+            .build_cartesian_2d(s0..s1, 0.0..v1 * 1.05)
+            .map_err(error)?;
+        chart
+            .configure_mesh()
+            .x_desc("LPR speed (rpm)")
+            .y_desc("r_max (µm)")
+            .x_label_formatter(&|v| format!("{v:.0}"))
+            .light_line_style(RGBColor(240, 240, 240))
+            .draw()
+            .map_err(error)?;
+        let clearance = results[0].1.clearance_m * 1e6;
+        chart
+            .draw_series(LineSeries::new([(s0, clearance), (s1, clearance)], BLACK.stroke_width(2)))
+            .map_err(error)?
+            .label("clearance")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], BLACK.stroke_width(2)));
+        for (k, (title, result)) in results.iter().enumerate() {
+            let color = palette[k % palette.len()];
+            let line: Vec<(f64, f64)> = result
+                .points
+                .iter()
+                .filter(|p| p.direction == Direction::Up)
+                .map(|p| (p.lpr_speed_rpm, p.r_max_m * 1e6))
+                .collect();
+            chart
+                .draw_series(LineSeries::new(line.clone(), color.stroke_width(2)))
+                .map_err(error)?
+                .label(title.clone())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2)));
+            chart.draw_series(line.iter().map(|&d| Circle::new(d, 3, color.filled()))).map_err(error)?;
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperLeft)
+            .background_style(WHITE.mix(0.9))
+            .border_style(BLACK)
+            .draw()
+            .map_err(error)?;
+        root.present().map_err(error)?;
+    }
+    Ok(svg)
+}
