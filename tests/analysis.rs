@@ -85,6 +85,7 @@ fn linear_response_strobes_to_five_poincare_points() {
     let revolution = TAU / w;
     let recording = Recording { watches: default_watches(&model), from_s: 150.0 * revolution, every: 64 };
     let history = simulate(
+        &model,
         &mut newmark,
         &mut state,
         &SpeedProfile::constant(speeds),

@@ -146,12 +146,12 @@ fn dof_value(model: &Model, values: &[f64], node: usize, dof: Dof) -> f64 {
 /// iteration matrix serves them all) and a last, shorter step that lands on `until_s`, calling
 /// `observe` after every accepted step with the state before and after it. Returns the work done.
 pub fn run(
-    newmark: &mut Newmark<'_>,
+    newmark: &mut Newmark,
     state: &mut State,
     profile: &SpeedProfile,
     dt: f64,
     until_s: f64,
-    mut observe: impl FnMut(&Newmark<'_>, &State, &State),
+    mut observe: impl FnMut(&Newmark, &State, &State),
 ) -> Result<RunStats, StepError> {
     let mut stats = RunStats::default();
     let mut previous = state.clone();
@@ -210,9 +210,11 @@ pub fn node_state(model: &Model, node: usize, before: &State, after: &State, f: 
     ]
 }
 
-/// Runs from `state` to `until_s` and records a [`TimeHistory`].
+/// Runs from `state` to `until_s` and records a [`TimeHistory`] (`newmark` must integrate `model`).
+#[allow(clippy::too_many_arguments)]
 pub fn simulate(
-    newmark: &mut Newmark<'_>,
+    model: &Model,
+    newmark: &mut Newmark,
     state: &mut State,
     profile: &SpeedProfile,
     dt: f64,
@@ -220,7 +222,6 @@ pub fn simulate(
     recording: &Recording,
     mut progress: impl FnMut(f64),
 ) -> Result<TimeHistory, StepError> {
-    let model = newmark.model();
     let mut history = TimeHistory {
         nodes: recording
             .watches

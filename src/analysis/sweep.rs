@@ -223,8 +223,14 @@ pub fn sweep(
                             speeds
                                 .iter()
                                 .map(|&rpm| {
-                                    let point =
-                                        observer.point(&mut newmark, None, rpm, Direction::Up, settings);
+                                    let point = observer.point(
+                                        model,
+                                        &mut newmark,
+                                        None,
+                                        rpm,
+                                        Direction::Up,
+                                        settings,
+                                    );
                                     tick();
                                     point.map(|(p, _)| p)
                                 })
@@ -251,7 +257,7 @@ pub fn sweep(
                 let mut out = Vec::with_capacity(speeds.len());
                 for rpm in speeds {
                     let (point, last) =
-                        observer.point(&mut newmark, state.take(), rpm, direction, settings)?;
+                        observer.point(model, &mut newmark, state.take(), rpm, direction, settings)?;
                     tick();
                     out.push(point);
                     state = Some(last);
@@ -295,15 +301,16 @@ struct Observer {
 impl Observer {
     /// One speed: from `state` (or rest), transient, then the recorded window. Returns the point and
     /// the final state.
+    #[allow(clippy::too_many_arguments)]
     fn point(
         &self,
-        newmark: &mut Newmark<'_>,
+        model: &Model,
+        newmark: &mut Newmark,
         state: Option<State>,
         rpm: f64,
         direction: Direction,
         settings: &SweepSettings,
     ) -> Result<(SweepPoint, State), SweepError> {
-        let model = newmark.model();
         let fail = |error| SweepError::Step { lpr_speed_rpm: rpm, error };
         let lpr = rpm_to_rad_s(rpm);
         let speeds = [lpr, model.speed_ratio * lpr];

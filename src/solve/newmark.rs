@@ -137,9 +137,11 @@ struct Factorization {
     z_s: DMatrix<f64>,
 }
 
-/// The integrator of one model.
-pub struct Newmark<'a> {
-    model: &'a Model,
+/// The integrator of one model (it keeps its own band copies of the matrices, so it does not borrow
+/// the model).
+pub struct Newmark {
+    /// Number of free DOFs.
+    dofs: usize,
     settings: NewmarkSettings,
     mass: BandMatrix,
     stiffness: BandMatrix,
@@ -171,8 +173,8 @@ struct Scratch {
     force: Vec<f64>,
 }
 
-impl<'a> Newmark<'a> {
-    pub fn new(model: &'a Model, settings: NewmarkSettings) -> Newmark<'a> {
+impl Newmark {
+    pub fn new(model: &Model, settings: NewmarkSettings) -> Newmark {
         let (mut lower, mut upper) = (0, 0);
         for matrix in
             [&model.mass, &model.stiffness, &model.damping, &model.gyroscopic_lpr, &model.gyroscopic_hpr]
@@ -187,7 +189,7 @@ impl<'a> Newmark<'a> {
         let s = forces.dofs().len();
         let damping = band(&model.damping);
         Newmark {
-            model,
+            dofs: n,
             settings,
             mass: band(&model.mass),
             stiffness: band(&model.stiffness),
@@ -220,10 +222,6 @@ impl<'a> Newmark<'a> {
         self.reference_path = on;
     }
 
-    pub fn model(&self) -> &'a Model {
-        self.model
-    }
-
     pub fn settings(&self) -> &NewmarkSettings {
         &self.settings
     }
@@ -241,7 +239,7 @@ impl<'a> Newmark<'a> {
     /// A state at rest (q = q̇ = 0) at time `time_s`, with the rotors at the given signed speeds and
     /// angles zero, and the consistent acceleration M a = F − C_t q̇ − K q.
     pub fn state_at_rest(&mut self, time_s: f64, speeds_rad_s: [f64; 2]) -> Result<State, StepError> {
-        let n = self.model.dof_count();
+        let n = self.dofs;
         let mut state = State {
             time_s,
             q: vec![0.0; n],
