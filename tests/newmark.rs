@@ -468,3 +468,31 @@ fn condensed_newton_agrees_with_the_full_residual_reference() {
     // Measured: 3e-13.
     assert!(worst < 1e-10, "largest relative difference {worst:e}");
 }
+
+#[test]
+fn a_saved_state_replays_bit_for_bit_at_constant_speed_in_contact() {
+    // The condensed path (constant speed) starts Newton from the forces stored in the state, so a
+    // fresh integrator continues a saved rubbing state identically.
+    let config = RotorConfig::default_rotor();
+    let model = Model::new(&config).unwrap();
+    let spin = speeds(&config, 5600.0);
+    let dt = 2.0 * PI / spin[0] / 512.0;
+    let mut newmark = Newmark::new(&model, NewmarkSettings::from(&config.integrator));
+    let mut state = newmark.state_at_rest(0.0, spin).unwrap();
+    for _ in 0..3000 {
+        newmark.step(&mut state, dt, spin).unwrap();
+    }
+    let saved = state.clone();
+    let mut contact_steps = 0;
+    for _ in 0..2000 {
+        newmark.step(&mut state, dt, spin).unwrap();
+        contact_steps += usize::from(newmark.forces().rub.as_ref().unwrap().in_contact);
+    }
+    assert!(contact_steps > 100, "the replayed stretch rubs ({contact_steps} steps in contact)");
+    let mut other = Newmark::new(&model, NewmarkSettings::from(&config.integrator));
+    let mut replay = saved;
+    for _ in 0..2000 {
+        other.step(&mut replay, dt, spin).unwrap();
+    }
+    assert_eq!(replay, state);
+}

@@ -80,6 +80,9 @@ pub struct State {
     pub rotors: RotorMotion,
     /// Radial speed of the rub nodes when the current contact began (`None` out of contact).
     pub rub_approach_speed_m_s: Option<f64>,
+    /// The nonlinear forces on the DOF set S at this state (the condensed Newton starts from them, so
+    /// a restored state replays exactly).
+    pub nonlinear_forces: Vec<f64>,
 }
 
 /// How a step converged.
@@ -251,6 +254,7 @@ impl Newmark {
                 acceleration_rad_s2: [0.0; 2],
             },
             rub_approach_speed_m_s: None,
+            nonlinear_forces: vec![0.0; self.forces.dofs().len()],
         };
         self.initialize(&mut state)?;
         Ok(state)
@@ -269,7 +273,7 @@ impl Newmark {
         let z = Influence::new(&lu, self.forces.dofs());
         let factorization =
             Factorization { dt: 0.0, speeds: state.rotors.speed_rad_s, z_s: z.on(self.forces.dofs()), z, lu };
-        self.scratch.force.copy_from_slice(&self.evaluation.force);
+        self.scratch.force.copy_from_slice(&state.nonlinear_forces);
         self.solve_condensed(
             &factorization,
             &state.rotors,
@@ -325,7 +329,7 @@ impl Newmark {
         // The condensed path needs J at exactly this step's speeds; otherwise (a run-up between
         // refactorisations) iterate on the full residual.
         let result = if factorization.speeds == end_speeds_rad_s && !self.reference_path {
-            self.scratch.force.copy_from_slice(&self.evaluation.force);
+            self.scratch.force.copy_from_slice(&state.nonlinear_forces);
             self.solve_condensed(&factorization, &rotors, approach, c_q, c_v, time_s)
         } else {
             self.solve_acceleration(&factorization, &rotors, approach, c_q, c_v, time_s)
@@ -357,6 +361,7 @@ impl Newmark {
             state.rub_approach_speed_m_s,
             &mut self.evaluation,
         );
+        state.nonlinear_forces.clone_from(&self.evaluation.force);
         state.rub_approach_speed_m_s = match &self.evaluation.rub {
             Some(rub) if rub.in_contact => Some(state.rub_approach_speed_m_s.unwrap_or(rub.radial_speed_m_s)),
             _ => None,
