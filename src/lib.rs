@@ -16,11 +16,16 @@
 pub mod analysis;
 pub mod config;
 mod error;
+pub mod fmi;
+pub mod fmu;
 pub mod model;
 pub mod report;
 pub mod solve;
 
 pub use error::Error;
+
+// The FMI 2.0 co-simulation interface of the dual rotor, exported with C linkage by the cdylib.
+export_fmi2!(fmu::RotorSlave);
 
 /// Converts rpm to rad/s.
 pub fn rpm_to_rad_s(rpm: f64) -> f64 {

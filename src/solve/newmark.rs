@@ -152,6 +152,8 @@ pub struct Newmark {
     gyroscopic: [BandMatrix; 2],
     forces: NonlinearForces,
     factorization: Option<Factorization>,
+    /// M factorised, for consistent accelerations ([`Newmark::initialize`]).
+    mass_factorization: Option<Factorization>,
     /// Forces at the last accepted state.
     evaluation: ForceEvaluation,
     scratch: Scratch,
@@ -215,6 +217,7 @@ impl Newmark {
             damping,
             forces,
             factorization: None,
+            mass_factorization: None,
             reference_path: false,
         }
     }
@@ -268,20 +271,26 @@ impl Newmark {
         sc.v_pred.copy_from_slice(&state.v);
         sc.a.copy_from_slice(&state.a);
         // With q and q̇ given, the Newton matrix is M alone.
-        let lu = BandLu::factor(self.mass.clone())
-            .map_err(|_| StepError::SingularMatrix { time_s: state.time_s })?;
-        let z = Influence::new(&lu, self.forces.dofs());
-        let factorization =
-            Factorization { dt: 0.0, speeds: state.rotors.speed_rad_s, z_s: z.on(self.forces.dofs()), z, lu };
+        let factorization = match self.mass_factorization.take() {
+            Some(f) => f,
+            None => {
+                let lu = BandLu::factor(self.mass.clone())
+                    .map_err(|_| StepError::SingularMatrix { time_s: state.time_s })?;
+                let z = Influence::new(&lu, self.forces.dofs());
+                Factorization { dt: 0.0, speeds: [0.0; 2], z_s: z.on(self.forces.dofs()), z, lu }
+            }
+        };
         self.scratch.force.copy_from_slice(&state.nonlinear_forces);
-        self.solve_condensed(
+        let result = self.solve_condensed(
             &factorization,
             &state.rotors,
             state.rub_approach_speed_m_s,
             0.0,
             0.0,
             state.time_s,
-        )?;
+        );
+        self.mass_factorization = Some(factorization);
+        result?;
         state.a.copy_from_slice(&self.scratch.a);
         self.accept(state);
         Ok(())

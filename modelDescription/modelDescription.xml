@@ -1,0 +1,246 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="rubsim" guid="{a49ae232-0683-6978-e953-66a7e79ff14b}" description="Counter-rotating aero-engine dual rotor with inter-shaft rub-impact: Timoshenko FE, coupled bending-torsion, Liu contact with Coulomb friction, Newmark-beta" author="rubsim" version="0.1.0" generationTool="rubsim 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="rubsim" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1"/>
+      <DisplayUnit name="rpm" factor="9.549296585513721"/>
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+      <DisplayUnit name="um" factor="1000000.0"/>
+    </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+    </Unit>
+    <Unit name="N">
+      <BaseUnit kg="1" m="1" s="-2"/>
+    </Unit>
+    <Unit name="N.m">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="Pa">
+      <BaseUnit kg="1" m="-1" s="-2"/>
+    </Unit>
+    <Unit name="kg.m">
+      <BaseUnit kg="1" m="1"/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logStatusError" description="Errors: illegal call sequences, invalid values, failed steps"/>
+    <Category name="logStatusWarning" description="Warnings"/>
+    <Category name="logCalls" description="FMI function calls"/>
+    <Category name="logEvents" description="What the model does: building the model, stepping statistics"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0.0" stopTime="1.0" stepSize="0.0001"/>
+  <ModelVariables>
+    <ScalarVariable name="lpr_speed" valueReference="0" description="LPR speed Ω_L (signed, +z); held over a communication step" causality="input" variability="continuous">
+      <Real start="586.4306286700946" unit="rad/s" displayUnit="rpm"/>
+    </ScalarVariable>
+    <ScalarVariable name="hpr_speed" valueReference="1" description="HPR speed Ω_H (signed; negative counter-rotates); used only when hpr_speed_from_ratio is false" causality="input" variability="continuous">
+      <Real start="-703.7167544041135" unit="rad/s" displayUnit="rpm"/>
+    </ScalarVariable>
+    <ScalarVariable name="rotor_file" valueReference="10" description="Rotor configuration (TOML): a file in the FMU&apos;s resources/ or an absolute path" causality="parameter" variability="fixed" initial="exact">
+      <String start="default.toml"/>
+    </ScalarVariable>
+    <ScalarVariable name="speed_ratio" valueReference="11" description="Ω_H / Ω_L when hpr_speed_from_ratio (the rotor file&apos;s value unless set)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="-1.2" min="-10.0" max="10.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="hpr_speed_from_ratio" valueReference="12" description="true: Ω_H = speed_ratio · Ω_L; false: Ω_H is the hpr_speed input" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="friction_coefficient" valueReference="13" description="Coulomb friction μ of the rub (the rotor file&apos;s unless set)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.1" min="0.0" max="2.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="coating_modulus" valueReference="14" description="Elastic modulus of the HPR coating (the rotor file&apos;s unless set)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="10000000000.0" unit="Pa" min="1000000.0" max="10000000000000.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="clearance" valueReference="15" description="Radial clearance ΔR of the rub section (the rotor file&apos;s unless set)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.00012" unit="m" min="1e-7" max="0.01"/>
+    </ScalarVariable>
+    <ScalarVariable name="unbalance_D1" valueReference="16" description="Unbalance m·e of D1 (the rotor file&apos;s unless set)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.0001" unit="kg.m" min="0.0" max="1.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="unbalance_D2" valueReference="17" description="Unbalance m·e of D2 (the rotor file&apos;s unless set)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.0001" unit="kg.m" min="0.0" max="1.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="unbalance_D3" valueReference="18" description="Unbalance m·e of D3 (the rotor file&apos;s unless set)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.0001" unit="kg.m" min="0.0" max="1.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="unbalance_D4" valueReference="19" description="Unbalance m·e of D4 (the rotor file&apos;s unless set)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.0001" unit="kg.m" min="0.0" max="1.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="shaft_damping" valueReference="20" description="Stiffness-proportional Rayleigh damping β of the shafts (the rotor file&apos;s unless set)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="2e-5" unit="s" min="0.0" max="0.01"/>
+    </ScalarVariable>
+    <ScalarVariable name="time_step" valueReference="21" description="Largest internal Newmark step; DoStep takes equal substeps up to it" causality="parameter" variability="fixed" initial="exact">
+      <Real start="2e-5" unit="s" min="1e-7" max="0.001"/>
+    </ScalarVariable>
+    <ScalarVariable name="newmark_gamma" valueReference="22" description="Newmark γ (the rotor file&apos;s unless set)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.5" min="0.5" max="1.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="newmark_beta" valueReference="23" description="Newmark β (the rotor file&apos;s unless set)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.25" min="1e-6" max="0.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="rub_window" valueReference="24" description="Window over which rub_state judges the rub type" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.05" unit="s" min="1e-5" max="10.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="hysteresis_restitution" valueReference="25" description="Restitution of the Lankarani–Nikravesh contact damping; 0 means purely elastic contact" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.0" min="0.0" max="1.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="D1_x" valueReference="100" description="LP compressor disk D1 (LPR): x" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m" displayUnit="um"/>
+    </ScalarVariable>
+    <ScalarVariable name="D1_y" valueReference="101" description="D1: y" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m" displayUnit="um"/>
+    </ScalarVariable>
+    <ScalarVariable name="D1_theta_z" valueReference="102" description="D1: twist θz relative to the LPR drive" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="D2_x" valueReference="103" description="HP compressor disk D2 (HPR): x" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m" displayUnit="um"/>
+    </ScalarVariable>
+    <ScalarVariable name="D2_y" valueReference="104" description="D2: y" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m" displayUnit="um"/>
+    </ScalarVariable>
+    <ScalarVariable name="D2_theta_z" valueReference="105" description="D2: twist θz relative to the HPR drive" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="D3_x" valueReference="106" description="HP turbine disk D3 (HPR): x" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m" displayUnit="um"/>
+    </ScalarVariable>
+    <ScalarVariable name="D3_y" valueReference="107" description="D3: y" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m" displayUnit="um"/>
+    </ScalarVariable>
+    <ScalarVariable name="D3_theta_z" valueReference="108" description="D3: twist θz relative to the HPR drive" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="D4_x" valueReference="109" description="LP turbine disk D4 (LPR): x" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m" displayUnit="um"/>
+    </ScalarVariable>
+    <ScalarVariable name="D4_y" valueReference="110" description="D4: y" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m" displayUnit="um"/>
+    </ScalarVariable>
+    <ScalarVariable name="D4_theta_z" valueReference="111" description="D4: twist θz (LPR torsion)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="rub_lpr_x" valueReference="112" description="LPR rub node (seal): x" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m" displayUnit="um"/>
+    </ScalarVariable>
+    <ScalarVariable name="rub_lpr_y" valueReference="113" description="LPR rub node: y" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m" displayUnit="um"/>
+    </ScalarVariable>
+    <ScalarVariable name="rub_lpr_theta_z" valueReference="114" description="LPR rub node: twist θz" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="rub_hpr_x" valueReference="115" description="HPR rub node (coated bore): x" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m" displayUnit="um"/>
+    </ScalarVariable>
+    <ScalarVariable name="rub_hpr_y" valueReference="116" description="HPR rub node: y" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m" displayUnit="um"/>
+    </ScalarVariable>
+    <ScalarVariable name="rub_hpr_theta_z" valueReference="117" description="HPR rub node: twist θz" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="rub_normal_force" valueReference="120" description="Rub normal force F_n" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="rub_friction_force" valueReference="121" description="Rub friction force μ F_n (signed along the slip)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="rub_lpr_torque" valueReference="122" description="Friction torque on the LPR about +z (negative brakes it)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="rub_hpr_torque" valueReference="123" description="Friction torque on the HPR about +z (positive brakes a counter-rotating HPR)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="rub_penetration" valueReference="124" description="Penetration δ = r − ΔR (negative: open clearance)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m" displayUnit="um"/>
+    </ScalarVariable>
+    <ScalarVariable name="rub_radial_displacement" valueReference="125" description="Relative radial displacement r of the rub nodes" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m" displayUnit="um"/>
+    </ScalarVariable>
+    <ScalarVariable name="lpr_angle" valueReference="126" description="LPR rotation angle Θ_L = ∫Ω_L dt" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="hpr_angle" valueReference="127" description="HPR rotation angle Θ_H = ∫Ω_H dt" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="rub_state" valueReference="130" description="Rub type over the last rub_window: 0 none, 1 intermittent, 2 continuous" causality="output" variability="discrete" initial="calculated">
+      <Integer min="0" max="2"/>
+    </ScalarVariable>
+    <ScalarVariable name="rub_contact" valueReference="131" description="The rub nodes are in contact now" causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="newton_iterations" valueReference="132" description="Newton iterations of the last internal step (a diagnostic)" causality="output" variability="discrete" initial="calculated">
+      <Integer/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="19" dependencies=""/>
+      <Unknown index="20" dependencies=""/>
+      <Unknown index="21" dependencies=""/>
+      <Unknown index="22" dependencies=""/>
+      <Unknown index="23" dependencies=""/>
+      <Unknown index="24" dependencies=""/>
+      <Unknown index="25" dependencies=""/>
+      <Unknown index="26" dependencies=""/>
+      <Unknown index="27" dependencies=""/>
+      <Unknown index="28" dependencies=""/>
+      <Unknown index="29" dependencies=""/>
+      <Unknown index="30" dependencies=""/>
+      <Unknown index="31" dependencies=""/>
+      <Unknown index="32" dependencies=""/>
+      <Unknown index="33" dependencies=""/>
+      <Unknown index="34" dependencies=""/>
+      <Unknown index="35" dependencies=""/>
+      <Unknown index="36" dependencies=""/>
+      <Unknown index="37" dependencies=""/>
+      <Unknown index="38" dependencies=""/>
+      <Unknown index="39" dependencies=""/>
+      <Unknown index="40" dependencies=""/>
+      <Unknown index="41" dependencies=""/>
+      <Unknown index="42" dependencies=""/>
+      <Unknown index="43" dependencies=""/>
+      <Unknown index="44" dependencies=""/>
+      <Unknown index="45" dependencies=""/>
+      <Unknown index="46" dependencies=""/>
+      <Unknown index="47" dependencies=""/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="19"/>
+      <Unknown index="20"/>
+      <Unknown index="21"/>
+      <Unknown index="22"/>
+      <Unknown index="23"/>
+      <Unknown index="24"/>
+      <Unknown index="25"/>
+      <Unknown index="26"/>
+      <Unknown index="27"/>
+      <Unknown index="28"/>
+      <Unknown index="29"/>
+      <Unknown index="30"/>
+      <Unknown index="31"/>
+      <Unknown index="32"/>
+      <Unknown index="33"/>
+      <Unknown index="34"/>
+      <Unknown index="35"/>
+      <Unknown index="36"/>
+      <Unknown index="37"/>
+      <Unknown index="38"/>
+      <Unknown index="39"/>
+      <Unknown index="40"/>
+      <Unknown index="41"/>
+      <Unknown index="42"/>
+      <Unknown index="43"/>
+      <Unknown index="44"/>
+      <Unknown index="45"/>
+      <Unknown index="46"/>
+      <Unknown index="47"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>

@@ -1,0 +1,197 @@
+//! `modelDescription.xml`, written with quick-xml from a [`Slave`]'s variable table, units and model
+//! info; the GUID is a hash of the rest of the document, so any change of the interface changes it.
+
+use super::variables::{Causality, Kind};
+use super::{LogCategory, Slave};
+use quick_xml::Writer;
+use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
+
+/// The model description of `S`.
+pub fn model_description<S: Slave>() -> String {
+    let without_guid = write_document::<S>("");
+    write_document::<S>(&guid_of(&without_guid))
+}
+
+/// The GUID of `S`'s model description (what fmi2Instantiate checks).
+pub fn guid<S: Slave>() -> String {
+    guid_of(&write_document::<S>(""))
+}
+
+/// A GUID-shaped 128-bit FNV-1a hash of the text.
+fn guid_of(text: &str) -> String {
+    let fnv = |seed: u64| {
+        text.bytes().fold(seed, |hash, byte| (hash ^ u64::from(byte)).wrapping_mul(0x0000_0100_0000_01b3))
+    };
+    let (a, b) = (fnv(0xcbf2_9ce4_8422_2325), fnv(0x8422_2325_cbf2_9ce4));
+    format!(
+        "{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}",
+        a >> 32,
+        (a >> 16) & 0xffff,
+        a & 0xffff,
+        b >> 48,
+        b & 0xffff_ffff_ffff
+    )
+}
+
+/// Formats a real so that it reads back exactly.
+fn real(value: f64) -> String {
+    format!("{value:?}")
+}
+
+fn write_document<S: Slave>(guid: &str) -> String {
+    let info = S::info();
+    let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
+    let emit = |w: &mut Writer<Vec<u8>>, event: Event| w.write_event(event).expect("writing to memory");
+    emit(&mut w, Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)));
+
+    let mut root = BytesStart::new("fmiModelDescription");
+    root.push_attribute(("fmiVersion", "2.0"));
+    root.push_attribute(("modelName", info.model_name));
+    if !guid.is_empty() {
+        root.push_attribute(("guid", guid));
+    }
+    root.push_attribute(("description", info.description));
+    root.push_attribute(("author", info.author));
+    root.push_attribute(("version", info.version));
+    root.push_attribute(("generationTool", info.generation_tool));
+    root.push_attribute(("variableNamingConvention", "flat"));
+    root.push_attribute(("numberOfEventIndicators", "0"));
+    emit(&mut w, Event::Start(root));
+
+    let mut cs = BytesStart::new("CoSimulation");
+    for (name, value) in [
+        ("modelIdentifier", info.model_identifier),
+        ("needsExecutionTool", "false"),
+        ("canHandleVariableCommunicationStepSize", "true"),
+        ("canInterpolateInputs", "false"),
+        ("maxOutputDerivativeOrder", "0"),
+        ("canRunAsynchronuously", "false"),
+        ("canBeInstantiatedOnlyOncePerProcess", "false"),
+        ("canNotUseMemoryManagementFunctions", "true"),
+        ("canGetAndSetFMUstate", "true"),
+        ("canSerializeFMUstate", "true"),
+        ("providesDirectionalDerivative", "false"),
+    ] {
+        cs.push_attribute((name, value));
+    }
+    emit(&mut w, Event::Empty(cs));
+
+    emit(&mut w, Event::Start(BytesStart::new("UnitDefinitions")));
+    for unit in S::units() {
+        let mut element = BytesStart::new("Unit");
+        element.push_attribute(("name", unit.name));
+        emit(&mut w, Event::Start(element));
+        let mut base = BytesStart::new("BaseUnit");
+        for (name, exponent) in unit.base {
+            base.push_attribute((*name, exponent.to_string().as_str()));
+        }
+        emit(&mut w, Event::Empty(base));
+        for (name, factor) in unit.display {
+            let mut display = BytesStart::new("DisplayUnit");
+            display.push_attribute(("name", *name));
+            display.push_attribute(("factor", real(*factor).as_str()));
+            emit(&mut w, Event::Empty(display));
+        }
+        emit(&mut w, Event::End(BytesEnd::new("Unit")));
+    }
+    emit(&mut w, Event::End(BytesEnd::new("UnitDefinitions")));
+
+    emit(&mut w, Event::Start(BytesStart::new("LogCategories")));
+    for category in LogCategory::ALL {
+        let mut element = BytesStart::new("Category");
+        element.push_attribute(("name", category.name()));
+        element.push_attribute(("description", category.description()));
+        emit(&mut w, Event::Empty(element));
+    }
+    emit(&mut w, Event::End(BytesEnd::new("LogCategories")));
+
+    let mut experiment = BytesStart::new("DefaultExperiment");
+    experiment.push_attribute(("startTime", real(info.start_time).as_str()));
+    experiment.push_attribute(("stopTime", real(info.stop_time).as_str()));
+    experiment.push_attribute(("stepSize", real(info.step_size).as_str()));
+    emit(&mut w, Event::Empty(experiment));
+
+    emit(&mut w, Event::Start(BytesStart::new("ModelVariables")));
+    for variable in S::variables() {
+        let mut element = BytesStart::new("ScalarVariable");
+        element.push_attribute(("name", variable.name));
+        element.push_attribute(("valueReference", variable.value_reference.to_string().as_str()));
+        element.push_attribute(("description", variable.description));
+        element.push_attribute(("causality", variable.causality.name()));
+        element.push_attribute(("variability", variable.variability.name()));
+        if let Some(initial) = variable.initial() {
+            element.push_attribute(("initial", initial));
+        }
+        emit(&mut w, Event::Start(element));
+        let mut kind = BytesStart::new(variable.kind.type_name());
+        match variable.kind {
+            Kind::Real { start, unit, display_unit, min, max } => {
+                if let Some(start) = start {
+                    kind.push_attribute(("start", real(start).as_str()));
+                }
+                if let Some(unit) = unit {
+                    kind.push_attribute(("unit", unit));
+                }
+                if let Some(display) = display_unit {
+                    kind.push_attribute(("displayUnit", display));
+                }
+                if let Some(min) = min {
+                    kind.push_attribute(("min", real(min).as_str()));
+                }
+                if let Some(max) = max {
+                    kind.push_attribute(("max", real(max).as_str()));
+                }
+            }
+            Kind::Integer { start, min, max } => {
+                if let Some(start) = start {
+                    kind.push_attribute(("start", start.to_string().as_str()));
+                }
+                if let Some(min) = min {
+                    kind.push_attribute(("min", min.to_string().as_str()));
+                }
+                if let Some(max) = max {
+                    kind.push_attribute(("max", max.to_string().as_str()));
+                }
+            }
+            Kind::Boolean { start } => {
+                if let Some(start) = start {
+                    kind.push_attribute(("start", if start { "true" } else { "false" }));
+                }
+            }
+            Kind::String { start } => {
+                if let Some(start) = start {
+                    kind.push_attribute(("start", start));
+                }
+            }
+        }
+        emit(&mut w, Event::Empty(kind));
+        emit(&mut w, Event::End(BytesEnd::new("ScalarVariable")));
+    }
+    emit(&mut w, Event::End(BytesEnd::new("ModelVariables")));
+
+    // Outputs have no direct feedthrough from the inputs (they follow the state), so no dependencies.
+    let outputs: Vec<usize> = S::variables()
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.causality == Causality::Output)
+        .map(|(i, _)| i + 1)
+        .collect();
+    emit(&mut w, Event::Start(BytesStart::new("ModelStructure")));
+    for section in ["Outputs", "InitialUnknowns"] {
+        emit(&mut w, Event::Start(BytesStart::new(section)));
+        for index in &outputs {
+            let mut unknown = BytesStart::new("Unknown");
+            unknown.push_attribute(("index", index.to_string().as_str()));
+            if section == "Outputs" {
+                unknown.push_attribute(("dependencies", ""));
+            }
+            emit(&mut w, Event::Empty(unknown));
+        }
+        emit(&mut w, Event::End(BytesEnd::new(section)));
+    }
+    emit(&mut w, Event::End(BytesEnd::new("ModelStructure")));
+    emit(&mut w, Event::End(BytesEnd::new("fmiModelDescription")));
+    let mut text = String::from_utf8(w.into_inner()).expect("UTF-8");
+    text.push('\n');
+    text
+}

@@ -1,0 +1,352 @@
+//! The FMU's C functions called directly (the same symbols the cdylib exports): the life cycle, the
+//! state machine, invalid input, FMU states, reset, two instances in two threads, and the model
+//! description against the checked-in file. Messages to the master's logger are checked by the
+//! Python harness (tests/fmu), which has a real C logger.
+
+use rubsim::fmi::Slave;
+use rubsim::fmi::model_description::{guid, model_description};
+use rubsim::fmi::types::*;
+use rubsim::fmi2_exports::*;
+use rubsim::fmu::RotorSlave;
+use rubsim::fmu::variables::*;
+use std::ffi::{CStr, CString};
+use std::ptr::{null, null_mut};
+
+const OK: fmi2Status = 0;
+const ERROR: fmi2Status = 3;
+
+fn callbacks() -> fmi2CallbackFunctions {
+    fmi2CallbackFunctions {
+        logger: None,
+        allocate_memory: None,
+        free_memory: None,
+        step_finished: None,
+        component_environment: null_mut(),
+    }
+}
+
+fn instantiate_with(guid_text: &str) -> fmi2Component {
+    let name = CString::new("test").unwrap();
+    let guid_c = CString::new(guid_text).unwrap();
+    let functions = callbacks();
+    unsafe {
+        fmi2Instantiate(
+            name.as_ptr(),
+            FMI2_COSIMULATION,
+            guid_c.as_ptr(),
+            null(),
+            &functions,
+            FMI2_FALSE,
+            FMI2_FALSE,
+        )
+    }
+}
+
+fn instantiate() -> fmi2Component {
+    let c = instantiate_with(&guid::<RotorSlave>());
+    assert!(!c.is_null());
+    c
+}
+
+fn set_real(c: fmi2Component, vr: fmi2ValueReference, value: f64) -> fmi2Status {
+    unsafe { fmi2SetReal(c, &vr, 1, &value) }
+}
+
+fn get_real(c: fmi2Component, vr: fmi2ValueReference) -> f64 {
+    let mut value = f64::NAN;
+    assert_eq!(unsafe { fmi2GetReal(c, &vr, 1, &mut value) }, OK, "get {vr}");
+    value
+}
+
+fn get_integer(c: fmi2Component, vr: fmi2ValueReference) -> i32 {
+    let mut value = -1;
+    assert_eq!(unsafe { fmi2GetInteger(c, &vr, 1, &mut value) }, OK);
+    value
+}
+
+fn start(c: fmi2Component, stop: Option<f64>) {
+    unsafe {
+        assert_eq!(
+            fmi2SetupExperiment(c, FMI2_FALSE, 0.0, 0.0, stop.is_some() as fmi2Boolean, stop.unwrap_or(0.0)),
+            OK
+        );
+        assert_eq!(fmi2EnterInitializationMode(c), OK);
+        assert_eq!(fmi2ExitInitializationMode(c), OK);
+    }
+}
+
+fn outputs(c: fmi2Component) -> Vec<f64> {
+    let refs: Vec<fmi2ValueReference> = VARIABLES
+        .iter()
+        .filter(|v| v.causality == rubsim::fmi::variables::Causality::Output && v.kind.type_name() == "Real")
+        .map(|v| v.value_reference)
+        .collect();
+    let mut values = vec![0.0; refs.len()];
+    assert_eq!(unsafe { fmi2GetReal(c, refs.as_ptr(), refs.len(), values.as_mut_ptr()) }, OK);
+    values
+}
+
+#[test]
+fn checked_in_model_description_is_the_generated_one() {
+    let checked_in = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/modelDescription/modelDescription.xml"
+    ))
+    .unwrap();
+    assert!(
+        checked_in == model_description::<RotorSlave>(),
+        "modelDescription/modelDescription.xml is stale: run `cargo run --release --bin package-fmu -- --update-model-description`"
+    );
+    assert!(checked_in.contains(&format!("guid=\"{}\"", guid::<RotorSlave>())));
+    // Every value reference is unique and every parameter and input has a start value.
+    let mut refs: Vec<u32> = VARIABLES.iter().map(|v| v.value_reference).collect();
+    refs.sort();
+    refs.dedup();
+    assert_eq!(refs.len(), VARIABLES.len());
+    for v in &VARIABLES {
+        let needs_start = v.causality != rubsim::fmi::variables::Causality::Output;
+        assert_eq!(v.kind.has_start(), needs_start, "{}", v.name);
+    }
+}
+
+#[test]
+fn platform_version_and_guid() {
+    unsafe {
+        assert_eq!(CStr::from_ptr(fmi2GetVersion()).to_str().unwrap(), "2.0");
+        assert_eq!(CStr::from_ptr(fmi2GetTypesPlatform()).to_str().unwrap(), "default");
+    }
+    assert!(instantiate_with("{00000000-0000-0000-0000-000000000000}").is_null(), "wrong GUID");
+    let name = CString::new("x").unwrap();
+    let g = CString::new(guid::<RotorSlave>()).unwrap();
+    let functions = callbacks();
+    unsafe {
+        assert!(
+            fmi2Instantiate(name.as_ptr(), 0, g.as_ptr(), null(), &functions, 0, 0).is_null(),
+            "model exchange is refused"
+        );
+        assert!(
+            fmi2Instantiate(name.as_ptr(), FMI2_COSIMULATION, g.as_ptr(), null(), null(), 0, 0).is_null(),
+            "NULL callbacks"
+        );
+        // NULL instance pointers are refused, not dereferenced.
+        assert_eq!(fmi2DoStep(null_mut(), 0.0, 1e-3, 0), ERROR);
+        fmi2FreeInstance(null_mut());
+    }
+}
+
+#[test]
+fn life_cycle_steps_and_reports_a_rubbing_rotor() {
+    let c = instantiate();
+    start(c, Some(1.0));
+    assert_eq!(get_real(c, LPR_SPEED), DEFAULT_LPR_SPEED);
+    assert_eq!(get_real(c, FRICTION), 0.1, "the rotor file's value");
+    let mut time = 0.0;
+    let h = 1e-3;
+    let mut contact_seen = false;
+    for k in 0..100 {
+        assert_eq!(unsafe { fmi2DoStep(c, time, h, FMI2_TRUE) }, OK, "step {k}");
+        time = (k + 1) as f64 * h;
+        contact_seen |= get_real(c, RUB_NORMAL_FORCE) > 0.0;
+    }
+    // 0.1 s at 5600 rpm: the LPR has turned Ω t.
+    assert!((get_real(c, LPR_ANGLE) - DEFAULT_LPR_SPEED * 0.1).abs() < 1e-9);
+    assert!((get_real(c, HPR_ANGLE) + 1.2 * DEFAULT_LPR_SPEED * 0.1).abs() < 1e-9);
+    assert!(contact_seen, "the default rotor rubs at 5600 rpm");
+    assert!(get_integer(c, RUB_STATE) >= 1);
+    let values = outputs(c);
+    assert!(values.iter().all(|v| v.is_finite()));
+    assert!(get_real(c, NODE_OUTPUTS + 9).abs() > 1e-6, "D4 moves");
+    unsafe {
+        assert_eq!(fmi2Terminate(c), OK);
+        fmi2FreeInstance(c);
+    }
+}
+
+#[test]
+fn illegal_calls_invalid_values_and_bad_steps_are_errors() {
+    let c = instantiate();
+    unsafe {
+        // Stepping before initialization is an illegal call sequence.
+        assert_eq!(fmi2DoStep(c, 0.0, 1e-3, 0), ERROR);
+        assert_eq!(fmi2ExitInitializationMode(c), ERROR);
+        // Values: NaN, out of range, wrong type, unknown reference, outputs.
+        assert_eq!(set_real(c, LPR_SPEED, f64::NAN), ERROR);
+        assert_eq!(set_real(c, FRICTION, -0.5), ERROR);
+        assert_eq!(set_real(c, CLEARANCE, 1.0), ERROR);
+        assert_eq!(set_real(c, 9999, 1.0), ERROR);
+        assert_eq!(set_real(c, RUB_NORMAL_FORCE, 1.0), ERROR);
+        assert_eq!(set_real(c, HPR_SPEED_FROM_RATIO, 1.0), ERROR, "a Boolean through SetReal");
+        // The instance is still usable after rejected values.
+        start(c, None);
+        // Parameters are fixed once initialized; inputs may change.
+        assert_eq!(set_real(c, FRICTION, 0.2), ERROR);
+        assert_eq!(set_real(c, LPR_SPEED, 500.0), OK);
+        assert_eq!(set_real(c, LPR_SPEED, f64::INFINITY), ERROR);
+        // Steps: h ≤ 0, NaN, wrong communication point.
+        assert_eq!(fmi2DoStep(c, 0.0, 0.0, 0), ERROR);
+        assert_eq!(fmi2DoStep(c, 0.0, -1e-3, 0), ERROR);
+        assert_eq!(fmi2DoStep(c, 0.0, f64::NAN, 0), ERROR);
+        assert_eq!(fmi2DoStep(c, 0.5, 1e-3, 0), ERROR);
+        assert_eq!(fmi2DoStep(c, 0.0, 1e-3, 0), OK, "still usable");
+        assert_eq!(fmi2EnterInitializationMode(c), ERROR);
+        fmi2FreeInstance(c);
+    }
+}
+
+#[test]
+fn parameters_override_the_rotor_file_and_reset_restores_the_defaults() {
+    let c = instantiate();
+    unsafe {
+        assert_eq!(set_real(c, FRICTION, 0.25), OK);
+        assert_eq!(set_real(c, UNBALANCE + 3, 3e-4), OK);
+        start(c, None);
+        assert_eq!(get_real(c, FRICTION), 0.25);
+        assert_eq!(get_real(c, UNBALANCE + 3), 3e-4);
+        assert_eq!(get_real(c, COATING_MODULUS), 1e10, "not set: the rotor file's");
+        assert_eq!(fmi2DoStep(c, 0.0, 1e-3, 0), OK);
+        assert_eq!(fmi2Reset(c), OK);
+        start(c, None);
+        assert_eq!(get_real(c, FRICTION), 0.1);
+        assert_eq!(get_real(c, UNBALANCE + 3), 1e-4);
+        assert_eq!(get_real(c, LPR_ANGLE), 0.0, "back at rest");
+        // A rotor file that does not exist fails the initialization with an error.
+        assert_eq!(fmi2Reset(c), OK);
+        let vr = ROTOR_FILE;
+        let name = CString::new("no-such-rotor.toml").unwrap();
+        let value = name.as_ptr();
+        assert_eq!(fmi2SetString(c, &vr, 1, &value), OK);
+        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), OK);
+        assert_eq!(fmi2EnterInitializationMode(c), OK);
+        assert_eq!(fmi2ExitInitializationMode(c), ERROR);
+        assert_eq!(fmi2Terminate(c), ERROR, "quietly refused in the error state");
+        assert_eq!(fmi2Reset(c), OK, "reset recovers from the error state");
+        fmi2FreeInstance(c);
+    }
+}
+
+/// Runs `steps` steps of `h` from the instance's current time and returns the outputs after each.
+fn run(c: fmi2Component, from: f64, h: f64, steps: usize) -> Vec<Vec<f64>> {
+    (0..steps)
+        .map(|k| {
+            assert_eq!(unsafe { fmi2DoStep(c, from + k as f64 * h, h, 0) }, OK);
+            outputs(c)
+        })
+        .collect()
+}
+
+#[test]
+fn fmu_states_replay_bit_for_bit_and_serialize() {
+    let c = instantiate();
+    start(c, None);
+    let h = 5e-4;
+    run(c, 0.0, h, 40);
+    let mut state: fmi2FMUstate = null_mut();
+    unsafe {
+        assert_eq!(fmi2GetFMUstate(c, &mut state), OK);
+        assert!(!state.is_null());
+    }
+    // A run-up from here: the inputs change every step.
+    let ramp = |c: fmi2Component| -> Vec<Vec<f64>> {
+        (0..40)
+            .map(|k| {
+                assert_eq!(set_real(c, LPR_SPEED, DEFAULT_LPR_SPEED + 2.0 * k as f64), OK);
+                assert_eq!(unsafe { fmi2DoStep(c, 0.02 + k as f64 * h, h, 0) }, OK);
+                outputs(c)
+            })
+            .collect()
+    };
+    let first = ramp(c);
+    unsafe {
+        assert_eq!(fmi2SetFMUstate(c, state), OK);
+    }
+    assert_eq!(ramp(c), first, "replay after fmi2SetFMUstate");
+
+    // Serialize, restore into a fresh instance, replay there.
+    let mut size = 0usize;
+    let bytes = unsafe {
+        assert_eq!(fmi2SerializedFMUstateSize(c, state, &mut size), OK);
+        let mut bytes = vec![0 as fmi2Byte; size];
+        assert_eq!(fmi2SerializeFMUstate(c, state, bytes.as_mut_ptr(), size), OK);
+        assert_eq!(fmi2SerializeFMUstate(c, state, bytes.as_mut_ptr(), size - 1), ERROR, "wrong size");
+        bytes
+    };
+    let other = instantiate();
+    start(other, None);
+    let mut restored: fmi2FMUstate = null_mut();
+    unsafe {
+        assert_eq!(fmi2DeSerializeFMUstate(other, bytes.as_ptr(), size, &mut restored), OK);
+        assert_eq!(fmi2SetFMUstate(other, restored), OK);
+    }
+    assert_eq!(ramp(other), first, "replay in another instance from the serialized state");
+    unsafe {
+        // Garbage and foreign states are refused, not dereferenced.
+        let garbage = vec![7 as fmi2Byte; 64];
+        let mut none: fmi2FMUstate = null_mut();
+        assert_eq!(fmi2DeSerializeFMUstate(other, garbage.as_ptr(), garbage.len(), &mut none), ERROR);
+        assert_eq!(fmi2SetFMUstate(other, state), ERROR, "a state of the other instance");
+        let mut dangling = 0x1234usize as fmi2FMUstate;
+        assert_eq!(fmi2FreeFMUstate(other, &mut dangling), ERROR);
+        assert_eq!(fmi2FreeFMUstate(other, &mut restored), OK);
+        assert!(restored.is_null());
+        assert_eq!(fmi2FreeFMUstate(c, &mut state), OK);
+        fmi2FreeInstance(c);
+        fmi2FreeInstance(other);
+    }
+}
+
+#[test]
+fn two_instances_in_two_threads_are_independent() {
+    // Each thread runs its own instance at its own speed; the results equal a lone run.
+    let lone = |speed: f64| -> Vec<Vec<f64>> {
+        let c = instantiate();
+        assert_eq!(set_real(c, LPR_SPEED, speed), OK);
+        start(c, None);
+        let out = run(c, 0.0, 1e-3, 30);
+        unsafe { fmi2FreeInstance(c) };
+        out
+    };
+    let expected = [lone(500.0), lone(600.0)];
+    let handles: Vec<_> =
+        [500.0, 600.0].into_iter().map(|speed| std::thread::spawn(move || lone(speed))).collect();
+    for (handle, expected) in handles.into_iter().zip(expected) {
+        assert_eq!(handle.join().unwrap(), expected);
+    }
+}
+
+#[test]
+fn every_variable_can_be_read_with_its_type() {
+    let c = instantiate();
+    start(c, None);
+    for v in RotorSlave::variables() {
+        let vr = v.value_reference;
+        unsafe {
+            let status = match v.kind.type_name() {
+                "Real" => {
+                    let mut x = 0.0;
+                    fmi2GetReal(c, &vr, 1, &mut x)
+                }
+                "Integer" => {
+                    let mut x = 0;
+                    fmi2GetInteger(c, &vr, 1, &mut x)
+                }
+                "Boolean" => {
+                    let mut x = 0;
+                    fmi2GetBoolean(c, &vr, 1, &mut x)
+                }
+                _ => {
+                    let mut x: fmi2String = null();
+                    let status = fmi2GetString(c, &vr, 1, &mut x);
+                    assert_eq!(CStr::from_ptr(x).to_str().unwrap(), "default.toml");
+                    status
+                }
+            };
+            assert_eq!(status, OK, "{}", v.name);
+            // The wrong type is refused.
+            let mut x = 0.0;
+            if v.kind.type_name() != "Real" {
+                assert_eq!(fmi2GetReal(c, &vr, 1, &mut x), ERROR, "{} as Real", v.name);
+            }
+        }
+    }
+    unsafe { fmi2FreeInstance(c) };
+}
