@@ -280,7 +280,7 @@ fn fmu_states_replay_bit_for_bit_and_serialize() {
     assert_eq!(ramp(other), first, "replay in another instance from the serialized state");
     unsafe {
         // Garbage and foreign states are refused, not dereferenced.
-        let garbage = vec![7 as fmi2Byte; 64];
+        let garbage = [7 as fmi2Byte; 64];
         let mut none: fmi2FMUstate = null_mut();
         assert_eq!(fmi2DeSerializeFMUstate(other, garbage.as_ptr(), garbage.len(), &mut none), ERROR);
         assert_eq!(fmi2SetFMUstate(other, state), ERROR, "a state of the other instance");
