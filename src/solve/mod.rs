@@ -5,3 +5,4 @@ pub mod banded;
 pub mod eigen;
 pub mod modal;
 pub mod newmark;
+pub mod small;

@@ -36,6 +36,7 @@
 //! as it was.
 
 use super::banded::{BandLu, BandMatrix};
+use super::small::SmallLu;
 use crate::config::IntegratorConfig;
 use crate::model::Model;
 use crate::model::forces::{ForceEvaluation, NonlinearForces, RotorMotion};
@@ -138,6 +139,8 @@ struct Factorization {
     z: Influence,
     /// Z_S = Eᵀ Z.
     z_s: DMatrix<f64>,
+    /// C + Ω_L G_L + Ω_H G_H at `speeds` (None for the mass-only factorisation of `initialize`).
+    damping_total: Option<BandMatrix>,
 }
 
 /// The integrator of one model (it keeps its own band copies of the matrices, so it does not borrow
@@ -176,6 +179,14 @@ struct Scratch {
     damping_now: BandMatrix,
     /// Nonlinear forces being iterated on by the condensed path.
     force: Vec<f64>,
+    /// D = ∂F/∂a + c_v ∂F/∂q̇ + c_q ∂F/∂q (|S| × |S|, row-major).
+    jacobian: Vec<f64>,
+    /// The Newton matrix I − D Z_S of the condensed path, and its factors.
+    newton: SmallLu,
+    /// g(f) = f − F, then the Newton step.
+    newton_step: Vec<f64>,
+    /// Zᵀ a_lin, for ‖a‖ in O(|S|²).
+    zt_a_lin: Vec<f64>,
 }
 
 impl Newmark {
@@ -213,6 +224,10 @@ impl Newmark {
                 evaluation: forces.new_evaluation(),
                 damping_now: damping.clone(),
                 force: vec![0.0; s],
+                jacobian: vec![0.0; s * s],
+                newton: SmallLu::new(s),
+                newton_step: vec![0.0; s],
+                zt_a_lin: vec![0.0; s],
             },
             damping,
             forces,
@@ -277,7 +292,14 @@ impl Newmark {
                 let lu = BandLu::factor(self.mass.clone())
                     .map_err(|_| StepError::SingularMatrix { time_s: state.time_s })?;
                 let z = Influence::new(&lu, self.forces.dofs());
-                Factorization { dt: 0.0, speeds: [0.0; 2], z_s: z.on(self.forces.dofs()), z, lu }
+                Factorization {
+                    dt: 0.0,
+                    speeds: [0.0; 2],
+                    z_s: z.on(self.forces.dofs()),
+                    z,
+                    lu,
+                    damping_total: None,
+                }
             }
         };
         self.scratch.force.copy_from_slice(&state.nonlinear_forces);
@@ -405,7 +427,17 @@ impl Newmark {
         j.add_scaled(gamma * dt * speeds[1], &self.gyroscopic[1]);
         let lu = BandLu::factor(j).map_err(|_| StepError::SingularMatrix { time_s })?;
         let z = Influence::new(&lu, self.forces.dofs());
-        self.factorization = Some(Factorization { dt, speeds, z_s: z.on(self.forces.dofs()), z, lu });
+        let mut damping_total = self.damping.clone();
+        damping_total.add_scaled(speeds[0], &self.gyroscopic[0]);
+        damping_total.add_scaled(speeds[1], &self.gyroscopic[1]);
+        self.factorization = Some(Factorization {
+            dt,
+            speeds,
+            z_s: z.on(self.forces.dofs()),
+            z,
+            lu,
+            damping_total: Some(damping_total),
+        });
         Ok(true)
     }
 
@@ -425,56 +457,96 @@ impl Newmark {
         let dofs = self.forces.dofs();
         let s = dofs.len();
         // a_lin = −J⁻¹ (C_t ṽ + K q̃), kept in `residual`.
-        sc.damping_now.clone_from(&self.damping);
-        sc.damping_now.add_scaled(rotors.speed_rad_s[0], &self.gyroscopic[0]);
-        sc.damping_now.add_scaled(rotors.speed_rad_s[1], &self.gyroscopic[1]);
+        let damping = match &factorization.damping_total {
+            Some(total) => total,
+            None => {
+                sc.damping_now.clone_from(&self.damping);
+                sc.damping_now.add_scaled(rotors.speed_rad_s[0], &self.gyroscopic[0]);
+                sc.damping_now.add_scaled(rotors.speed_rad_s[1], &self.gyroscopic[1]);
+                &sc.damping_now
+            }
+        };
         sc.residual.fill(0.0);
-        sc.damping_now.mul_add(-1.0, &sc.v_pred, &mut sc.residual);
+        damping.mul_add(-1.0, &sc.v_pred, &mut sc.residual);
         self.stiffness.mul_add(-1.0, &sc.q_pred, &mut sc.residual);
         factorization.lu.solve_in_place(&mut sc.residual);
         let a_lin = &sc.residual;
-
+        // ‖a‖² = ‖a_lin‖² + 2 fᵀ Zᵀa_lin + fᵀ ZᵀZ f and ‖Δa‖² = Δfᵀ ZᵀZ Δf: the convergence measure
+        // costs O(|S|²) an iteration, and a on all DOFs is formed once, at the end.
+        let a_lin_squared: f64 = a_lin.iter().map(|x| x * x).sum();
+        factorization.z.transpose_product(a_lin, &mut sc.zt_a_lin);
+        let z_s = factorization.z_s.as_slice(); // column-major: (k, j) at k + j s
         let mut report = StepReport::default();
         for iteration in 1..=self.settings.max_iterations {
-            // a = a_lin + Z f on all DOFs (needed for the convergence measure), and on S.
-            sc.a.copy_from_slice(a_lin);
-            factorization.z.add_product(&sc.force, &mut sc.a);
-            for (k, &dof) in dofs.iter().enumerate() {
-                sc.a_s[k] = sc.a[dof];
-                sc.q_s[k] = sc.q_pred[dof] + c_q * sc.a[dof];
-                sc.v_s[k] = sc.v_pred[dof] + c_v * sc.a[dof];
-            }
+            report.iterations = iteration;
             if s == 0 {
-                report.iterations = iteration;
                 break;
+            }
+            // a on S: a_S = a_lin,S + Z_S f.
+            for (k, &dof) in dofs.iter().enumerate() {
+                let mut a = a_lin[dof];
+                for (j, f) in sc.force.iter().enumerate() {
+                    a += z_s[k + j * s] * f;
+                }
+                sc.a_s[k] = a;
+                sc.q_s[k] = sc.q_pred[dof] + c_q * a;
+                sc.v_s[k] = sc.v_pred[dof] + c_v * a;
             }
             self.forces.evaluate(rotors, &sc.q_s, &sc.v_s, &sc.a_s, approach_speed, &mut sc.evaluation);
             let e = &sc.evaluation;
-            // g(f) = f − F(a_S(f)); ∂g/∂f = I − D Z_S.
-            let g = DMatrix::from_fn(s, 1, |k, _| sc.force[k] - e.force[k]);
-            report.residual = g.norm();
-            let d = &e.d_acceleration + c_v * &e.d_rate + c_q * &e.d_displacement;
-            let system = DMatrix::identity(s, s) - &d * &factorization.z_s;
-            let step = system.lu().solve(&g).ok_or(StepError::SingularMatrix { time_s })?;
-            let increment = factorization.z.norm_of_product(step.as_slice());
-            for (f, df) in sc.force.iter_mut().zip(step.iter()) {
+            // g(f) = f − F(a_S(f)); ∂g/∂f = I − D Z_S, with D sparse (each force touches few DOFs).
+            let mut g_norm = 0.0;
+            for k in 0..s {
+                sc.newton_step[k] = sc.force[k] - e.force[k];
+                g_norm += sc.newton_step[k] * sc.newton_step[k];
+            }
+            report.residual = g_norm.sqrt();
+            let (da, dv, dq) =
+                (e.d_acceleration.as_slice(), e.d_rate.as_slice(), e.d_displacement.as_slice());
+            for k in 0..s {
+                for i in 0..s {
+                    let at = i + k * s;
+                    sc.jacobian[i * s + k] = da[at] + c_v * dv[at] + c_q * dq[at];
+                }
+            }
+            let system = sc.newton.matrix_mut();
+            system.fill(0.0);
+            for i in 0..s {
+                system[i * s + i] = 1.0;
+                for k in 0..s {
+                    let d = sc.jacobian[i * s + k];
+                    if d != 0.0 {
+                        for j in 0..s {
+                            system[i * s + j] -= d * z_s[k + j * s];
+                        }
+                    }
+                }
+            }
+            sc.newton.factor().map_err(|_| StepError::SingularMatrix { time_s })?;
+            sc.newton.solve_in_place(&mut sc.newton_step);
+            let z = &factorization.z;
+            let increment = z.gram_form(&sc.newton_step, &sc.newton_step).max(0.0).sqrt();
+            for (f, df) in sc.force.iter_mut().zip(&sc.newton_step) {
                 *f -= df;
             }
-            let relative = increment / (1.0 + norm(&sc.a));
-            report.iterations = iteration;
+            let a_norm =
+                (a_lin_squared + 2.0 * dot(&sc.force, &sc.zt_a_lin) + z.gram_form(&sc.force, &sc.force))
+                    .max(0.0)
+                    .sqrt();
+            let relative = increment / (1.0 + a_norm);
             report.increment = relative;
             if !relative.is_finite() {
                 return Err(StepError::NonFinite { time_s });
             }
             if relative <= self.settings.tolerance {
-                sc.a.copy_from_slice(a_lin);
-                factorization.z.add_product(&sc.force, &mut sc.a);
                 break;
             }
             if iteration == self.settings.max_iterations {
                 return Err(StepError::NotConverged { time_s, iterations: iteration, increment: relative });
             }
         }
+        sc.a.copy_from_slice(a_lin);
+        factorization.z.add_product(&sc.force, &mut sc.a);
         for i in 0..sc.a.len() {
             sc.q[i] = sc.q_pred[i] + c_q * sc.a[i];
             sc.v[i] = sc.v_pred[i] + c_v * sc.a[i];
@@ -576,6 +648,8 @@ fn reference_speed(speed_rad_s: f64) -> f64 {
 struct Influence {
     columns: usize,
     rows: Vec<f64>,
+    /// ZᵀZ (|S| × |S|, row-major): norms of Z c in O(|S|²).
+    gram: Vec<f64>,
 }
 
 impl Influence {
@@ -591,7 +665,36 @@ impl Influence {
                 rows[i * s + k] = *value;
             }
         }
-        Influence { columns: s, rows }
+        let mut gram = vec![0.0; s * s];
+        if s > 0 {
+            for row in rows.chunks_exact(s) {
+                for a in 0..s {
+                    for b in 0..s {
+                        gram[a * s + b] += row[a] * row[b];
+                    }
+                }
+            }
+        }
+        Influence { columns: s, rows, gram }
+    }
+
+    /// out = Zᵀ x.
+    fn transpose_product(&self, x: &[f64], out: &mut [f64]) {
+        out.fill(0.0);
+        if self.columns == 0 {
+            return;
+        }
+        for (row, xi) in self.rows.chunks_exact(self.columns).zip(x) {
+            for (o, z) in out.iter_mut().zip(row) {
+                *o += z * xi;
+            }
+        }
+    }
+
+    /// uᵀ ZᵀZ v.
+    fn gram_form(&self, u: &[f64], v: &[f64]) -> f64 {
+        let s = self.columns;
+        (0..s).map(|a| u[a] * (0..s).map(|b| self.gram[a * s + b] * v[b]).sum::<f64>()).sum()
     }
 
     /// out += Z c.
@@ -602,18 +705,6 @@ impl Influence {
         for (o, row) in out.iter_mut().zip(self.rows.chunks_exact(self.columns)) {
             *o += row.iter().zip(c).map(|(z, x)| z * x).sum::<f64>();
         }
-    }
-
-    /// ‖Z c‖.
-    fn norm_of_product(&self, c: &[f64]) -> f64 {
-        if self.columns == 0 {
-            return 0.0;
-        }
-        self.rows
-            .chunks_exact(self.columns)
-            .map(|row| row.iter().zip(c).map(|(z, x)| z * x).sum::<f64>().powi(2))
-            .sum::<f64>()
-            .sqrt()
     }
 
     /// Z_S = Eᵀ Z.
@@ -627,6 +718,10 @@ fn gather(dofs: &[usize], full: &[f64], out: &mut [f64]) {
     for (o, &d) in out.iter_mut().zip(dofs) {
         *o = full[d];
     }
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
 fn norm(x: &[f64]) -> f64 {
