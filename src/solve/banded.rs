@@ -105,16 +105,31 @@ impl BandMatrix {
 
     /// y += scale · A x.
     pub fn mul_add(&self, scale: f64, x: &[f64], y: &mut [f64]) {
-        for (i, yi) in y.iter_mut().enumerate().take(self.n) {
-            let row = &self.data[i * self.width()..(i + 1) * self.width()];
-            let first = i as isize - self.lower as isize;
-            let mut sum = 0.0;
-            for j in self.columns(i) {
-                sum += row[(j as isize - first) as usize] * x[j];
-            }
-            *yi += scale * sum;
+        let (n, lower, width) = (self.n, self.lower, self.width());
+        for (i, yi) in y.iter_mut().enumerate().take(n) {
+            // Row i holds columns i − lower ..= i + upper at offsets 0 .. width.
+            let first = i.saturating_sub(lower);
+            let last = (i + self.upper + 1).min(n);
+            let row = &self.data[i * width..(i + 1) * width];
+            let offset = first + lower - i;
+            *yi += scale * dot(&row[offset..offset + (last - first)], &x[first..last]);
         }
     }
+}
+
+/// Σ a_k b_k with four partial sums (vectorisable; the band rows are short).
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let (mut s0, mut s1, mut s2, mut s3) = (0.0, 0.0, 0.0, 0.0);
+    let (a4, b4) = (a.chunks_exact(4), b.chunks_exact(4));
+    let (ra, rb) = (a4.remainder(), b4.remainder());
+    for (p, q) in a4.zip(b4) {
+        s0 += p[0] * q[0];
+        s1 += p[1] * q[1];
+        s2 += p[2] * q[2];
+        s3 += p[3] * q[3];
+    }
+    let tail: f64 = ra.iter().zip(rb).map(|(p, q)| p * q).sum();
+    (s0 + s1) + (s2 + s3) + tail
 }
 
 /// A zero pivot was met: the matrix is singular (or needs pivoting).
@@ -166,15 +181,15 @@ impl BandLu {
         for i in 0..n {
             let first = i.saturating_sub(lower);
             let row = &f.data[i * width..(i + 1) * width];
-            let dot: f64 = row[first + lower - i..lower].iter().zip(&b[first..i]).map(|(l, x)| l * x).sum();
-            b[i] -= dot;
+            let (done, rest) = b.split_at_mut(i);
+            rest[0] -= dot(&row[first + lower - i..lower], &done[first..]);
         }
         for i in (0..n).rev() {
             let last = (i + f.upper + 1).min(n);
             let row = &f.data[i * width..(i + 1) * width];
-            let dot: f64 =
-                row[lower + 1..lower + (last - i)].iter().zip(&b[i + 1..last]).map(|(u, x)| u * x).sum();
-            b[i] = (b[i] - dot) / row[lower];
+            let (head, tail) = b.split_at_mut(i + 1);
+            head[i] =
+                (head[i] - dot(&row[lower + 1..lower + (last - i)], &tail[..last - i - 1])) / row[lower];
         }
     }
 }

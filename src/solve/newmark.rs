@@ -314,7 +314,8 @@ impl Newmark {
         self.mass_factorization = Some(factorization);
         result?;
         state.a.copy_from_slice(&self.scratch.a);
-        self.accept(state);
+        let evaluated = !self.forces.dofs().is_empty();
+        self.accept(state, evaluated);
         Ok(())
     }
 
@@ -359,7 +360,8 @@ impl Newmark {
         let (c_q, c_v, approach) = (beta * dt * dt, gamma * dt, state.rub_approach_speed_m_s);
         // The condensed path needs J at exactly this step's speeds; otherwise (a run-up between
         // refactorisations) iterate on the full residual.
-        let result = if factorization.speeds == end_speeds_rad_s && !self.reference_path {
+        let condensed = factorization.speeds == end_speeds_rad_s && !self.reference_path;
+        let result = if condensed {
             self.scratch.force.copy_from_slice(&state.nonlinear_forces);
             self.solve_condensed(&factorization, &rotors, approach, c_q, c_v, time_s)
         } else {
@@ -374,25 +376,34 @@ impl Newmark {
         state.q.copy_from_slice(&self.scratch.q);
         state.v.copy_from_slice(&self.scratch.v);
         state.a.copy_from_slice(&self.scratch.a);
-        self.accept(state);
+        self.accept(state, condensed && !self.forces.dofs().is_empty());
         Ok(report)
     }
 
     /// Evaluates the forces at an accepted state and updates the contact memory.
-    fn accept(&mut self, state: &mut State) {
-        gather(self.forces.dofs(), &state.q, &mut self.scratch.q_s);
-        gather(self.forces.dofs(), &state.v, &mut self.scratch.v_s);
-        gather(self.forces.dofs(), &state.a, &mut self.scratch.a_s);
-        let sc = &self.scratch;
-        self.forces.evaluate(
-            &state.rotors,
-            &sc.q_s,
-            &sc.v_s,
-            &sc.a_s,
-            state.rub_approach_speed_m_s,
-            &mut self.evaluation,
-        );
-        state.nonlinear_forces.clone_from(&self.evaluation.force);
+    ///
+    /// After the condensed Newton the forces need not be evaluated again: the last iteration's
+    /// evaluation is within the tolerance of the accepted state, and the converged forces f (the ones
+    /// the next step starts from) are kept exactly.
+    fn accept(&mut self, state: &mut State, condensed: bool) {
+        if condensed {
+            std::mem::swap(&mut self.evaluation, &mut self.scratch.evaluation);
+            state.nonlinear_forces.copy_from_slice(&self.scratch.force);
+        } else {
+            gather(self.forces.dofs(), &state.q, &mut self.scratch.q_s);
+            gather(self.forces.dofs(), &state.v, &mut self.scratch.v_s);
+            gather(self.forces.dofs(), &state.a, &mut self.scratch.a_s);
+            let sc = &self.scratch;
+            self.forces.evaluate(
+                &state.rotors,
+                &sc.q_s,
+                &sc.v_s,
+                &sc.a_s,
+                state.rub_approach_speed_m_s,
+                &mut self.evaluation,
+            );
+            state.nonlinear_forces.clone_from(&self.evaluation.force);
+        }
         state.rub_approach_speed_m_s = match &self.evaluation.rub {
             Some(rub) if rub.in_contact => Some(state.rub_approach_speed_m_s.unwrap_or(rub.radial_speed_m_s)),
             _ => None,
