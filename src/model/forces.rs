@@ -114,8 +114,8 @@ impl NonlinearForces {
         }
     }
 
-    /// Forces on S for the displacements, rates and accelerations of S. `approach_speed_m_s` is the
-    /// rub's radial speed when the current contact began (hysteresis only).
+    /// Forces on S for the displacements, rates and accelerations of S, with the three Jacobians.
+    /// `approach_speed_m_s` is the rub's radial speed when the current contact began (hysteresis only).
     pub fn evaluate(
         &self,
         rotors: &RotorMotion,
@@ -129,6 +129,63 @@ impl NonlinearForces {
         out.d_displacement.fill(0.0);
         out.d_rate.fill(0.0);
         out.d_acceleration.fill(0.0);
+        out.rub = self.visit(rotors, q, v, a, approach_speed_m_s, out);
+    }
+
+    /// What Newton needs, and no more: the forces and D = ∂F/∂a + c_v ∂F/∂q̇ + c_q ∂F/∂q (row-major
+    /// |S| × |S|), written in place. Returns the rub's detail.
+    #[allow(clippy::too_many_arguments)]
+    pub fn evaluate_newton(
+        &self,
+        rotors: &RotorMotion,
+        q: &[f64],
+        v: &[f64],
+        a: &[f64],
+        approach_speed_m_s: Option<f64>,
+        (c_q, c_v): (f64, f64),
+        force: &mut [f64],
+        jacobian: &mut [f64],
+    ) -> Option<RubResponse> {
+        force.fill(0.0);
+        jacobian.fill(0.0);
+        let mut sink = NewtonTerms { force, jacobian, size: self.dofs.len(), c_q, c_v };
+        self.visit(rotors, q, v, a, approach_speed_m_s, &mut sink)
+    }
+
+    /// For each DOF of S, the DOFs of S its force may depend on (the Jacobians' sparsity pattern).
+    pub fn pattern(&self) -> Vec<Vec<usize>> {
+        let mut pattern = vec![Vec::new(); self.dofs.len()];
+        let mut couple = |slots: &[Option<usize>]| {
+            for row in slots.iter().flatten() {
+                for col in slots.iter().flatten() {
+                    if !pattern[*row].contains(col) {
+                        pattern[*row].push(*col);
+                    }
+                }
+            }
+        };
+        for element in &self.unbalances {
+            couple(&element.slots);
+        }
+        if let Some(element) = &self.rub {
+            couple(&[element.lpr, element.hpr].concat());
+        }
+        for row in &mut pattern {
+            row.sort_unstable();
+        }
+        pattern
+    }
+
+    /// Runs every element, handing its forces and Jacobian entries to `sink`; returns the rub's detail.
+    fn visit(
+        &self,
+        rotors: &RotorMotion,
+        q: &[f64],
+        v: &[f64],
+        a: &[f64],
+        approach_speed_m_s: Option<f64>,
+        sink: &mut impl Sink,
+    ) -> Option<RubResponse> {
         let value = |x: &[f64], slot: Option<usize>| slot.map_or(0.0, |s| x[s]);
 
         for element in &self.unbalances {
@@ -144,51 +201,85 @@ impl NonlinearForces {
                 acceleration_m_s2: [value(a, sx), value(a, sy)],
             };
             let f = element.unbalance.evaluate(&motion, self.unbalance_torque);
-            scatter(out, &element.slots, &element.slots, &f.generalized_forces(), |i, j| {
+            scatter(sink, &element.slots, &f.generalized_forces(), |i, j| {
                 (f.d_displacement[(i, j)], f.d_rate[(i, j)], f.d_acceleration[(i, j)])
             });
         }
 
-        out.rub = self.rub.as_ref().map(|element| {
-            let [lx, ly, lz] = element.lpr;
-            let [hx, hy, hz] = element.hpr;
-            let motion = RubKinematics {
-                displacement_m: [value(q, lx) - value(q, hx), value(q, ly) - value(q, hy)],
-                velocity_m_s: [value(v, lx) - value(v, hx), value(v, ly) - value(v, hy)],
-                twist_rate_rad_s: [value(v, lz), value(v, hz)],
-                lpr_speed_rad_s: rotors.speed(RotorId::Lpr),
-                hpr_speed_rad_s: rotors.speed(RotorId::Hpr),
-            };
-            element.law.evaluate(&motion, approach_speed_m_s)
-        });
-        if let (Some(element), Some(rub)) = (&self.rub, out.rub.take()) {
+        let element = self.rub.as_ref()?;
+        let [lx, ly, lz] = element.lpr;
+        let [hx, hy, hz] = element.hpr;
+        let motion = RubKinematics {
+            displacement_m: [value(q, lx) - value(q, hx), value(q, ly) - value(q, hy)],
+            velocity_m_s: [value(v, lx) - value(v, hx), value(v, ly) - value(v, hy)],
+            twist_rate_rad_s: [value(v, lz), value(v, hz)],
+            lpr_speed_rad_s: rotors.speed(RotorId::Lpr),
+            hpr_speed_rad_s: rotors.speed(RotorId::Hpr),
+        };
+        let rub = element.law.evaluate(&motion, approach_speed_m_s);
+        if rub.in_contact {
             let slots = [element.lpr, element.hpr].concat();
-            scatter(out, &slots, &slots, &rub.generalized_forces(), |i, j| {
+            scatter(sink, &slots, &rub.generalized_forces(), |i, j| {
                 (rub.stiffness[(i, j)], rub.damping[(i, j)], 0.0)
             });
-            out.rub = Some(rub);
         }
+        Some(rub)
     }
 }
 
-/// Adds local forces and Jacobians (a closure giving (∂/∂q, ∂/∂q̇, ∂/∂q̈) of local row i, column j)
-/// into S; constrained local DOFs are skipped.
+/// Where the elements' forces and Jacobian entries go.
+trait Sink {
+    fn force(&mut self, slot: usize, value: f64);
+    /// (∂/∂q, ∂/∂q̇, ∂/∂q̈) of the force at `row` with respect to the DOF at `col`.
+    fn jacobian(&mut self, row: usize, col: usize, d_q: f64, d_v: f64, d_a: f64);
+}
+
+impl Sink for ForceEvaluation {
+    fn force(&mut self, slot: usize, value: f64) {
+        self.force[slot] += value;
+    }
+
+    fn jacobian(&mut self, row: usize, col: usize, d_q: f64, d_v: f64, d_a: f64) {
+        self.d_displacement[(row, col)] += d_q;
+        self.d_rate[(row, col)] += d_v;
+        self.d_acceleration[(row, col)] += d_a;
+    }
+}
+
+/// The forces and the combined Jacobian D of Newton's iteration matrix.
+struct NewtonTerms<'a> {
+    force: &'a mut [f64],
+    jacobian: &'a mut [f64],
+    size: usize,
+    c_q: f64,
+    c_v: f64,
+}
+
+impl Sink for NewtonTerms<'_> {
+    fn force(&mut self, slot: usize, value: f64) {
+        self.force[slot] += value;
+    }
+
+    fn jacobian(&mut self, row: usize, col: usize, d_q: f64, d_v: f64, d_a: f64) {
+        self.jacobian[row * self.size + col] += d_a + self.c_v * d_v + self.c_q * d_q;
+    }
+}
+
+/// Hands local forces and Jacobians (a closure giving (∂/∂q, ∂/∂q̇, ∂/∂q̈) of local row i, column j)
+/// to the sink at their S positions; constrained local DOFs are skipped.
 fn scatter(
-    out: &mut ForceEvaluation,
-    rows: &[Option<usize>],
-    cols: &[Option<usize>],
+    sink: &mut impl Sink,
+    slots: &[Option<usize>],
     force: &[f64],
     jacobian: impl Fn(usize, usize) -> (f64, f64, f64),
 ) {
-    for (i, row) in rows.iter().enumerate() {
+    for (i, row) in slots.iter().enumerate() {
         let Some(r) = *row else { continue };
-        out.force[r] += force[i];
-        for (j, col) in cols.iter().enumerate() {
+        sink.force(r, force[i]);
+        for (j, col) in slots.iter().enumerate() {
             let Some(c) = *col else { continue };
-            let (dq, dv, da) = jacobian(i, j);
-            out.d_displacement[(r, c)] += dq;
-            out.d_rate[(r, c)] += dv;
-            out.d_acceleration[(r, c)] += da;
+            let (d_q, d_v, d_a) = jacobian(i, j);
+            sink.jacobian(r, c, d_q, d_v, d_a);
         }
     }
 }

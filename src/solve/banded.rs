@@ -105,15 +105,46 @@ impl BandMatrix {
 
     /// y += scale · A x.
     pub fn mul_add(&self, scale: f64, x: &[f64], y: &mut [f64]) {
+        // The finite-element bands are 17 wide (half bandwidth 8): a fixed-width kernel for them.
+        if self.lower == 8 && self.upper == 8 {
+            self.mul_add_fixed::<17>(scale, x, y);
+        } else {
+            self.mul_add_rows(scale, x, y, 0..self.n);
+        }
+    }
+
+    /// Rows `rows` of y += scale · A x, any bandwidth.
+    fn mul_add_rows(&self, scale: f64, x: &[f64], y: &mut [f64], rows: std::ops::Range<usize>) {
         let (n, lower, width) = (self.n, self.lower, self.width());
-        for (i, yi) in y.iter_mut().enumerate().take(n) {
+        for i in rows {
             // Row i holds columns i − lower ..= i + upper at offsets 0 .. width.
             let first = i.saturating_sub(lower);
             let last = (i + self.upper + 1).min(n);
             let row = &self.data[i * width..(i + 1) * width];
             let offset = first + lower - i;
-            *yi += scale * dot(&row[offset..offset + (last - first)], &x[first..last]);
+            y[i] += scale * dot(&row[offset..offset + (last - first)], &x[first..last]);
         }
+    }
+
+    /// y += scale · A x for a band of width W: full rows with a fixed-size dot product, the first and
+    /// last few rows (cut by the matrix edge) generically.
+    fn mul_add_fixed<const W: usize>(&self, scale: f64, x: &[f64], y: &mut [f64]) {
+        let (n, lower) = (self.n, self.lower);
+        if n < W {
+            return self.mul_add_rows(scale, x, y, 0..n);
+        }
+        let interior = lower..n - self.upper;
+        self.mul_add_rows(scale, x, y, 0..lower);
+        for i in interior {
+            let row: &[f64; W] = self.data[i * W..(i + 1) * W].try_into().expect("band row");
+            let window: &[f64; W] = x[i - lower..i - lower + W].try_into().expect("band window");
+            let mut sum = [0.0; 4];
+            for k in 0..W {
+                sum[k % 4] += row[k] * window[k];
+            }
+            y[i] += scale * ((sum[0] + sum[1]) + (sum[2] + sum[3]));
+        }
+        self.mul_add_rows(scale, x, y, n - self.upper..n);
     }
 }
 
@@ -130,6 +161,15 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
     }
     let tail: f64 = ra.iter().zip(rb).map(|(p, q)| p * q).sum();
     (s0 + s1) + (s2 + s3) + tail
+}
+
+/// Σ a_k b_k for eight entries, four partial sums.
+fn fixed_dot(a: &[f64; 8], b: &[f64; 8]) -> f64 {
+    let mut sum = [0.0; 4];
+    for k in 0..8 {
+        sum[k % 4] += a[k] * b[k];
+    }
+    (sum[0] + sum[1]) + (sum[2] + sum[3])
 }
 
 /// A zero pivot was met: the matrix is singular (or needs pivoting).
@@ -177,19 +217,32 @@ impl BandLu {
     pub fn solve_in_place(&self, b: &mut [f64]) {
         let f = &self.factors;
         let (n, lower, width) = (f.n, f.lower, f.width());
+        let full = |i: usize| f.lower == 8 && f.upper == 8 && i >= 8 && i + 8 < n;
         // Row i of the band holds column j at offset j + lower − i.
         for i in 0..n {
-            let first = i.saturating_sub(lower);
             let row = &f.data[i * width..(i + 1) * width];
             let (done, rest) = b.split_at_mut(i);
-            rest[0] -= dot(&row[first + lower - i..lower], &done[first..]);
+            if full(i) {
+                let l: &[f64; 8] = row[..8].try_into().expect("L row");
+                let x: &[f64; 8] = done[i - 8..].try_into().expect("window");
+                rest[0] -= fixed_dot(l, x);
+            } else {
+                let first = i.saturating_sub(lower);
+                rest[0] -= dot(&row[first + lower - i..lower], &done[first..]);
+            }
         }
         for i in (0..n).rev() {
-            let last = (i + f.upper + 1).min(n);
             let row = &f.data[i * width..(i + 1) * width];
             let (head, tail) = b.split_at_mut(i + 1);
-            head[i] =
-                (head[i] - dot(&row[lower + 1..lower + (last - i)], &tail[..last - i - 1])) / row[lower];
+            let sum = if full(i) {
+                let u: &[f64; 8] = row[9..].try_into().expect("U row");
+                let x: &[f64; 8] = tail[..8].try_into().expect("window");
+                fixed_dot(u, x)
+            } else {
+                let last = (i + f.upper + 1).min(n);
+                dot(&row[lower + 1..lower + (last - i)], &tail[..last - i - 1])
+            };
+            head[i] = (head[i] - sum) / row[lower];
         }
     }
 }

@@ -187,6 +187,8 @@ struct Scratch {
     newton_step: Vec<f64>,
     /// Zᵀ a_lin, for ‖a‖ in O(|S|²).
     zt_a_lin: Vec<f64>,
+    /// For each DOF of S, the DOFs its force depends on (D's sparsity pattern).
+    pattern: Vec<Vec<usize>>,
 }
 
 impl Newmark {
@@ -228,6 +230,7 @@ impl Newmark {
                 newton: SmallLu::new(s),
                 newton_step: vec![0.0; s],
                 zt_a_lin: vec![0.0; s],
+                pattern: forces.pattern(),
             },
             damping,
             forces,
@@ -486,7 +489,7 @@ impl Newmark {
         // costs O(|S|²) an iteration, and a on all DOFs is formed once, at the end.
         let a_lin_squared: f64 = a_lin.iter().map(|x| x * x).sum();
         factorization.z.transpose_product(a_lin, &mut sc.zt_a_lin);
-        let z_s = factorization.z_s.as_slice(); // column-major: (k, j) at k + j s
+        let z_s = factorization.z.rows_on(); // Z_S row-major: (k, j) at k s + j
         let mut report = StepReport::default();
         for iteration in 1..=self.settings.max_iterations {
             report.iterations = iteration;
@@ -495,45 +498,44 @@ impl Newmark {
             }
             // a on S: a_S = a_lin,S + Z_S f.
             for (k, &dof) in dofs.iter().enumerate() {
-                let mut a = a_lin[dof];
-                for (j, f) in sc.force.iter().enumerate() {
-                    a += z_s[k + j * s] * f;
-                }
+                let a = a_lin[dof] + dot(&z_s[k * s..(k + 1) * s], &sc.force);
                 sc.a_s[k] = a;
                 sc.q_s[k] = sc.q_pred[dof] + c_q * a;
                 sc.v_s[k] = sc.v_pred[dof] + c_v * a;
             }
-            self.forces.evaluate(rotors, &sc.q_s, &sc.v_s, &sc.a_s, approach_speed, &mut sc.evaluation);
-            let e = &sc.evaluation;
-            // g(f) = f − F(a_S(f)); ∂g/∂f = I − D Z_S, with D sparse (each force touches few DOFs).
+            sc.evaluation.rub = self.forces.evaluate_newton(
+                rotors,
+                &sc.q_s,
+                &sc.v_s,
+                &sc.a_s,
+                approach_speed,
+                (c_q, c_v),
+                &mut sc.evaluation.force,
+                &mut sc.jacobian,
+            );
+            // g(f) = f − F(a_S(f)).
             let mut g_norm = 0.0;
-            for k in 0..s {
-                sc.newton_step[k] = sc.force[k] - e.force[k];
-                g_norm += sc.newton_step[k] * sc.newton_step[k];
+            for ((g, f), force) in sc.newton_step.iter_mut().zip(&sc.force).zip(&sc.evaluation.force) {
+                *g = f - force;
+                g_norm += *g * *g;
             }
             report.residual = g_norm.sqrt();
-            let (da, dv, dq) =
-                (e.d_acceleration.as_slice(), e.d_rate.as_slice(), e.d_displacement.as_slice());
-            for k in 0..s {
-                for i in 0..s {
-                    let at = i + k * s;
-                    sc.jacobian[i * s + k] = da[at] + c_v * dv[at] + c_q * dq[at];
-                }
-            }
-            let system = sc.newton.matrix_mut();
-            system.fill(0.0);
-            for i in 0..s {
-                system[i * s + i] = 1.0;
-                for k in 0..s {
-                    let d = sc.jacobian[i * s + k];
-                    if d != 0.0 {
-                        for j in 0..s {
-                            system[i * s + j] -= d * z_s[k + j * s];
+            // ∂g/∂f = I − D Z_S, D sparse. Factored at the first iteration and reused at the second
+            // (the chord method: the Jacobian hardly moves within a step), refactored after that.
+            if iteration != 2 {
+                let system = sc.newton.matrix_mut();
+                for (i, row) in system.chunks_exact_mut(s).enumerate() {
+                    row.fill(0.0);
+                    row[i] = 1.0;
+                    for &k in &sc.pattern[i] {
+                        let d = sc.jacobian[i * s + k];
+                        for (entry, z) in row.iter_mut().zip(&z_s[k * s..(k + 1) * s]) {
+                            *entry -= d * z;
                         }
                     }
                 }
+                sc.newton.factor().map_err(|_| StepError::SingularMatrix { time_s })?;
             }
-            sc.newton.factor().map_err(|_| StepError::SingularMatrix { time_s })?;
             sc.newton.solve_in_place(&mut sc.newton_step);
             let z = &factorization.z;
             let increment = z.gram_form(&sc.newton_step, &sc.newton_step).max(0.0).sqrt();
@@ -659,6 +661,8 @@ fn reference_speed(speed_rad_s: f64) -> f64 {
 struct Influence {
     columns: usize,
     rows: Vec<f64>,
+    /// Z_S = Eᵀ Z, row-major.
+    rows_on_s: Vec<f64>,
     /// ZᵀZ (|S| × |S|, row-major): norms of Z c in O(|S|²).
     gram: Vec<f64>,
 }
@@ -686,7 +690,13 @@ impl Influence {
                 }
             }
         }
-        Influence { columns: s, rows, gram }
+        let rows_on_s = dofs.iter().flat_map(|&dof| rows[dof * s..(dof + 1) * s].to_vec()).collect();
+        Influence { columns: s, rows, rows_on_s, gram }
+    }
+
+    /// Z_S = Eᵀ Z, row-major (|S| × |S|).
+    fn rows_on(&self) -> &[f64] {
+        &self.rows_on_s
     }
 
     /// out = Zᵀ x.
