@@ -133,6 +133,26 @@ fn simulate_writes_the_time_history_and_picture() {
 }
 
 #[test]
+fn simulate_records_the_nodes_asked_for() {
+    let out = scratch_dir("watch");
+    let run = rubsim()
+        .args(["simulate", "--duration-s", "0.01", "--watch", "D4,L10,H5,rub_hpr", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let table = std::fs::read_to_string(out.join("response.csv")).unwrap();
+    let header = table.lines().next().unwrap();
+    for column in ["D4_x_m", "L10_theta_z_rad", "H5_y_m", "rub_hpr_H8_x_m"] {
+        assert!(header.contains(column), "{column} in {header}");
+    }
+    assert!(!header.contains("D1_x_m"));
+    let bad = rubsim().args(["simulate", "--watch", "L99"]).output().unwrap();
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("no node or disk named \"L99\""));
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
 fn simulate_rejects_bad_options() {
     for args in [
         vec!["simulate", "--dt", "-1e-5"],

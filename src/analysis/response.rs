@@ -75,6 +75,33 @@ pub fn default_watches(model: &Model) -> Vec<Watch> {
     watches
 }
 
+/// Watches by name: a disk's name (D4), a node label (L10, H5), or rub_lpr / rub_hpr for the rub nodes.
+pub fn watches_by_name(model: &Model, names: &[&str]) -> Result<Vec<Watch>, String> {
+    let defaults = default_watches(model);
+    names
+        .iter()
+        .map(|name| {
+            let name = name.trim();
+            if let Some(w) =
+                defaults.iter().find(|w| w.label == name || w.label.starts_with(&format!("{name}_")))
+            {
+                return Ok(w.clone());
+            }
+            model
+                .nodes
+                .iter()
+                .position(|n| n.label() == name)
+                .map(|node| Watch { label: name.to_string(), node })
+                .ok_or_else(|| {
+                    format!(
+                        "no node or disk named \"{name}\" (disks: {}; nodes: L1.., H1..)",
+                        model.disks.iter().map(|d| d.name.as_str()).collect::<Vec<_>>().join(", ")
+                    )
+                })
+        })
+        .collect()
+}
+
 /// Motion of one watched node over time.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct NodeHistory {

@@ -158,7 +158,11 @@ struct SimulateArgs {
     /// Record every n-th step in response.csv (Poincaré samples are always exact).
     #[arg(long, default_value_t = 8)]
     record_every: usize,
-    /// The watched node shown in the picture (a disk name, or rub_lpr_L15 / rub_hpr_H8).
+    /// Nodes recorded in response.csv and poincare.csv, comma separated: disk names (D1), node labels
+    /// (L10, H5) or rub_lpr / rub_hpr. Default: every disk and both rub nodes.
+    #[arg(long, value_delimiter = ',')]
+    watch: Vec<String>,
+    /// The recorded node shown in the picture.
     #[arg(long, default_value = "D4")]
     node: String,
 }

@@ -2,7 +2,7 @@
 
 use super::progress::Progress;
 use super::{SimulateArgs, load, picture, write};
-use rubsim::analysis::response::{Recording, SpeedProfile, default_watches, simulate};
+use rubsim::analysis::response::{Recording, SpeedProfile, default_watches, simulate, watches_by_name};
 use rubsim::model::Model;
 use rubsim::report::response::{poincare_table, response_svg, time_history_table};
 use rubsim::solve::newmark::{Newmark, NewmarkSettings};
@@ -56,7 +56,12 @@ pub fn run_simulate(args: &SimulateArgs) -> Result<(), Error> {
             TAU / fastest / args.steps_per_rev as f64
         }
     };
-    let watches = default_watches(&model);
+    let watches = if args.watch.is_empty() {
+        default_watches(&model)
+    } else {
+        let names: Vec<&str> = args.watch.iter().map(String::as_str).collect();
+        watches_by_name(&model, &names).map_err(|e| Error::Usage(format!("--watch: {e}")))?
+    };
     if !watches.iter().any(|w| w.label == args.node) {
         let known: Vec<&str> = watches.iter().map(|w| w.label.as_str()).collect();
         return Err(Error::Usage(format!("--node {}: not a watched node ({})", args.node, known.join(", "))));
