@@ -138,11 +138,7 @@ impl BandMatrix {
         for i in interior {
             let row: &[f64; W] = self.data[i * W..(i + 1) * W].try_into().expect("band row");
             let window: &[f64; W] = x[i - lower..i - lower + W].try_into().expect("band window");
-            let mut sum = [0.0; 4];
-            for k in 0..W {
-                sum[k % 4] += row[k] * window[k];
-            }
-            y[i] += scale * ((sum[0] + sum[1]) + (sum[2] + sum[3]));
+            y[i] += scale * dot(row, window);
         }
         self.mul_add_rows(scale, x, y, n - self.upper..n);
     }
@@ -165,11 +161,11 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 
 /// Σ a_k b_k for eight entries, four partial sums.
 fn fixed_dot(a: &[f64; 8], b: &[f64; 8]) -> f64 {
-    let mut sum = [0.0; 4];
-    for k in 0..8 {
-        sum[k % 4] += a[k] * b[k];
-    }
-    (sum[0] + sum[1]) + (sum[2] + sum[3])
+    let s0 = a[0] * b[0] + a[4] * b[4];
+    let s1 = a[1] * b[1] + a[5] * b[5];
+    let s2 = a[2] * b[2] + a[6] * b[6];
+    let s3 = a[3] * b[3] + a[7] * b[7];
+    (s0 + s1) + (s2 + s3)
 }
 
 /// A zero pivot was met: the matrix is singular (or needs pivoting).

@@ -714,8 +714,10 @@ impl Influence {
 
     /// uᵀ ZᵀZ v.
     fn gram_form(&self, u: &[f64], v: &[f64]) -> f64 {
-        let s = self.columns;
-        (0..s).map(|a| u[a] * (0..s).map(|b| self.gram[a * s + b] * v[b]).sum::<f64>()).sum()
+        if self.columns == 0 {
+            return 0.0;
+        }
+        self.gram.chunks_exact(self.columns).zip(u).map(|(row, ua)| ua * dot(row, v)).sum()
     }
 
     /// out += Z c.

@@ -38,12 +38,12 @@ impl SmallLu {
     /// LU with partial pivoting, in place.
     pub fn factor(&mut self) -> Result<(), Singular> {
         let n = self.n;
-        let a = &mut self.a;
         for k in 0..n {
-            let (mut best, mut size) = (k, a[k * n + k].abs());
+            let (mut best, mut size) = (k, self.a[k * n + k].abs());
             for i in k + 1..n {
-                if a[i * n + k].abs() > size {
-                    (best, size) = (i, a[i * n + k].abs());
+                let v = self.a[i * n + k].abs();
+                if v > size {
+                    (best, size) = (i, v);
                 }
             }
             if size == 0.0 || !size.is_finite() {
@@ -51,17 +51,18 @@ impl SmallLu {
             }
             self.pivots[k] = best;
             if best != k {
-                for j in 0..n {
-                    a.swap(k * n + j, best * n + j);
-                }
+                let (upper, lower) = self.a.split_at_mut(best * n);
+                upper[k * n..(k + 1) * n].swap_with_slice(&mut lower[..n]);
             }
-            let pivot = a[k * n + k];
-            for i in k + 1..n {
-                let l = a[i * n + k] / pivot;
-                a[i * n + k] = l;
+            let (top, bottom) = self.a.split_at_mut((k + 1) * n);
+            let pivot_row = &top[k * n..];
+            let pivot = pivot_row[k];
+            for row in bottom.chunks_exact_mut(n) {
+                let l = row[k] / pivot;
+                row[k] = l;
                 if l != 0.0 {
-                    for j in k + 1..n {
-                        a[i * n + j] -= l * a[k * n + j];
+                    for (x, p) in row[k + 1..].iter_mut().zip(&pivot_row[k + 1..]) {
+                        *x -= l * p;
                     }
                 }
             }
@@ -72,23 +73,17 @@ impl SmallLu {
     /// Solves with the factors, overwriting `b` with x.
     pub fn solve_in_place(&self, b: &mut [f64]) {
         let n = self.n;
-        let a = &self.a;
         for k in 0..n {
             b.swap(k, self.pivots[k]);
         }
-        for i in 0..n {
-            let mut sum = b[i];
-            for j in 0..i {
-                sum -= a[i * n + j] * b[j];
-            }
-            b[i] = sum;
+        for (i, row) in self.a.chunks_exact(n).enumerate() {
+            let (done, rest) = b.split_at_mut(i);
+            rest[0] -= row[..i].iter().zip(done.iter()).map(|(l, x)| l * x).sum::<f64>();
         }
-        for i in (0..n).rev() {
-            let mut sum = b[i];
-            for j in i + 1..n {
-                sum -= a[i * n + j] * b[j];
-            }
-            b[i] = sum / a[i * n + i];
+        for (i, row) in self.a.chunks_exact(n).enumerate().rev() {
+            let (head, tail) = b.split_at_mut(i + 1);
+            let sum: f64 = row[i + 1..].iter().zip(tail.iter()).map(|(u, x)| u * x).sum();
+            head[i] = (head[i] - sum) / row[i];
         }
     }
 }
