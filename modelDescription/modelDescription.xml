@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="rubsim" guid="{a49ae232-0683-6978-e953-66a7e79ff14b}" description="Counter-rotating aero-engine dual rotor with inter-shaft rub-impact: Timoshenko FE, coupled bending-torsion, Liu contact with Coulomb friction, Newmark-beta" author="rubsim" version="0.1.0" generationTool="rubsim 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="rubsim" guid="{ba06e045-8179-b391-3d33-013379d23232}" description="Counter-rotating aero-engine dual rotor with inter-shaft rub-impact: Timoshenko FE, coupled bending-torsion, Liu contact with Coulomb friction, Newmark-beta" author="rubsim" version="0.1.0" generationTool="rubsim 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="rubsim" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad/s">
@@ -65,16 +65,16 @@
       <Real start="0.0001" unit="kg.m" min="0.0" max="1.0"/>
     </ScalarVariable>
     <ScalarVariable name="unbalance_D2" valueReference="17" description="Unbalance m·e of D2 (the rotor file&apos;s unless set)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.0001" unit="kg.m" min="0.0" max="1.0"/>
+      <Real start="0.00015" unit="kg.m" min="0.0" max="1.0"/>
     </ScalarVariable>
     <ScalarVariable name="unbalance_D3" valueReference="18" description="Unbalance m·e of D3 (the rotor file&apos;s unless set)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.0001" unit="kg.m" min="0.0" max="1.0"/>
+      <Real start="0.00015" unit="kg.m" min="0.0" max="1.0"/>
     </ScalarVariable>
     <ScalarVariable name="unbalance_D4" valueReference="19" description="Unbalance m·e of D4 (the rotor file&apos;s unless set)" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.0001" unit="kg.m" min="0.0" max="1.0"/>
     </ScalarVariable>
     <ScalarVariable name="shaft_damping" valueReference="20" description="Stiffness-proportional Rayleigh damping β of the shafts (the rotor file&apos;s unless set)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="2e-5" unit="s" min="0.0" max="0.01"/>
+      <Real start="9e-5" unit="s" min="0.0" max="0.01"/>
     </ScalarVariable>
     <ScalarVariable name="time_step" valueReference="21" description="Largest internal Newmark step; DoStep takes equal substeps up to it" causality="parameter" variability="fixed" initial="exact">
       <Real start="2e-5" unit="s" min="1e-7" max="0.001"/>

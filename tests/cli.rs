@@ -197,3 +197,27 @@ fn sweep_writes_summary_and_pictures() {
     }
     let _ = std::fs::remove_dir_all(&out);
 }
+
+#[test]
+fn study_runs_every_case_and_writes_one_summary() {
+    let out = scratch_dir("study");
+    let run = rubsim()
+        .args(["study", "--friction", "0.1,0.2", "--coating-modulus-pa", "1e10", "--min-rpm", "5000"])
+        .args(["--max-rpm", "5600", "--points", "2", "--transient-revs", "10", "--record-revs", "10"])
+        .args(["--steps-per-rev", "256", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let summary = std::fs::read_to_string(out.join("study_summary.csv")).unwrap();
+    // Two cases (run in parallel), two speeds each, up and down, in the order of the arguments.
+    let rows: Vec<&str> = summary.lines().skip(1).collect();
+    assert_eq!(rows.len(), 2 * 4, "{summary}");
+    assert!(rows[..4].iter().all(|r| r.starts_with("\"μ = 0.1,")), "{summary}");
+    assert!(rows[4..].iter().all(|r| r.starts_with("\"μ = 0.2,")), "{summary}");
+    for case in ["mu0.1_E1e10", "mu0.2_E1e10"] {
+        assert!(out.join(case).join("rub_map.svg").exists(), "{case}");
+    }
+    assert!(out.join("study_rub_map.svg").exists());
+    let _ = std::fs::remove_dir_all(&out);
+}

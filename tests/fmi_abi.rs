@@ -110,6 +110,26 @@ fn checked_in_model_description_is_the_generated_one() {
 }
 
 #[test]
+fn parameter_start_values_are_the_default_rotors() {
+    // The model description advertises the default rotor's values as the parameters' starts; after
+    // initialization with no parameter set, every Real parameter reads back what the rotor file gave.
+    // A change of rotors/default.toml that forgets the variable table fails here.
+    let c = instantiate();
+    start(c, None);
+    for v in VARIABLES.iter().filter(|v| v.causality == rubsim::fmi::variables::Causality::Parameter) {
+        if let rubsim::fmi::variables::Kind::Real { start: Some(advertised), .. } = v.kind {
+            let actual = get_real(c, v.value_reference);
+            assert!(
+                (actual - advertised).abs() <= 1e-12 * advertised.abs(),
+                "{}: the model description says {advertised}, the default rotor gives {actual}",
+                v.name
+            );
+        }
+    }
+    unsafe { fmi2FreeInstance(c) };
+}
+
+#[test]
 fn platform_version_and_guid() {
     unsafe {
         assert_eq!(CStr::from_ptr(fmi2GetVersion()).to_str().unwrap(), "2.0");

@@ -2,8 +2,9 @@
 //!
 //! How it is decided:
 //! 1. **Period-n**: the smallest n ≤ `max_period` for which every sample repeats n samples later,
-//!    `max_k ‖P_{k+n} − P_k‖_∞ ≤ tolerance`, with each coordinate divided by its largest magnitude
-//!    over the window (so the tolerance is a fraction of the orbit's size). With |λ| = 6/5 the
+//!    `max_k ‖P_{k+n} − P_k‖_∞ ≤ tolerance · max_k ‖P_k‖_∞` (the tolerance is a fraction of the
+//!    orbit's size; the coordinates share one scale, so pass quantities of one kind, such as x and y
+//!    of a node: scaling y alone by its own small Poincaré value would magnify noise). With |λ| = 6/5 the
 //!    unbalance response without rub is period-5 (5 LPR revolutions are 6 HPR revolutions).
 //! 2. Otherwise the **0–1 test for chaos** (Gottwald & Melbourne, SIAM J. Appl. Dyn. Syst. 8 (2009),
 //!    the correlation method) on the first coordinate: K ≈ 0 for regular (quasi-periodic) motion,
@@ -93,15 +94,11 @@ pub fn classify(samples: &[Vec<f64>], max_period: usize, tolerance: f64) -> Moti
     MotionClass { motion, distinct_points, zero_one_k: k }
 }
 
-/// Each coordinate divided by its largest magnitude over the samples (coordinates that are zero
-/// throughout stay zero).
+/// All coordinates divided by the largest magnitude over the samples (zero samples stay zero).
 fn scale_by_size(samples: &[Vec<f64>]) -> Vec<Vec<f64>> {
-    let dims = samples.first().map_or(0, Vec::len);
-    let sizes: Vec<f64> = (0..dims).map(|d| samples.iter().map(|p| p[d].abs()).fold(0.0, f64::max)).collect();
-    samples
-        .iter()
-        .map(|p| p.iter().zip(&sizes).map(|(x, size)| if *size > 0.0 { x / size } else { 0.0 }).collect())
-        .collect()
+    let size = samples.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()));
+    let scale = if size > 0.0 { 1.0 / size } else { 0.0 };
+    samples.iter().map(|p| p.iter().map(|x| x * scale).collect()).collect()
 }
 
 /// K of the 0–1 test (correlation method) for a scalar series; NaN below 50 samples (the correlation

@@ -21,7 +21,7 @@ use std::fmt;
 pub enum SweepStart {
     /// From rest: speeds are independent (and run in parallel).
     Rest,
-    /// From the previous speed's final state, up the grid and back down.
+    /// From the previous speed's final state: up the grid, then back down from the run-up's end.
     Continuation,
 }
 
@@ -99,6 +99,9 @@ pub struct SweepSettings {
     /// displacement and its twist, the LPR torsion angle for an LPR disk).
     pub observed_disk: String,
     pub max_period: usize,
+    /// Periodicity tolerance of the motion classification, a fraction of the orbit size (see
+    /// [`classify`]): 5e-3 so that the last 0.1 % of a decaying transient does not read as quasi-periodic.
+    pub periodicity_tolerance: f64,
     /// Worker threads (0: all cores).
     pub threads: usize,
 }
@@ -118,6 +121,7 @@ impl SweepSettings {
             spectrum_samples_per_revolution: 32,
             observed_disk: "D4".into(),
             max_period: 24,
+            periodicity_tolerance: 5e-3,
             threads: 0,
         }
     }
@@ -138,6 +142,10 @@ pub struct SweepPoint {
     /// Poincaré samples of the observed disk: [x, y, θz, ẋ, ẏ, θ̇z].
     pub poincare: Vec<[f64; 6]>,
     pub motion: MotionClass,
+    /// Motion class of the relative lateral displacement at the rub section (LPR seal minus HPR
+    /// ring), which carries both rotors: period-5 without rub at |λ| = 6/5, where an LPR disk is
+    /// period-1 because the rotors only couple through the contact.
+    pub rub_section_motion: MotionClass,
     /// Spectrum of the observed disk's x.
     pub spectrum: Spectrum,
     /// Newton iterations per step over the whole point.
@@ -198,7 +206,11 @@ pub fn sweep(
                 .into(),
         ));
     }
-    let observer = Observer { disk_node: disk.node, clearance_m: rub.law.contact.clearance_m };
+    let observer = Observer {
+        disk_node: disk.node,
+        rub_nodes: [rub.lpr_node, rub.hpr_node],
+        clearance_m: rub.law.contact.clearance_m,
+    };
 
     let total = match settings.start {
         SweepStart::Rest => settings.speeds_rpm.len(),
@@ -247,37 +259,32 @@ pub fn sweep(
             all
         }
         SweepStart::Continuation => {
-            let run_direction = |direction: Direction| -> Result<Vec<SweepPoint>, SweepError> {
-                let mut newmark = Newmark::new(model, integrator);
-                let mut speeds = settings.speeds_rpm.clone();
-                if direction == Direction::Down {
-                    speeds.reverse();
-                }
-                let mut state: Option<State> = None;
-                let mut out = Vec::with_capacity(speeds.len());
+            // One run, as on a test rig: up the grid, then back down from where the run-up ended, so
+            // the down branch shows the hysteresis of the rub (a rub that started on the way up can
+            // persist below its onset speed). Sequential by nature; a parameter study runs its cases
+            // in parallel instead.
+            let mut newmark = Newmark::new(model, integrator);
+            let mut state: Option<State> = None;
+            let mut down = Vec::with_capacity(settings.speeds_rpm.len());
+            let mut all = Vec::with_capacity(2 * settings.speeds_rpm.len());
+            let legs = [
+                (Direction::Up, settings.speeds_rpm.clone()),
+                (Direction::Down, settings.speeds_rpm.iter().rev().copied().collect()),
+            ];
+            for (direction, speeds) in legs {
                 for rpm in speeds {
                     let (point, last) =
                         observer.point(model, &mut newmark, state.take(), rpm, direction, settings)?;
                     tick();
-                    out.push(point);
+                    match direction {
+                        Direction::Up => all.push(point),
+                        Direction::Down => down.push(point),
+                    }
                     state = Some(last);
                 }
-                if direction == Direction::Down {
-                    out.reverse();
-                }
-                Ok(out)
-            };
-            let (up, down) = if worker_count(settings.threads, 2) > 1 {
-                std::thread::scope(|scope| {
-                    let down = scope.spawn(|| run_direction(Direction::Down));
-                    let up = run_direction(Direction::Up);
-                    (up, down.join().expect("sweep worker panicked"))
-                })
-            } else {
-                (run_direction(Direction::Up), run_direction(Direction::Down))
-            };
-            let mut all = up?;
-            all.extend(down?);
+            }
+            down.reverse();
+            all.extend(down);
             all
         }
     };
@@ -295,6 +302,8 @@ fn worker_count(requested: usize, jobs: usize) -> usize {
 
 struct Observer {
     disk_node: usize,
+    /// LPR and HPR rub nodes.
+    rub_nodes: [usize; 2],
     clearance_m: f64,
 }
 
@@ -338,6 +347,7 @@ impl Observer {
         let (mut r_min, mut r_max, mut contact_steps, mut window_steps, mut max_force) =
             (f64::INFINITY, 0.0f64, 0usize, 0usize, 0.0f64);
         let mut poincare = Vec::new();
+        let mut rub_section_poincare = Vec::new();
         let decimation = settings.steps_per_revolution / settings.spectrum_samples_per_revolution;
         let mut spectrum_samples = Vec::new();
         let x_dof = model.free_dof(self.disk_node, Dof::X);
@@ -352,6 +362,8 @@ impl Observer {
             }
             if let Some(f) = revolution_crossing(before, after) {
                 poincare.push(node_state(model, self.disk_node, before, after, f));
+                let [lpr, hpr] = self.rub_nodes.map(|node| node_state(model, node, before, after, f));
+                rub_section_poincare.push(vec![lpr[0] - hpr[0], lpr[1] - hpr[1]]);
             }
             if window_steps.is_multiple_of(decimation) {
                 spectrum_samples.push(x_dof.map_or(0.0, |i| after.q[i]));
@@ -363,7 +375,9 @@ impl Observer {
 
         // Classify on the observed disk's lateral displacement, as the paper reads its Poincaré maps.
         let coordinates: Vec<Vec<f64>> = poincare.iter().map(|p| vec![p[0], p[1]]).collect();
-        let motion = classify(&coordinates, settings.max_period, 1e-3);
+        let motion = classify(&coordinates, settings.max_period, settings.periodicity_tolerance);
+        let rub_section_motion =
+            classify(&rub_section_poincare, settings.max_period, settings.periodicity_tolerance);
         let sample_rate = settings.spectrum_samples_per_revolution as f64 / revolution;
         let point = SweepPoint {
             lpr_speed_rpm: rpm,
@@ -375,6 +389,7 @@ impl Observer {
             max_normal_force_n: max_force,
             poincare,
             motion,
+            rub_section_motion,
             spectrum: amplitude_spectrum(&spectrum_samples, sample_rate),
             mean_iterations: iterations as f64 / steps.max(1) as f64,
         };

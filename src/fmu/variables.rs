@@ -190,13 +190,13 @@ pub static VARIABLES: [Variable; 47] = [
         "unbalance_D2",
         UNBALANCE + 1,
         "Unbalance m·e of D2 (the rotor file's unless set)",
-        bounded(1e-4, Some("kg.m"), 0.0, 1.0),
+        bounded(1.5e-4, Some("kg.m"), 0.0, 1.0),
     ),
     parameter(
         "unbalance_D3",
         UNBALANCE + 2,
         "Unbalance m·e of D3 (the rotor file's unless set)",
-        bounded(1e-4, Some("kg.m"), 0.0, 1.0),
+        bounded(1.5e-4, Some("kg.m"), 0.0, 1.0),
     ),
     parameter(
         "unbalance_D4",
@@ -208,7 +208,7 @@ pub static VARIABLES: [Variable; 47] = [
         "shaft_damping",
         SHAFT_DAMPING,
         "Stiffness-proportional Rayleigh damping β of the shafts (the rotor file's unless set)",
-        bounded(2e-5, Some("s"), 0.0, 1e-2),
+        bounded(9e-5, Some("s"), 0.0, 1e-2),
     ),
     parameter(
         "time_step",

@@ -2,7 +2,7 @@
 
 use super::plot::{FONT, HPR_COLOR, LPR_COLOR, error, range_of};
 use crate::analysis::motion::Motion;
-use crate::analysis::sweep::{Direction, RubType, SweepResult};
+use crate::analysis::sweep::{Direction, RubType, SweepPoint, SweepResult};
 use plotters::prelude::*;
 use std::fmt::Write;
 
@@ -11,6 +11,7 @@ pub fn summary_table(result: &SweepResult) -> String {
     let mut out = String::from(
         "lpr_speed_rpm,direction,r_min_m,r_max_m,clearance_m,rub_type,rub_code,contact_fraction,\
          max_normal_force_n,motion,distinct_poincare_points,zero_one_k,poincare_samples,\
+         rub_section_motion,rub_section_distinct_points,rub_section_zero_one_k,\
          peak1_hz,peak1_amplitude_m,peak2_hz,peak2_amplitude_m,peak3_hz,peak3_amplitude_m,mean_newton_iterations\n",
     );
     for p in &result.points {
@@ -26,7 +27,7 @@ pub fn summary_table(result: &SweepResult) -> String {
         }
         let _ = writeln!(
             out,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{}{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}{},{}",
             p.lpr_speed_rpm,
             p.direction,
             p.r_min_m,
@@ -40,6 +41,9 @@ pub fn summary_table(result: &SweepResult) -> String {
             p.motion.distinct_points,
             p.motion.zero_one_k,
             p.poincare.len(),
+            p.rub_section_motion.motion,
+            p.rub_section_motion.distinct_points,
+            p.rub_section_motion.zero_one_k,
             peak_columns,
             p.mean_iterations
         );
@@ -166,6 +170,15 @@ pub fn bifurcation_svg(result: &SweepResult, title: &str) -> Result<String, Stri
     Ok(svg)
 }
 
+fn short_motion(motion: Motion) -> String {
+    match motion {
+        Motion::Periodic { period } => format!("P{period}"),
+        Motion::QuasiPeriodic => "QP".to_string(),
+        Motion::Chaotic => "C".to_string(),
+        Motion::Aperiodic => "A".to_string(),
+    }
+}
+
 fn rub_color(rub: RubType) -> RGBColor {
     match rub {
         RubType::None => RGBColor(230, 245, 230),
@@ -175,8 +188,9 @@ fn rub_color(rub: RubType) -> RGBColor {
 }
 
 /// Rub-type map: r_max and r_min at the rub section against speed with the clearance, the background
-/// coloured by rub type and the motion class written along the top (P5 period-5, QP quasi-periodic,
-/// C chaotic, A aperiodic); one panel per sweep direction.
+/// coloured by rub type and the motion classes written along the top (P5 period-5, QP quasi-periodic,
+/// C chaotic, A aperiodic): the observed disk's in the first row, the rub section's relative
+/// displacement in the second; one panel per sweep direction.
 pub fn rub_map_svg(result: &SweepResult, title: &str) -> Result<String, String> {
     let (s0, s1) = speed_range(result);
     let um = 1e6;
@@ -202,7 +216,13 @@ pub fn rub_map_svg(result: &SweepResult, title: &str) -> Result<String, String> 
         for (panel, &direction) in panels.iter().zip(&directions) {
             let points: Vec<_> = result.points.iter().filter(|p| p.direction == direction).collect();
             let mut chart = ChartBuilder::on(panel)
-                .caption(format!("sweep {direction}"), (FONT, 16))
+                .caption(
+                    format!(
+                        "sweep {direction}  (motion: {} top row, rub section second row)",
+                        result.observed_disk
+                    ),
+                    (FONT, 16),
+                )
                 .margin(12)
                 .x_label_area_size(42)
                 .y_label_area_size(70)
@@ -263,23 +283,20 @@ pub fn rub_map_svg(result: &SweepResult, title: &str) -> Result<String, String> 
                 });
                 chart.draw_series(line.iter().map(|&d| Circle::new(d, 3, color.filled()))).map_err(error)?;
             }
-            let labels: Vec<_> = points
-                .iter()
-                .map(|p| {
-                    let short = match p.motion.motion {
-                        Motion::Periodic { period } => format!("P{period}"),
-                        Motion::QuasiPeriodic => "QP".to_string(),
-                        Motion::Chaotic => "C".to_string(),
-                        Motion::Aperiodic => "A".to_string(),
-                    };
+            // Two rows of motion classes: the observed disk on top, the rub section below it.
+            for (row, motion_of) in [
+                (0.03, (|p: &SweepPoint| p.motion.motion) as fn(&SweepPoint) -> Motion),
+                (0.08, |p: &SweepPoint| p.rub_section_motion.motion),
+            ] {
+                let labels = points.iter().map(|p| {
                     Text::new(
-                        short,
-                        (p.lpr_speed_rpm, v1 - 0.03 * (v1 - v0)),
+                        short_motion(motion_of(p)),
+                        (p.lpr_speed_rpm, v1 - row * (v1 - v0)),
                         (FONT, 11).into_font().color(&BLACK),
                     )
-                })
-                .collect();
-            chart.draw_series(labels).map_err(error)?;
+                });
+                chart.draw_series(labels).map_err(error)?;
+            }
             chart
                 .configure_series_labels()
                 .position(SeriesLabelPosition::LowerRight)

@@ -169,7 +169,7 @@ struct SimulateArgs {
 
 #[derive(Clone, Copy, ValueEnum)]
 enum Start {
-    /// Each speed from the previous speed's final state, up the grid and back down.
+    /// Each speed from the previous speed's final state: up the grid, then back down from the run-up's end (one sequential run; a study runs its cases in parallel)
     Continuation,
     /// Each speed from rest (independent, run in parallel).
     Rest,
@@ -184,7 +184,7 @@ struct SweepOptions {
     #[arg(long, default_value_t = 6500.0)]
     max_rpm: f64,
     /// Number of speeds.
-    #[arg(long, default_value_t = 41)]
+    #[arg(long, default_value_t = 21)]
     points: usize,
     /// How each speed starts.
     #[arg(long, value_enum, default_value_t = Start::Continuation)]
@@ -192,8 +192,9 @@ struct SweepOptions {
     /// LPR revolutions integrated and discarded at each speed.
     #[arg(long, default_value_t = 150)]
     transient_revs: usize,
-    /// LPR revolutions recorded at each speed.
-    #[arg(long, default_value_t = 100)]
+    /// LPR revolutions recorded at each speed (also the number of Poincaré samples: the 0–1 test for
+    /// chaos needs a few hundred to tell quasi-periodic from chaotic motion reliably).
+    #[arg(long, default_value_t = 300)]
     record_revs: usize,
     /// Time steps per LPR revolution.
     #[arg(long, default_value_t = 512)]

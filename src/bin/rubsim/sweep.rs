@@ -12,6 +12,8 @@ use rubsim::report::sweep::{
 use rubsim::solve::newmark::NewmarkSettings;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 fn settings(options: &SweepOptions) -> Result<SweepSettings, Error> {
     if !(options.min_rpm > 0.0 && options.max_rpm >= options.min_rpm && options.max_rpm.is_finite()) {
@@ -41,6 +43,55 @@ fn run_one(rotor: &RotorConfig, settings: &SweepSettings, label: &str) -> Result
     })?;
     progress.finish();
     Ok(result)
+}
+
+/// Runs the sweeps of a study with one progress line. A continuation sweep is one sequential run, so
+/// the cases share the cores (one worker a case); sweeps from rest are parallel inside and run in turn.
+fn run_cases(
+    cases: &[(String, String, RotorConfig)],
+    settings: &SweepSettings,
+) -> Result<Vec<SweepResult>, Error> {
+    let per_case = match settings.start {
+        SweepStart::Rest => settings.speeds_rpm.len(),
+        SweepStart::Continuation => 2 * settings.speeds_rpm.len(),
+    };
+    let total = (per_case * cases.len()) as f64;
+    let progress = Progress::new("study");
+    let done = AtomicUsize::new(0);
+    let tick = |_: usize, _: usize| {
+        progress.update((done.fetch_add(1, Ordering::Relaxed) + 1) as f64, total, "speeds")
+    };
+    let run = |rotor: &RotorConfig| -> Result<SweepResult, Error> {
+        let model = Model::new(rotor)?;
+        Ok(sweep(&model, NewmarkSettings::from(&rotor.integrator), settings, &tick)?)
+    };
+    let available = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let workers = if settings.threads == 0 { available } else { settings.threads };
+    let results: Vec<Result<SweepResult, Error>> =
+        if settings.start == SweepStart::Continuation && workers > 1 {
+            let next = AtomicUsize::new(0);
+            let slots: Vec<Mutex<Option<Result<SweepResult, Error>>>> =
+                cases.iter().map(|_| Mutex::new(None)).collect();
+            std::thread::scope(|scope| {
+                for _ in 0..workers.min(cases.len()) {
+                    scope.spawn(|| {
+                        loop {
+                            let i = next.fetch_add(1, Ordering::Relaxed);
+                            let Some((_, _, rotor)) = cases.get(i) else { break };
+                            *slots[i].lock().expect("study slot") = Some(run(rotor));
+                        }
+                    });
+                }
+            });
+            slots
+                .into_iter()
+                .map(|slot| slot.into_inner().expect("study slot").expect("every case ran"))
+                .collect()
+        } else {
+            cases.iter().map(|(_, _, rotor)| run(rotor)).collect()
+        };
+    progress.finish();
+    results.into_iter().collect()
 }
 
 /// Writes a sweep's tables and pictures into `dir`; returns the paths.
@@ -118,8 +169,7 @@ pub fn run_sweep(args: &SweepArgs) -> Result<(), Error> {
 pub fn run_study(args: &StudyArgs) -> Result<(), Error> {
     let base = load(&args.common)?;
     let settings = settings(&args.sweep)?;
-    let mut results: Vec<(String, SweepResult)> = Vec::new();
-    let mut written = Vec::new();
+    let mut cases: Vec<(String, String, RotorConfig)> = Vec::new();
     for &friction in &args.friction {
         for &modulus in &args.coating_modulus_pa {
             let rotor = base.with_overrides(&[
@@ -127,11 +177,15 @@ pub fn run_study(args: &StudyArgs) -> Result<(), Error> {
                 &format!("rub.coating_youngs_modulus_pa={modulus:e}"),
             ])?;
             let name = format!("mu{friction}_E{modulus:e}");
-            let title = format!("μ = {friction}, coating E = {modulus:.3e} Pa");
-            let result = run_one(&rotor, &settings, &format!("study {name}"))?;
-            written.extend(write_sweep(&args.common.out.join(&name), &result, args.sweep.max_order, &title)?);
-            results.push((title, result));
+            cases.push((name, format!("μ = {friction}, coating E = {modulus:.3e} Pa"), rotor));
         }
+    }
+    let swept = run_cases(&cases, &settings)?;
+    let mut written = Vec::new();
+    let mut results: Vec<(String, SweepResult)> = Vec::new();
+    for ((name, title, _), result) in cases.iter().zip(swept) {
+        written.extend(write_sweep(&args.common.out.join(name), &result, args.sweep.max_order, title)?);
+        results.push((title.clone(), result));
     }
     let mut summary = String::from("case,");
     let first_header = summary_table(&results[0].1);
