@@ -1,11 +1,15 @@
 //! Banded matrices and their LU factorisation without pivoting.
 //!
 //! The finite-element matrices couple only neighbouring nodes: with 5 DOFs a node every entry lies
-//! within 9 of the diagonal, and the two rotors share no node. A band LU costs O(n b²) to factor and
+//! within 8 of the diagonal, and the two rotors share no node. A band LU costs O(n b²) to factor and
 //! O(n b) to solve instead of O(n³) and O(n²). The Newmark iteration matrix
 //! J = M + γΔt(C + Ω_L G_L + Ω_H G_H) + βΔt² K has a positive definite symmetric part (M, K SPD, C PSD;
 //! the gyroscopic part is skew), for which elimination without pivoting is stable; it also keeps the
 //! fill-in inside the band.
+//!
+//! A [`BandMatrix`] is stored by diagonals, so that a product is 2b + 1 elementwise sweeps over
+//! contiguous memory (they vectorise); the [`BandLu`] factors are stored by rows, the order in which
+//! the triangular solves use them.
 //!
 //! ```
 //! use rubsim::solve::banded::{BandMatrix, BandLu};
@@ -20,9 +24,11 @@
 //! assert!(back.iter().zip([1.0, 2.0, 3.0]).all(|(b, r)| (b - r).abs() < 1e-14));
 //! ```
 
+use super::vector::dot;
 use faer::Mat;
 
-/// A square matrix stored by rows within its bands: row i holds columns i − lower ..= i + upper.
+/// A square matrix stored by diagonals within its bands: diagonal d (0 ..= lower + upper) holds the
+/// entries (i, i + d − lower), at d n + i.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BandMatrix {
     n: usize,
@@ -75,7 +81,7 @@ impl BandMatrix {
     }
 
     fn slot(&self, i: usize, j: usize) -> usize {
-        i * self.width() + (j + self.lower - i)
+        (j + self.lower - i) * self.n + i
     }
 
     /// The columns of row i inside the band.
@@ -103,69 +109,65 @@ impl BandMatrix {
         }
     }
 
-    /// y += scale · A x.
+    /// y += scale · A x, one diagonal at a time: y_i += scale · A(i, i + d − lower) · x_(i + d − lower).
     pub fn mul_add(&self, scale: f64, x: &[f64], y: &mut [f64]) {
-        // The finite-element bands are 17 wide (half bandwidth 8): a fixed-width kernel for them.
-        if self.lower == 8 && self.upper == 8 {
-            self.mul_add_fixed::<17>(scale, x, y);
-        } else {
-            self.mul_add_rows(scale, x, y, 0..self.n);
+        let n = self.n;
+        assert!(x.len() == n && y.len() == n, "sizes");
+        for d in 0..self.width() {
+            // Rows whose column i + d − lower exists.
+            let (first, last) = if d < self.lower { (self.lower - d, n) } else { (0, n - (d - self.lower)) };
+            if first >= last {
+                continue;
+            }
+            let diagonal = &self.data[d * n + first..d * n + last];
+            let columns = &x[first + d - self.lower..last + d - self.lower];
+            for ((yi, a), xj) in y[first..last].iter_mut().zip(diagonal).zip(columns) {
+                *yi += scale * (a * xj);
+            }
         }
-    }
-
-    /// Rows `rows` of y += scale · A x, any bandwidth.
-    fn mul_add_rows(&self, scale: f64, x: &[f64], y: &mut [f64], rows: std::ops::Range<usize>) {
-        let (n, lower, width) = (self.n, self.lower, self.width());
-        for i in rows {
-            // Row i holds columns i − lower ..= i + upper at offsets 0 .. width.
-            let first = i.saturating_sub(lower);
-            let last = (i + self.upper + 1).min(n);
-            let row = &self.data[i * width..(i + 1) * width];
-            let offset = first + lower - i;
-            y[i] += scale * dot(&row[offset..offset + (last - first)], &x[first..last]);
-        }
-    }
-
-    /// y += scale · A x for a band of width W: full rows with a fixed-size dot product, the first and
-    /// last few rows (cut by the matrix edge) generically.
-    fn mul_add_fixed<const W: usize>(&self, scale: f64, x: &[f64], y: &mut [f64]) {
-        let (n, lower) = (self.n, self.lower);
-        if n < W {
-            return self.mul_add_rows(scale, x, y, 0..n);
-        }
-        let interior = lower..n - self.upper;
-        self.mul_add_rows(scale, x, y, 0..lower);
-        for i in interior {
-            let row: &[f64; W] = self.data[i * W..(i + 1) * W].try_into().expect("band row");
-            let window: &[f64; W] = x[i - lower..i - lower + W].try_into().expect("band window");
-            y[i] += scale * dot(row, window);
-        }
-        self.mul_add_rows(scale, x, y, n - self.upper..n);
     }
 }
 
-/// Σ a_k b_k with four partial sums (vectorisable; the band rows are short).
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    let (mut s0, mut s1, mut s2, mut s3) = (0.0, 0.0, 0.0, 0.0);
-    let (a4, b4) = (a.chunks_exact(4), b.chunks_exact(4));
-    let (ra, rb) = (a4.remainder(), b4.remainder());
-    for (p, q) in a4.zip(b4) {
-        s0 += p[0] * q[0];
-        s1 += p[1] * q[1];
-        s2 += p[2] * q[2];
-        s3 += p[3] * q[3];
+/// y −= A x + B z for two matrices with the same bands, in one pass over each diagonal of both (the
+/// Newmark right-hand side C_t ṽ + K q̃: half the sweeps over y of two separate products).
+pub fn subtract_products(y: &mut [f64], a: &BandMatrix, x: &[f64], b: &BandMatrix, z: &[f64]) {
+    let (n, lower) = (a.n, a.lower);
+    assert_eq!((n, lower, a.upper), (b.n, b.lower, b.upper), "bands");
+    assert!(x.len() == n && z.len() == n && y.len() == n, "sizes");
+    for d in 0..a.width() {
+        let (first, last) = if d < lower { (lower - d, n) } else { (0, n - (d - lower)) };
+        if first >= last {
+            continue;
+        }
+        let (a_d, b_d) = (&a.data[d * n + first..d * n + last], &b.data[d * n + first..d * n + last]);
+        let (x_d, z_d) = (&x[first + d - lower..last + d - lower], &z[first + d - lower..last + d - lower]);
+        for (((yi, (ai, bi)), xj), zj) in y[first..last].iter_mut().zip(a_d.iter().zip(b_d)).zip(x_d).zip(z_d)
+        {
+            *yi -= ai * xj + bi * zj;
+        }
     }
-    let tail: f64 = ra.iter().zip(rb).map(|(p, q)| p * q).sum();
-    (s0 + s1) + (s2 + s3) + tail
 }
 
-/// Σ a_k b_k for eight entries, four partial sums.
-fn fixed_dot(a: &[f64; 8], b: &[f64; 8]) -> f64 {
-    let s0 = a[0] * b[0] + a[4] * b[4];
-    let s1 = a[1] * b[1] + a[5] * b[5];
-    let s2 = a[2] * b[2] + a[6] * b[6];
-    let s3 = a[3] * b[3] + a[7] * b[7];
-    (s0 + s1) + (s2 + s3)
+/// b − Σ_k l_k x_k with the last two terms subtracted last. In a triangular solve those multiply the
+/// two unknowns found just before, so the dependency from one unknown to the next is a multiply and a
+/// subtract instead of a whole dot product (the solve is a chain of 2n such steps, bound by latency).
+#[inline(always)]
+fn eliminate_newest_last(b: f64, l: &[f64], x: &[f64]) -> f64 {
+    match l.len() {
+        0 => b,
+        1 => b - l[0] * x[0],
+        m => ((b - dot(&l[..m - 2], &x[..m - 2])) - l[m - 2] * x[m - 2]) - l[m - 1] * x[m - 1],
+    }
+}
+
+/// b − Σ_k u_k x_k with the first two terms subtracted last (the newest unknowns of a backward solve).
+#[inline(always)]
+fn eliminate_newest_first(b: f64, u: &[f64], x: &[f64]) -> f64 {
+    match u.len() {
+        0 => b,
+        1 => b - u[0] * x[0],
+        _ => ((b - dot(&u[2..], &x[2..])) - u[1] * x[1]) - u[0] * x[0],
+    }
 }
 
 /// A zero pivot was met: the matrix is singular (or needs pivoting).
@@ -174,15 +176,45 @@ pub struct ZeroPivot {
     pub row: usize,
 }
 
-/// LU factors of a band matrix (unit lower L below the diagonal, U on and above it, in place).
+/// LU factors of a band matrix, stored by rows (row i holds columns i − lower ..= i + upper at offsets
+/// 0 .. width): unit lower L below the diagonal; above it U divided by its diagonal, whose inverse is
+/// kept apart, so the backward solve multiplies where it would divide.
 #[derive(Debug, Clone)]
 pub struct BandLu {
-    factors: BandMatrix,
+    factors: RowBand,
+    /// 1 / U_ii.
+    inverse_pivots: Vec<f64>,
+}
+
+/// Row-major band storage of the factors.
+#[derive(Debug, Clone)]
+struct RowBand {
+    n: usize,
+    lower: usize,
+    upper: usize,
+    data: Vec<f64>,
+}
+
+impl RowBand {
+    fn width(&self) -> usize {
+        self.lower + self.upper + 1
+    }
+
+    fn slot(&self, i: usize, j: usize) -> usize {
+        i * self.width() + (j + self.lower - i)
+    }
 }
 
 impl BandLu {
-    pub fn factor(mut a: BandMatrix) -> Result<BandLu, ZeroPivot> {
-        let n = a.n;
+    pub fn factor(matrix: BandMatrix) -> Result<BandLu, ZeroPivot> {
+        let (n, lower, upper) = (matrix.n, matrix.lower, matrix.upper);
+        let mut a = RowBand { n, lower, upper, data: vec![0.0; n * matrix.width()] };
+        for i in 0..n {
+            for j in matrix.columns(i) {
+                let slot = a.slot(i, j);
+                a.data[slot] = matrix.get(i, j);
+            }
+        }
         for k in 0..n {
             let pivot = a.data[a.slot(k, k)];
             if pivot == 0.0 || !pivot.is_finite() {
@@ -202,7 +234,16 @@ impl BandLu {
                 }
             }
         }
-        Ok(BandLu { factors: a })
+        // U = D Ũ with Ũ unit upper: x_i = b_i / U_ii − Σ_j Ũ_ij x_j.
+        let mut inverse_pivots = vec![0.0; n];
+        for (i, inverse) in inverse_pivots.iter_mut().enumerate() {
+            *inverse = 1.0 / a.data[a.slot(i, i)];
+            for j in i + 1..(i + a.upper + 1).min(n) {
+                let ij = a.slot(i, j);
+                a.data[ij] *= *inverse;
+            }
+        }
+        Ok(BandLu { factors: a, inverse_pivots })
     }
 
     pub fn size(&self) -> usize {
@@ -211,34 +252,55 @@ impl BandLu {
 
     /// Solves A x = b, overwriting b with x.
     pub fn solve_in_place(&self, b: &mut [f64]) {
-        let f = &self.factors;
-        let (n, lower, width) = (f.n, f.lower, f.width());
-        let full = |i: usize| f.lower == 8 && f.upper == 8 && i >= 8 && i + 8 < n;
-        // Row i of the band holds column j at offset j + lower − i.
-        for i in 0..n {
-            let row = &f.data[i * width..(i + 1) * width];
-            let (done, rest) = b.split_at_mut(i);
-            if full(i) {
-                let l: &[f64; 8] = row[..8].try_into().expect("L row");
-                let x: &[f64; 8] = done[i - 8..].try_into().expect("window");
-                rest[0] -= fixed_dot(l, x);
-            } else {
-                let first = i.saturating_sub(lower);
-                rest[0] -= dot(&row[first + lower - i..lower], &done[first..]);
-            }
+        // The finite-element bands (half bandwidth 8): fixed-size rows inside, where the band is whole.
+        if self.factors.lower == 8 && self.factors.upper == 8 && self.factors.n > 16 {
+            self.solve_fixed::<8, 17>(b);
+        } else {
+            self.solve_rows(b, 0..self.factors.n, 0..self.factors.n);
         }
-        for i in (0..n).rev() {
+    }
+
+    /// The forward sweep over `forward` rows and the backward sweep over `backward` rows, any band.
+    fn solve_rows(&self, b: &mut [f64], forward: std::ops::Range<usize>, backward: std::ops::Range<usize>) {
+        let f = &self.factors;
+        let (n, lower, upper, width) = (f.n, f.lower, f.upper, f.width());
+        // Row i of the band holds column j at offset j + lower − i.
+        for i in forward {
             let row = &f.data[i * width..(i + 1) * width];
+            let first = i.saturating_sub(lower);
+            let (done, rest) = b.split_at_mut(i);
+            rest[0] = eliminate_newest_last(rest[0], &row[first + lower - i..lower], &done[first..]);
+        }
+        for i in backward.rev() {
+            let row = &f.data[i * width..(i + 1) * width];
+            let last = (i + upper + 1).min(n);
             let (head, tail) = b.split_at_mut(i + 1);
-            let sum = if full(i) {
-                let u: &[f64; 8] = row[9..].try_into().expect("U row");
-                let x: &[f64; 8] = tail[..8].try_into().expect("window");
-                fixed_dot(u, x)
-            } else {
-                let last = (i + f.upper + 1).min(n);
-                dot(&row[lower + 1..lower + (last - i)], &tail[..last - i - 1])
-            };
-            head[i] = (head[i] - sum) / row[lower];
+            head[i] = eliminate_newest_first(
+                head[i] * self.inverse_pivots[i],
+                &row[lower + 1..lower + (last - i)],
+                &tail[..last - i - 1],
+            );
+        }
+    }
+
+    /// Both sweeps with half bandwidth H (row width W = 2H + 1): the rows cut by the matrix edge
+    /// generically, the others with fixed-size slices.
+    fn solve_fixed<const H: usize, const W: usize>(&self, b: &mut [f64]) {
+        let f = &self.factors;
+        let n = f.n;
+        // Forward: rows 0..H are cut on the left.
+        self.solve_rows(b, 0..H, 0..0);
+        for i in H..n {
+            let row: &[f64; W] = f.data[i * W..(i + 1) * W].try_into().expect("band row");
+            let window: &[f64; H] = b[i - H..i].try_into().expect("band window");
+            b[i] = eliminate_newest_last(b[i], &row[..H], window);
+        }
+        // Backward: rows n − H..n are cut on the right.
+        self.solve_rows(b, 0..0, n - H..n);
+        for i in (0..n - H).rev() {
+            let row: &[f64; W] = f.data[i * W..(i + 1) * W].try_into().expect("band row");
+            let window: &[f64; H] = b[i + 1..i + 1 + H].try_into().expect("band window");
+            b[i] = eliminate_newest_first(b[i] * self.inverse_pivots[i], &row[H + 1..], window);
         }
     }
 }

@@ -6,3 +6,4 @@ pub mod eigen;
 pub mod modal;
 pub mod newmark;
 pub mod small;
+pub mod vector;

@@ -35,8 +35,9 @@
 //! iteration limit, or that produces a non-finite number, fails with an error and leaves the state
 //! as it was.
 
-use super::banded::{BandLu, BandMatrix};
+use super::banded::{BandLu, BandMatrix, subtract_products};
 use super::small::SmallLu;
+use super::vector::dot;
 use crate::config::IntegratorConfig;
 use crate::model::Model;
 use crate::model::forces::{ForceEvaluation, NonlinearForces, RotorMotion};
@@ -481,8 +482,7 @@ impl Newmark {
             }
         };
         sc.residual.fill(0.0);
-        damping.mul_add(-1.0, &sc.v_pred, &mut sc.residual);
-        self.stiffness.mul_add(-1.0, &sc.q_pred, &mut sc.residual);
+        subtract_products(&mut sc.residual, damping, &sc.v_pred, &self.stiffness, &sc.q_pred);
         factorization.lu.solve_in_place(&mut sc.residual);
         let a_lin = &sc.residual;
         // ‖a‖² = ‖a_lin‖² + 2 fᵀ Zᵀa_lin + fᵀ ZᵀZ f and ‖Δa‖² = Δfᵀ ZᵀZ Δf: the convergence measure
@@ -656,11 +656,15 @@ fn reference_speed(speed_rad_s: f64) -> f64 {
     speed_rad_s.signum() * level.exp_m1()
 }
 
-/// Z = J⁻¹ E, the response of the linear system to a unit load on each DOF of S, stored by rows so
-/// that Z c is a run of short contiguous dot products.
+/// Z = J⁻¹ E, the response of the linear system to a unit load on each DOF of S, stored by columns:
+/// Zᵀx is |S| long dot products and Z c |S| sweeps of y += c_k z_k, both over contiguous memory.
 struct Influence {
-    columns: usize,
-    rows: Vec<f64>,
+    /// |S|.
+    count: usize,
+    /// n.
+    dofs: usize,
+    /// Column k at k n .. (k + 1) n.
+    columns: Vec<f64>,
     /// Z_S = Eᵀ Z, row-major.
     rows_on_s: Vec<f64>,
     /// ZᵀZ (|S| × |S|, row-major): norms of Z c in O(|S|²).
@@ -670,28 +674,23 @@ struct Influence {
 impl Influence {
     fn new(lu: &BandLu, dofs: &[usize]) -> Influence {
         let (n, s) = (lu.size(), dofs.len());
-        let mut rows = vec![0.0; n * s];
-        let mut column = vec![0.0; n];
-        for (k, &dof) in dofs.iter().enumerate() {
-            column.fill(0.0);
+        let mut columns = vec![0.0; n * s];
+        for (column, &dof) in columns.chunks_exact_mut(n).zip(dofs) {
             column[dof] = 1.0;
-            lu.solve_in_place(&mut column);
-            for (i, value) in column.iter().enumerate() {
-                rows[i * s + k] = *value;
-            }
+            lu.solve_in_place(column);
         }
         let mut gram = vec![0.0; s * s];
-        if s > 0 {
-            for row in rows.chunks_exact(s) {
-                for a in 0..s {
-                    for b in 0..s {
-                        gram[a * s + b] += row[a] * row[b];
-                    }
-                }
+        for a in 0..s {
+            for b in 0..s {
+                gram[a * s + b] = dot(&columns[a * n..(a + 1) * n], &columns[b * n..(b + 1) * n]);
             }
         }
-        let rows_on_s = dofs.iter().flat_map(|&dof| rows[dof * s..(dof + 1) * s].to_vec()).collect();
-        Influence { columns: s, rows, rows_on_s, gram }
+        let rows_on_s = dofs
+            .iter()
+            .flat_map(|&dof| (0..s).map(move |k| (k, dof)))
+            .map(|(k, dof)| columns[k * n + dof])
+            .collect();
+        Influence { count: s, dofs: n, columns, rows_on_s, gram }
     }
 
     /// Z_S = Eᵀ Z, row-major (|S| × |S|).
@@ -701,39 +700,31 @@ impl Influence {
 
     /// out = Zᵀ x.
     fn transpose_product(&self, x: &[f64], out: &mut [f64]) {
-        out.fill(0.0);
-        if self.columns == 0 {
-            return;
-        }
-        for (row, xi) in self.rows.chunks_exact(self.columns).zip(x) {
-            for (o, z) in out.iter_mut().zip(row) {
-                *o += z * xi;
-            }
+        for (o, column) in out.iter_mut().zip(self.columns.chunks_exact(self.dofs)) {
+            *o = dot(column, x);
         }
     }
 
     /// uᵀ ZᵀZ v.
     fn gram_form(&self, u: &[f64], v: &[f64]) -> f64 {
-        if self.columns == 0 {
+        if self.count == 0 {
             return 0.0;
         }
-        self.gram.chunks_exact(self.columns).zip(u).map(|(row, ua)| ua * dot(row, v)).sum()
+        self.gram.chunks_exact(self.count).zip(u).map(|(row, ua)| ua * dot(row, v)).sum()
     }
 
     /// out += Z c.
     fn add_product(&self, c: &[f64], out: &mut [f64]) {
-        if self.columns == 0 {
-            return;
-        }
-        for (o, row) in out.iter_mut().zip(self.rows.chunks_exact(self.columns)) {
-            *o += row.iter().zip(c).map(|(z, x)| z * x).sum::<f64>();
+        for (column, &ck) in self.columns.chunks_exact(self.dofs).zip(c) {
+            for (o, z) in out.iter_mut().zip(column) {
+                *o += ck * z;
+            }
         }
     }
 
     /// Z_S = Eᵀ Z.
     fn on(&self, dofs: &[usize]) -> DMatrix<f64> {
-        let s = self.columns;
-        DMatrix::from_fn(dofs.len(), s, |i, k| self.rows[dofs[i] * s + k])
+        DMatrix::from_fn(dofs.len(), self.count, |i, k| self.columns[k * self.dofs + dofs[i]])
     }
 }
 
@@ -741,10 +732,6 @@ fn gather(dofs: &[usize], full: &[f64], out: &mut [f64]) {
     for (o, &d) in out.iter_mut().zip(dofs) {
         *o = full[d];
     }
-}
-
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
 fn norm(x: &[f64]) -> f64 {
