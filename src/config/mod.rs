@@ -254,7 +254,7 @@ pub struct IntegratorConfig {
     /// β; 1/4 (average acceleration) is unconditionally stable.
     #[serde(default = "default_beta")]
     pub newmark_beta: f64,
-    /// Newton stops when ‖Δa‖ ≤ tolerance · (1 + ‖a‖).
+    /// Newton stops when ‖Δa‖ ≤ tolerance · (1 + ‖a_n‖), a_n the acceleration at the step's start.
     #[serde(default = "default_newton_tolerance")]
     pub newton_tolerance: f64,
     /// A step that needs more Newton iterations fails with an error.

@@ -31,7 +31,9 @@
 //! The speeds vary linearly within a step, so the rotor angles Θ = ∫Ω dt are exact (trapezoid) for
 //! the piecewise-linear speed profiles a run-up is made of.
 //!
-//! Stop: ‖Δa‖ ≤ tolerance · (1 + ‖a‖) (Euclidean norms). A step that does not converge within the
+//! Stop: ‖Δa‖ ≤ tolerance · (1 + ‖a_n‖), Euclidean norms, a_n the acceleration the step starts from
+//! (the scale of the step, known before it; with the converging ‖a‖ in its place the condensed path
+//! would need Zᵀa_lin, an n × |S| product a step, for no better test). A step that does not converge within the
 //! iteration limit, or that produces a non-finite number, fails with an error and leaves the state
 //! as it was.
 
@@ -91,7 +93,7 @@ pub struct State {
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct StepReport {
     pub iterations: usize,
-    /// ‖Δa‖ / (1 + ‖a‖) at the last iteration.
+    /// ‖Δa‖ / (1 + ‖a_n‖) at the last iteration.
     pub increment: f64,
     /// ‖R‖ at the last iterate, N (generalised).
     pub residual: f64,
@@ -186,8 +188,6 @@ struct Scratch {
     newton: SmallLu,
     /// g(f) = f − F, then the Newton step.
     newton_step: Vec<f64>,
-    /// Zᵀ a_lin, for ‖a‖ in O(|S|²).
-    zt_a_lin: Vec<f64>,
     /// For each DOF of S, the DOFs its force depends on (D's sparsity pattern).
     pattern: Vec<Vec<usize>>,
 }
@@ -230,7 +230,6 @@ impl Newmark {
                 jacobian: vec![0.0; s * s],
                 newton: SmallLu::new(s),
                 newton_step: vec![0.0; s],
-                zt_a_lin: vec![0.0; s],
                 pattern: forces.pattern(),
             },
             damping,
@@ -485,10 +484,9 @@ impl Newmark {
         subtract_products(&mut sc.residual, damping, &sc.v_pred, &self.stiffness, &sc.q_pred);
         factorization.lu.solve_in_place(&mut sc.residual);
         let a_lin = &sc.residual;
-        // ‖a‖² = ‖a_lin‖² + 2 fᵀ Zᵀa_lin + fᵀ ZᵀZ f and ‖Δa‖² = Δfᵀ ZᵀZ Δf: the convergence measure
-        // costs O(|S|²) an iteration, and a on all DOFs is formed once, at the end.
-        let a_lin_squared: f64 = a_lin.iter().map(|x| x * x).sum();
-        factorization.z.transpose_product(a_lin, &mut sc.zt_a_lin);
+        // ‖Δa‖² = Δfᵀ ZᵀZ Δf: the convergence measure costs O(|S|²) an iteration, and a on all DOFs
+        // is formed once, at the end. `sc.a` still holds the step's starting acceleration.
+        let scale = 1.0 + norm(&sc.a);
         let z_s = factorization.z.rows_on(); // Z_S row-major: (k, j) at k s + j
         let mut report = StepReport::default();
         for iteration in 1..=self.settings.max_iterations {
@@ -542,11 +540,7 @@ impl Newmark {
             for (f, df) in sc.force.iter_mut().zip(&sc.newton_step) {
                 *f -= df;
             }
-            let a_norm =
-                (a_lin_squared + 2.0 * dot(&sc.force, &sc.zt_a_lin) + z.gram_form(&sc.force, &sc.force))
-                    .max(0.0)
-                    .sqrt();
-            let relative = increment / (1.0 + a_norm);
+            let relative = increment / scale;
             report.increment = relative;
             if !relative.is_finite() {
                 return Err(StepError::NonFinite { time_s });
@@ -589,6 +583,8 @@ impl Newmark {
         sc.damping_now.add_scaled(rotors.speed_rad_s[0], &self.gyroscopic[0]);
         sc.damping_now.add_scaled(rotors.speed_rad_s[1], &self.gyroscopic[1]);
 
+        // The starting guess is the step's starting acceleration: the scale of the convergence test.
+        let scale = 1.0 + norm(&sc.a);
         let mut report = StepReport::default();
         for iteration in 1..=self.settings.max_iterations {
             for i in 0..sc.a.len() {
@@ -627,7 +623,7 @@ impl Newmark {
                 *ai -= yi;
                 increment += yi * yi;
             }
-            let relative = increment.sqrt() / (1.0 + norm(&sc.a));
+            let relative = increment.sqrt() / scale;
             report.iterations = iteration;
             report.increment = relative;
             if !relative.is_finite() {
@@ -696,13 +692,6 @@ impl Influence {
     /// Z_S = Eᵀ Z, row-major (|S| × |S|).
     fn rows_on(&self) -> &[f64] {
         &self.rows_on_s
-    }
-
-    /// out = Zᵀ x.
-    fn transpose_product(&self, x: &[f64], out: &mut [f64]) {
-        for (o, column) in out.iter_mut().zip(self.columns.chunks_exact(self.dofs)) {
-            *o = dot(column, x);
-        }
     }
 
     /// uᵀ ZᵀZ v.
