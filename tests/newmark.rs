@@ -426,7 +426,11 @@ fn band_lu_matches_a_dense_solve() {
     let (lower, upper) = BandMatrix::bandwidths(&dense);
     // Neighbouring nodes only: x of one node couples θy of the next at most, 8 DOFs away.
     assert_eq!((lower, upper), (8, 8));
-    let lu = BandLu::factor(BandMatrix::from_dense(&dense, lower, upper)).unwrap();
+    let mut lu = BandLu::factor(BandMatrix::from_dense(&dense, lower, upper)).unwrap();
+    // It falls apart into independent blocks: bending and torsion of each rotor (the two lateral
+    // planes are joined by the gyroscopic terms at speed). 84 + 20 free DOFs on the LPR (bearings and
+    // the drive hold 4 + 1), 36 + 8 on the HPR.
+    assert_eq!(lu.block_sizes(), vec![84, 36, 20, 8]);
     let rhs: Vec<f64> = (0..model.dof_count()).map(|i| (i as f64 * 0.1).cos()).collect();
     let mut x = rhs.clone();
     lu.solve_in_place(&mut x);

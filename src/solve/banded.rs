@@ -16,7 +16,7 @@
 //! let mut a = BandMatrix::zeros(3, 1, 1);
 //! for i in 0..3 { a.add(i, i, 4.0); }
 //! for i in 0..2 { a.add(i, i + 1, 1.0); a.add(i + 1, i, -1.0); }
-//! let lu = BandLu::factor(a.clone()).unwrap();
+//! let mut lu = BandLu::factor(a.clone()).unwrap();
 //! let mut x = vec![1.0, 2.0, 3.0];
 //! lu.solve_in_place(&mut x);
 //! let mut back = vec![0.0; 3];
@@ -176,17 +176,39 @@ pub struct ZeroPivot {
     pub row: usize,
 }
 
-/// LU factors of a band matrix, stored by rows (row i holds columns i − lower ..= i + upper at offsets
-/// 0 .. width): unit lower L below the diagonal; above it U divided by its diagonal, whose inverse is
-/// kept apart, so the backward solve multiplies where it would divide.
+/// LU factors of a band matrix, split into its independent blocks.
+///
+/// The rows and columns of a finite-element matrix fall apart into groups that never meet: here the
+/// two rotors (no inter-shaft bearing) and, within each, bending and torsion (coupled only by the
+/// nonlinear forces). Each group, in its original order, is a band of its own, narrower than the whole
+/// (bending DOFs of neighbouring nodes lie within 7 of each other, torsion DOFs within 1). A triangular
+/// solve is a chain of dependent steps; the blocks' chains are independent and are run side by side,
+/// a row of each in turn, so the processor overlaps them: the solve takes about as long as the longest
+/// block instead of the whole matrix.
+///
+/// Each block is stored by rows (row i holds columns i − lower ..= i + upper at offsets 0 .. width):
+/// unit lower L below the diagonal; above it U divided by its diagonal, whose inverse is kept apart,
+/// so the backward solve multiplies where it would divide.
 #[derive(Debug, Clone)]
 pub struct BandLu {
+    n: usize,
+    blocks: Vec<Block>,
+    /// The right-hand side gathered block by block.
+    work: Vec<f64>,
+}
+
+/// One independent block: its DOFs (ascending) and factors.
+#[derive(Debug, Clone)]
+struct Block {
+    dofs: Vec<usize>,
+    /// Offset of the block in [`BandLu::work`].
+    offset: usize,
     factors: RowBand,
     /// 1 / U_ii.
     inverse_pivots: Vec<f64>,
 }
 
-/// Row-major band storage of the factors.
+/// Row-major band storage.
 #[derive(Debug, Clone)]
 struct RowBand {
     n: usize,
@@ -203,104 +225,199 @@ impl RowBand {
     fn slot(&self, i: usize, j: usize) -> usize {
         i * self.width() + (j + self.lower - i)
     }
-}
 
-impl BandLu {
-    pub fn factor(matrix: BandMatrix) -> Result<BandLu, ZeroPivot> {
-        let (n, lower, upper) = (matrix.n, matrix.lower, matrix.upper);
-        let mut a = RowBand { n, lower, upper, data: vec![0.0; n * matrix.width()] };
-        for i in 0..n {
-            for j in matrix.columns(i) {
-                let slot = a.slot(i, j);
-                a.data[slot] = matrix.get(i, j);
-            }
-        }
+    /// LU without pivoting in place, then U scaled to unit diagonal; returns 1 / U_ii.
+    fn factor(&mut self) -> Result<Vec<f64>, usize> {
+        let n = self.n;
         for k in 0..n {
-            let pivot = a.data[a.slot(k, k)];
+            let pivot = self.data[self.slot(k, k)];
             if pivot == 0.0 || !pivot.is_finite() {
-                return Err(ZeroPivot { row: k });
+                return Err(k);
             }
-            for i in k + 1..(k + a.lower + 1).min(n) {
-                let ik = a.slot(i, k);
-                let l = a.data[ik] / pivot;
-                a.data[ik] = l;
+            for i in k + 1..(k + self.lower + 1).min(n) {
+                let ik = self.slot(i, k);
+                let l = self.data[ik] / pivot;
+                self.data[ik] = l;
                 if l == 0.0 {
                     continue;
                 }
-                for j in k + 1..(k + a.upper + 1).min(n) {
-                    let kj = a.data[a.slot(k, j)];
-                    let ij = a.slot(i, j);
-                    a.data[ij] -= l * kj;
+                for j in k + 1..(k + self.upper + 1).min(n) {
+                    let kj = self.data[self.slot(k, j)];
+                    let ij = self.slot(i, j);
+                    self.data[ij] -= l * kj;
                 }
             }
         }
         // U = D Ũ with Ũ unit upper: x_i = b_i / U_ii − Σ_j Ũ_ij x_j.
         let mut inverse_pivots = vec![0.0; n];
         for (i, inverse) in inverse_pivots.iter_mut().enumerate() {
-            *inverse = 1.0 / a.data[a.slot(i, i)];
-            for j in i + 1..(i + a.upper + 1).min(n) {
-                let ij = a.slot(i, j);
-                a.data[ij] *= *inverse;
+            *inverse = 1.0 / self.data[self.slot(i, i)];
+            for j in i + 1..(i + self.upper + 1).min(n) {
+                let ij = self.slot(i, j);
+                self.data[ij] *= *inverse;
             }
         }
-        Ok(BandLu { factors: a, inverse_pivots })
+        Ok(inverse_pivots)
+    }
+
+    /// Forward row i of L y = b (unit L), on x = the block's gathered vector.
+    #[inline(always)]
+    fn forward_row(&self, i: usize, x: &mut [f64]) {
+        // Rows where the band is whole, for the bandwidths the finite elements give (bending 7 or 8,
+        // torsion 1), with fixed-size rows: the generic row's slicing costs more than its arithmetic.
+        match self.lower {
+            1 if i >= 1 => self.forward_row_fixed::<1>(i, x),
+            7 if i >= 7 => self.forward_row_fixed::<7>(i, x),
+            8 if i >= 8 => self.forward_row_fixed::<8>(i, x),
+            _ => {
+                let width = self.width();
+                let row = &self.data[i * width..(i + 1) * width];
+                let first = i.saturating_sub(self.lower);
+                let (done, rest) = x.split_at_mut(i);
+                rest[0] =
+                    eliminate_newest_last(rest[0], &row[first + self.lower - i..self.lower], &done[first..]);
+            }
+        }
+    }
+
+    #[inline(always)]
+    fn forward_row_fixed<const H: usize>(&self, i: usize, x: &mut [f64]) {
+        let start = i * self.width();
+        let row: &[f64; H] = self.data[start..start + H].try_into().expect("band row");
+        let window: &[f64; H] = x[i - H..i].try_into().expect("band window");
+        x[i] = eliminate_newest_last(x[i], row, window);
+    }
+
+    /// Backward row i of Ũ x = D⁻¹ y.
+    #[inline(always)]
+    fn backward_row(&self, i: usize, inverse_pivot: f64, x: &mut [f64]) {
+        match self.upper {
+            1 if i + 1 < self.n => self.backward_row_fixed::<1>(i, inverse_pivot, x),
+            7 if i + 7 < self.n => self.backward_row_fixed::<7>(i, inverse_pivot, x),
+            8 if i + 8 < self.n => self.backward_row_fixed::<8>(i, inverse_pivot, x),
+            _ => {
+                let width = self.width();
+                let row = &self.data[i * width..(i + 1) * width];
+                let last = (i + self.upper + 1).min(self.n);
+                let (head, tail) = x.split_at_mut(i + 1);
+                head[i] = eliminate_newest_first(
+                    head[i] * inverse_pivot,
+                    &row[self.lower + 1..self.lower + (last - i)],
+                    &tail[..last - i - 1],
+                );
+            }
+        }
+    }
+
+    #[inline(always)]
+    fn backward_row_fixed<const H: usize>(&self, i: usize, inverse_pivot: f64, x: &mut [f64]) {
+        let start = i * self.width() + self.lower + 1;
+        let row: &[f64; H] = self.data[start..start + H].try_into().expect("band row");
+        let window: &[f64; H] = x[i + 1..i + 1 + H].try_into().expect("band window");
+        x[i] = eliminate_newest_first(x[i] * inverse_pivot, row, window);
+    }
+}
+
+impl BandLu {
+    pub fn factor(matrix: BandMatrix) -> Result<BandLu, ZeroPivot> {
+        let n = matrix.n;
+        // Connected components of the matrix graph (union–find over the nonzero entries).
+        let mut parent: Vec<usize> = (0..n).collect();
+        fn root(parent: &mut [usize], mut i: usize) -> usize {
+            while parent[i] != i {
+                parent[i] = parent[parent[i]];
+                i = parent[i];
+            }
+            i
+        }
+        for i in 0..n {
+            for j in matrix.columns(i) {
+                if matrix.get(i, j) != 0.0 {
+                    let (a, b) = (root(&mut parent, i), root(&mut parent, j));
+                    parent[a.max(b)] = a.min(b);
+                }
+            }
+        }
+        let mut groups: Vec<Vec<usize>> = Vec::new();
+        let mut group_of_root = vec![usize::MAX; n];
+        for i in 0..n {
+            let r = root(&mut parent, i);
+            if group_of_root[r] == usize::MAX {
+                group_of_root[r] = groups.len();
+                groups.push(Vec::new());
+            }
+            groups[group_of_root[r]].push(i);
+        }
+        let mut blocks = Vec::with_capacity(groups.len());
+        let mut offset = 0;
+        for dofs in groups {
+            let m = dofs.len();
+            // Local band: how far apart (in the block's own numbering) coupled DOFs lie.
+            let local = |dof: usize| dofs.binary_search(&dof).ok();
+            let (mut lower, mut upper) = (0, 0);
+            for (li, &i) in dofs.iter().enumerate() {
+                for j in matrix.columns(i) {
+                    if let Some(lj) = local(j).filter(|_| matrix.get(i, j) != 0.0) {
+                        lower = lower.max(li.saturating_sub(lj));
+                        upper = upper.max(lj.saturating_sub(li));
+                    }
+                }
+            }
+            let mut factors = RowBand { n: m, lower, upper, data: vec![0.0; m * (lower + upper + 1)] };
+            for (li, &i) in dofs.iter().enumerate() {
+                for j in matrix.columns(i) {
+                    if let Some(lj) = local(j).filter(|_| matrix.get(i, j) != 0.0) {
+                        let slot = factors.slot(li, lj);
+                        factors.data[slot] = matrix.get(i, j);
+                    }
+                }
+            }
+            let inverse_pivots = factors.factor().map_err(|k| ZeroPivot { row: dofs[k] })?;
+            blocks.push(Block { dofs, offset, factors, inverse_pivots });
+            offset += m;
+        }
+        // Longest blocks first: they set the pace of the interleaved sweeps.
+        blocks.sort_by_key(|b| std::cmp::Reverse(b.dofs.len()));
+        Ok(BandLu { n, blocks, work: vec![0.0; n] })
     }
 
     pub fn size(&self) -> usize {
-        self.factors.n
+        self.n
+    }
+
+    /// The independent blocks' sizes, longest first.
+    pub fn block_sizes(&self) -> Vec<usize> {
+        self.blocks.iter().map(|b| b.dofs.len()).collect()
     }
 
     /// Solves A x = b, overwriting b with x.
-    pub fn solve_in_place(&self, b: &mut [f64]) {
-        // The finite-element bands (half bandwidth 8): fixed-size rows inside, where the band is whole.
-        if self.factors.lower == 8 && self.factors.upper == 8 && self.factors.n > 16 {
-            self.solve_fixed::<8, 17>(b);
-        } else {
-            self.solve_rows(b, 0..self.factors.n, 0..self.factors.n);
+    pub fn solve_in_place(&mut self, b: &mut [f64]) {
+        assert_eq!(b.len(), self.n, "right-hand side size");
+        let work = &mut self.work;
+        for block in &self.blocks {
+            for (w, &dof) in work[block.offset..].iter_mut().zip(&block.dofs) {
+                *w = b[dof];
+            }
         }
-    }
-
-    /// The forward sweep over `forward` rows and the backward sweep over `backward` rows, any band.
-    fn solve_rows(&self, b: &mut [f64], forward: std::ops::Range<usize>, backward: std::ops::Range<usize>) {
-        let f = &self.factors;
-        let (n, lower, upper, width) = (f.n, f.lower, f.upper, f.width());
-        // Row i of the band holds column j at offset j + lower − i.
-        for i in forward {
-            let row = &f.data[i * width..(i + 1) * width];
-            let first = i.saturating_sub(lower);
-            let (done, rest) = b.split_at_mut(i);
-            rest[0] = eliminate_newest_last(rest[0], &row[first + lower - i..lower], &done[first..]);
+        let longest = self.blocks.first().map_or(0, |b| b.dofs.len());
+        // Row t of every block in turn (forward), then row len − 1 − t (backward).
+        for t in 0..longest {
+            for block in self.blocks.iter().take_while(|b| b.dofs.len() > t) {
+                let x = &mut work[block.offset..block.offset + block.dofs.len()];
+                block.factors.forward_row(t, x);
+            }
         }
-        for i in backward.rev() {
-            let row = &f.data[i * width..(i + 1) * width];
-            let last = (i + upper + 1).min(n);
-            let (head, tail) = b.split_at_mut(i + 1);
-            head[i] = eliminate_newest_first(
-                head[i] * self.inverse_pivots[i],
-                &row[lower + 1..lower + (last - i)],
-                &tail[..last - i - 1],
-            );
+        for t in 0..longest {
+            for block in self.blocks.iter().take_while(|b| b.dofs.len() > t) {
+                let m = block.dofs.len();
+                let x = &mut work[block.offset..block.offset + m];
+                block.factors.backward_row(m - 1 - t, block.inverse_pivots[m - 1 - t], x);
+            }
         }
-    }
-
-    /// Both sweeps with half bandwidth H (row width W = 2H + 1): the rows cut by the matrix edge
-    /// generically, the others with fixed-size slices.
-    fn solve_fixed<const H: usize, const W: usize>(&self, b: &mut [f64]) {
-        let f = &self.factors;
-        let n = f.n;
-        // Forward: rows 0..H are cut on the left.
-        self.solve_rows(b, 0..H, 0..0);
-        for i in H..n {
-            let row: &[f64; W] = f.data[i * W..(i + 1) * W].try_into().expect("band row");
-            let window: &[f64; H] = b[i - H..i].try_into().expect("band window");
-            b[i] = eliminate_newest_last(b[i], &row[..H], window);
-        }
-        // Backward: rows n − H..n are cut on the right.
-        self.solve_rows(b, 0..0, n - H..n);
-        for i in (0..n - H).rev() {
-            let row: &[f64; W] = f.data[i * W..(i + 1) * W].try_into().expect("band row");
-            let window: &[f64; H] = b[i + 1..i + 1 + H].try_into().expect("band window");
-            b[i] = eliminate_newest_first(b[i] * self.inverse_pivots[i], &row[H + 1..], window);
+        for block in &self.blocks {
+            for (w, &dof) in work[block.offset..].iter().zip(&block.dofs) {
+                b[dof] = *w;
+            }
         }
     }
 }

@@ -289,12 +289,12 @@ impl Newmark {
         sc.v_pred.copy_from_slice(&state.v);
         sc.a.copy_from_slice(&state.a);
         // With q and q̇ given, the Newton matrix is M alone.
-        let factorization = match self.mass_factorization.take() {
+        let mut factorization = match self.mass_factorization.take() {
             Some(f) => f,
             None => {
-                let lu = BandLu::factor(self.mass.clone())
+                let mut lu = BandLu::factor(self.mass.clone())
                     .map_err(|_| StepError::SingularMatrix { time_s: state.time_s })?;
-                let z = Influence::new(&lu, self.forces.dofs());
+                let z = Influence::new(&mut lu, self.forces.dofs());
                 Factorization {
                     dt: 0.0,
                     speeds: [0.0; 2],
@@ -307,7 +307,7 @@ impl Newmark {
         };
         self.scratch.force.copy_from_slice(&state.nonlinear_forces);
         let result = self.solve_condensed(
-            &factorization,
+            &mut factorization,
             &state.rotors,
             state.rub_approach_speed_m_s,
             0.0,
@@ -359,16 +359,16 @@ impl Newmark {
             sc.v_pred[i] = state.v[i] + (1.0 - gamma) * dt * state.a[i];
         }
         sc.a.copy_from_slice(&state.a);
-        let factorization = self.factorization.take().expect("ensured");
+        let mut factorization = self.factorization.take().expect("ensured");
         let (c_q, c_v, approach) = (beta * dt * dt, gamma * dt, state.rub_approach_speed_m_s);
         // The condensed path needs J at exactly this step's speeds; otherwise (a run-up between
         // refactorisations) iterate on the full residual.
         let condensed = factorization.speeds == end_speeds_rad_s && !self.reference_path;
         let result = if condensed {
             self.scratch.force.copy_from_slice(&state.nonlinear_forces);
-            self.solve_condensed(&factorization, &rotors, approach, c_q, c_v, time_s)
+            self.solve_condensed(&mut factorization, &rotors, approach, c_q, c_v, time_s)
         } else {
-            self.solve_acceleration(&factorization, &rotors, approach, c_q, c_v, time_s)
+            self.solve_acceleration(&mut factorization, &rotors, approach, c_q, c_v, time_s)
         };
         self.factorization = Some(factorization);
         let mut report = result?;
@@ -439,8 +439,8 @@ impl Newmark {
         j.add_scaled(gamma * dt, &self.damping);
         j.add_scaled(gamma * dt * speeds[0], &self.gyroscopic[0]);
         j.add_scaled(gamma * dt * speeds[1], &self.gyroscopic[1]);
-        let lu = BandLu::factor(j).map_err(|_| StepError::SingularMatrix { time_s })?;
-        let z = Influence::new(&lu, self.forces.dofs());
+        let mut lu = BandLu::factor(j).map_err(|_| StepError::SingularMatrix { time_s })?;
+        let z = Influence::new(&mut lu, self.forces.dofs());
         let mut damping_total = self.damping.clone();
         damping_total.add_scaled(speeds[0], &self.gyroscopic[0]);
         damping_total.add_scaled(speeds[1], &self.gyroscopic[1]);
@@ -460,7 +460,7 @@ impl Newmark {
     /// `scratch.v_pred`; q = q̃ + c_q a and q̇ = ṽ + c_v a. The result is left in `scratch`.
     fn solve_condensed(
         &mut self,
-        factorization: &Factorization,
+        factorization: &mut Factorization,
         rotors: &RotorMotion,
         approach_speed: Option<f64>,
         c_q: f64,
@@ -568,7 +568,7 @@ impl Newmark {
     /// in `scratch.q_pred`, `scratch.v_pred`; q = q̃ + c_q a and q̇ = ṽ + c_v a.
     fn solve_acceleration(
         &mut self,
-        factorization: &Factorization,
+        factorization: &mut Factorization,
         rotors: &RotorMotion,
         approach_speed: Option<f64>,
         c_q: f64,
@@ -668,7 +668,7 @@ struct Influence {
 }
 
 impl Influence {
-    fn new(lu: &BandLu, dofs: &[usize]) -> Influence {
+    fn new(lu: &mut BandLu, dofs: &[usize]) -> Influence {
         let (n, s) = (lu.size(), dofs.len());
         let mut columns = vec![0.0; n * s];
         for (column, &dof) in columns.chunks_exact_mut(n).zip(dofs) {

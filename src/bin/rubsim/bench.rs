@@ -57,14 +57,18 @@ pub fn run_bench(args: &BenchArgs) -> Result<(), Error> {
     let mut settings = SweepSettings::new(4500.0, 6500.0, args.sweep_points, SweepStart::Rest);
     settings.transient_revolutions = args.sweep_revs;
     settings.record_revolutions = args.sweep_revs;
+    settings.steps_per_revolution = args.sweep_steps_per_rev;
+    settings.spectrum_samples_per_revolution =
+        [32, 16, 8, 4, 2, 1].into_iter().find(|n| args.sweep_steps_per_rev.is_multiple_of(*n)).unwrap_or(1);
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
     let started = Instant::now();
-    sweep(&model, integrator, &settings, &|_, _| {})?;
+    let result = sweep(&model, integrator, &settings, &|_, _| {})?;
     let sweep_wall = started.elapsed().as_secs_f64();
-    let steps = args.sweep_points * 2 * args.sweep_revs * settings.steps_per_revolution;
+    let steps = settings.speeds_rpm.len() * 2 * args.sweep_revs * settings.steps_per_revolution;
+    let rubbing = result.points.iter().filter(|p| p.max_normal_force_n > 0.0).count();
     println!(
-        "  sweep: {} speeds 4500–6500 rpm from rest, {} + {} revolutions at {} steps/rev ({steps} steps) \
-         on {threads} threads: {sweep_wall:.1} s wall ({:.2} µs/step/thread)",
+        "  bifurcation sweep: {} speeds 4500–6500 rpm from rest ({rubbing} rubbing), {} + {} revolutions \
+         at {} steps/rev ({steps} steps) on {threads} threads: {sweep_wall:.1} s wall ({:.2} µs/step/thread)",
         settings.speeds_rpm.len(),
         args.sweep_revs,
         args.sweep_revs,

@@ -246,12 +246,16 @@ struct BenchArgs {
     /// Timed steps (after as many warm-up steps).
     #[arg(long, default_value_t = 100_000)]
     steps: usize,
-    /// Speeds of the timed sweep (from rest, 4500–6500 rpm, all cores).
-    #[arg(long, default_value_t = 50)]
+    /// Speeds of the timed bifurcation sweep (from rest, 4500–6500 rpm, all cores).
+    #[arg(long, default_value_t = 200)]
     sweep_points: usize,
-    /// Transient and recorded revolutions per speed of the timed sweep.
-    #[arg(long, default_value_t = 50)]
+    /// Transient and recorded revolutions per speed of the timed sweep (each).
+    #[arg(long, default_value_t = 100)]
     sweep_revs: usize,
+    /// Time steps per LPR revolution in the timed sweep (256: Δt = 4.3e-5 s at 5600 rpm, 38 steps per
+    /// period of the 630 Hz contact oscillation of a rub node).
+    #[arg(long, default_value_t = 256)]
+    sweep_steps_per_rev: usize,
 }
 
 #[derive(Args)]

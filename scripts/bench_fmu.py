@@ -1,0 +1,91 @@
+#!/usr/bin/env python3
+"""FMU DoStep overhead through fmpy: the same simulated segment of continuous rub run at a 1e-4 s
+communication step and in one DoStep, with the FMU's internal step at 1e-5 s.
+
+    .venv/bin/python scripts/bench_fmu.py target/rubsim.fmu [--segment 0.2]
+
+The rotor runs at 5600 rpm LPR (the `rubsim bench` case) from rest for a warm-up second, by which time
+it rubs continuously; the state is saved there (fmi2GetFMUstate). The segment is then simulated twice
+from that state: in DoSteps of h = 1e-4 s (10 internal steps each; every DoStep also sets the speed
+input and reads every output, as a master coupling the FMU to other models would), and in a single
+DoStep (the solver alone behind the FMI call). The ratio of the two wall times is the cost of the
+master–FMU traffic; both runs must end in the same state, bit for bit (same internal steps).
+"""
+
+import argparse
+import math
+import time
+from pathlib import Path
+
+RPM = 2.0 * math.pi / 60.0
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("fmu", type=Path)
+    parser.add_argument("--speed-rpm", type=float, default=5600.0)
+    parser.add_argument("--warm-up", type=float, default=1.0, help="simulated s before the timed segment")
+    parser.add_argument("--segment", type=float, default=0.2, help="simulated s timed")
+    parser.add_argument("--communication-step", type=float, default=1e-4)
+    parser.add_argument("--internal-step", type=float, default=1e-5)
+    args = parser.parse_args()
+
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import FMU2Slave
+
+    description = read_model_description(args.fmu)
+    vr = {v.name: v.valueReference for v in description.modelVariables}
+    outputs = [v.valueReference for v in description.modelVariables if v.causality == "output" and v.type == "Real"]
+    fmu = FMU2Slave(guid=description.guid, unzipDirectory=extract(args.fmu), modelIdentifier="rubsim", instanceName="bench")
+    fmu.instantiate()
+    fmu.setupExperiment(startTime=0.0)
+    speed = args.speed_rpm * RPM
+    fmu.setReal([vr["lpr_speed"], vr["time_step"]], [speed, args.internal_step])
+    fmu.enterInitializationMode()
+    fmu.exitInitializationMode()
+
+    fmu.doStep(currentCommunicationPoint=0.0, communicationStepSize=args.warm_up)
+    start_time = args.warm_up
+    saved = fmu.getFMUstate()
+    steps = round(args.segment / args.communication_step)
+    h = args.segment / steps
+
+    began = time.perf_counter()
+    t = start_time
+    contact = 0
+    for k in range(steps):
+        fmu.setReal([vr["lpr_speed"]], [speed])
+        fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+        t = start_time + (k + 1) * h
+        values = fmu.getReal(outputs)
+        contact += fmu.getBoolean([vr["rub_contact"]])[0]
+    stepped_s = time.perf_counter() - began
+    end_stepped = fmu.getReal(outputs)
+
+    fmu.setFMUstate(saved)
+    began = time.perf_counter()
+    fmu.doStep(currentCommunicationPoint=start_time, communicationStepSize=args.segment)
+    single_s = time.perf_counter() - began
+    end_single = fmu.getReal(outputs)
+    fmu.freeFMUstate(saved)
+    fmu.terminate()
+    fmu.freeInstance()
+
+    internal_steps = round(args.segment / args.internal_step)
+    same = end_stepped == end_single
+    print(f"FMU through fmpy at {args.speed_rpm:.0f} rpm, internal step {args.internal_step:g} s, "
+          f"in contact at {100.0 * contact / steps:.0f} % of the communication points:")
+    print(f"  {steps} DoSteps of {h:g} s (set input, step, get {len(outputs) + 1} outputs): "
+          f"{stepped_s / args.segment:.3f} s wall per simulated s, "
+          f"{1e6 * stepped_s / internal_steps:.2f} µs per internal step")
+    print(f"  one DoStep of {args.segment:g} s: {single_s / args.segment:.3f} s wall per simulated s, "
+          f"{1e6 * single_s / internal_steps:.2f} µs per internal step")
+    print(f"  DoStep overhead at h = {h:g} s: {stepped_s / single_s:.2f}x the solver alone; "
+          f"end states {'identical' if same else 'DIFFERENT'}")
+    del values
+    if not same:
+        raise SystemExit("the two runs of the segment disagree")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,421 @@
+#!/usr/bin/env python3
+"""Wall time per simulated second of a rubbing dual-rotor transient: ROSS 3.1.0 against `rubsim bench`.
+
+Why: the performance issue says that ROSS needs about 95 s of wall time per simulated second for a dual rotor
+with rotor-rotor rub at dt = 1e-5 s (about 1 ms per step), and about 20 s on its linear `lsim` path. This
+script measures that claim and rubsim's own figure in one run on the same machine, and prints the ratio.
+
+The case is the one `rubsim bench` steps: the rotor file (default rotors/default.toml), LPR at 5600 rpm, HPR at
+speed_ratio x that (-1.2: counter-rotating), constant speeds, dt = 1e-5 s, Newmark gamma = 1/2, beta = 1/4,
+the four disk unbalances, bearing damping, the shafts' Rayleigh damping, and the inter-shaft rub at the rub
+nodes (L15 <-> H8 by default).
+
+What is timed in ROSS (choice (a) of the issue: a genuine rotor-rotor contact, no stand-in)
+--------------------------------------------------------------------------------------------
+* Model: the coupled ROSS MultiRotor of compare_campbell.py (imported, not copied), with the rub spring set to
+  zero, so the two shafts are joined only by the contact force below. 30 nodes x 6 DOF = 180 DOF for the
+  default rotor (rubsim has 5 DOF a node and removes the two clamped drive DOFs: 148).
+* Damping, added through MultiRotor's coupling-damping hook (the place where it adds the gear-mesh damping):
+  bearing dampers c_xx, c_yy from the file, and alpha M0 + beta K0 of the shafts and disks (ROSS's base
+  matrices without bearings). ROSS's own per-element alpha/beta would give the same matrix, but
+  compare_campbell's builders leave them at zero.
+* Torsion drive: ROSS 3.1.0 has no torsional spring to ground, so a "fixed" drive (theta_z = 0 at the drive
+  node) is a stiff torsional spring to ground there (1e3 x the largest torsional diagonal entry of K0), added
+  through the coupling-stiffness hook; a "spring" drive uses the file's stiffness. (compare_campbell's huge
+  inertia clamp is not used: its Ip would enter the gyroscopic matrix at speed.)
+* Unbalance: ROSS's MultiRotor.unbalance_force_over_time, which turns the HPR unbalances at -1.2 x the LPR
+  speed. It is ROSS's rigid-phase unbalance: unlike rubsim, the phase does not follow the twist theta_z.
+* Rub: a per-step force callback, ROSS's `add_to_RHS` hook of Rotor.run_time_response (the hook ROSS's own
+  Rubbing fault uses). It applies model.md section 4.3 between the two rub nodes: Liu's cylindrical contact law
+  for the normal force (clearance, seal length, seal and coating moduli from the file; its tangent stiffness
+  at the file's modal penetration is printed, 4.7e7 N/m by default), Coulomb friction with the slip from both
+  spins and twist rates, equal and opposite on the two shafts, and the friction torques on both theta_z DOFs.
+  ROSS's Rubbing fault cannot be used: it is a rotor-stator rub (one shaft element against a fixed ring).
+
+Paths timed (each printed with its name):
+1. "ROSS Newmark (simple), rub hook": ROSS's default Newmark, the path ROSS's run_rubbing takes. ROSS computes
+   the right-hand side, and so the contact force, once per step from the state at the START of the step
+   (explicit in the contact), then solves the linear step with a dense 180 x 180 LU solve (numba). Its cost
+   per step therefore does not depend on contact.
+2. "ROSS Newmark (robust), rub hook": newmark_type="robust", which re-evaluates the hook inside its Newton
+   iterations with a finite-difference Jacobian over the DOFs that carry force, and halves/doubles sub-steps.
+   This is implicit in the contact, like rubsim's Newton, and slower.
+3. "ROSS Newmark, linear" and "ROSS lsim, linear": the same model without the rub hook (unbalance only), through
+   ROSS's Newmark and through ROSS's default `run_time_response` path (scipy.signal.lsim on the 360-state
+   state-space model). These are only references for the issue's "linear lsim" figure.
+
+rubsim's figure comes from `rubsim bench --sweep-points 1 --sweep-revs 1` (binary target/release/rubsim, or
+the RUBSIM environment variable), at the same speed and dt: it starts from rest, steps --rubsim-steps warm-up
+steps into continuous rub, then times as many steps on one thread.
+
+Caveats printed with the results: ROSS starts from rest (its Newmark has no initial-condition input), so in a
+short run the rotor may not yet touch; the simple path costs the same with or without contact, the robust
+one costs more in contact. BLAS is limited to one thread (as in compare_campbell.py and as rubsim's bench);
+set OPENBLAS_NUM_THREADS before running to change that. Timings on a busy machine are approximate.
+
+Run with Python >= 3.13 and ROSS 3.1.0 (see README.md next to this file):
+    /tmp/ross-venv/bin/python scripts/ross/time_response.py [--duration 0.05]
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import io
+import math
+import os
+import re
+import subprocess
+import sys
+import time
+import tomllib
+import warnings
+from dataclasses import dataclass
+from pathlib import Path
+
+# compare_campbell sets one BLAS thread before numpy loads, so it is imported before numpy.
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import compare_campbell  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+NDOF = compare_campbell.NDOF  # ROSS node: x, y, z, alpha, beta, theta (torsion)
+X, Y, THETA_Z = 0, 1, 5  # local DOF indices in a ROSS node
+FIXED_DRIVE_FACTOR = 1e3  # torsional spring of a "fixed" drive / largest torsional diagonal of K0
+JIT_WARMUP_STEPS = 20  # first ROSS call of each path: numba compiles its Newmark kernels
+OVERHEAD_STEPS = 50  # second short call: the per-call setup (matrix assembly, results object) is subtracted
+
+rs = None  # the ross module, set in main()
+
+
+# --------------------------------------------------------------------------------------------------------
+# Inter-shaft rub: model.md sections 4.2 (Liu's law) and 4.3 (friction, torques), as a ROSS add_to_RHS hook
+# --------------------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class RubParameters:
+    clearance_m: float
+    seal_radius_m: float  # R_L, the LPR seal's outer radius; the HPR bore is R_H = R_L + clearance
+    seal_length_m: float
+    effective_modulus_pa: float  # E* of Liu's law: 1/E* = (1 - nu1^2)/E1 + (1 - nu2^2)/E2
+    friction_coefficient: float
+
+    @classmethod
+    def from_file(cls, rub: dict) -> RubParameters:
+        compliance = ((1 - rub["seal_poisson_ratio"] ** 2) / rub["seal_youngs_modulus_pa"]
+                      + (1 - rub["coating_poisson_ratio"] ** 2) / rub["coating_youngs_modulus_pa"])
+        return cls(rub["clearance_m"], rub["seal_radius_m"], rub["seal_length_m"], 1.0 / compliance,
+                   rub["friction_coefficient"])
+
+    def normal_force_n(self, penetration_m: float) -> float:
+        """Liu et al. (2007): F = (pi/2) E* L d sqrt(d / (2 (clearance + d))) for a penetration d > 0."""
+        d = penetration_m
+        return 0.5 * math.pi * self.effective_modulus_pa * self.seal_length_m * d * math.sqrt(
+            d / (2.0 * (self.clearance_m + d)))
+
+    def tangent_stiffness_n_m(self, penetration_m: float) -> float:
+        """dF/dd = (pi/8) E* L sqrt(2 d (3 c + 2 d)^2 / (c + d)^3), the linear rub spring of the modal analysis."""
+        d, c = penetration_m, self.clearance_m
+        return math.pi / 8.0 * self.effective_modulus_pa * self.seal_length_m * math.sqrt(
+            2.0 * d * (3.0 * c + 2.0 * d) ** 2 / (c + d) ** 3)
+
+
+class InterShaftRubForce:
+    """ROSS `add_to_RHS` callback: contact force between the LPR and HPR rub nodes, in global ROSS DOFs.
+
+    ROSS calls it as hook(step, time_step=..., disp_resp=..., velc_resp=..., accl_resp=..., args=...) and adds
+    the returned vector (length ndof) to the right-hand side. It also keeps, per step, whether the last
+    evaluation was in contact, and the largest normal force and penetration seen.
+    """
+
+    def __init__(self, rub: RubParameters, ndof: int, lpr_node: int, hpr_node: int, lpr_speed_rad_s: float,
+                 hpr_speed_rad_s: float, n_steps: int):
+        self.rub = rub
+        self.ndof = ndof
+        self.lpr_x, self.lpr_y, self.lpr_twist = (NDOF * lpr_node + i for i in (X, Y, THETA_Z))
+        self.hpr_x, self.hpr_y, self.hpr_twist = (NDOF * hpr_node + i for i in (X, Y, THETA_Z))
+        self.lpr_speed_rad_s = lpr_speed_rad_s
+        self.hpr_speed_rad_s = hpr_speed_rad_s  # signed: negative for the counter-rotating HPR
+        self.bore_radius_m = rub.seal_radius_m + rub.clearance_m
+        self.in_contact = np.zeros(n_steps, dtype=bool)
+        self.max_normal_force_n = 0.0
+        self.max_penetration_m = 0.0
+
+    def __call__(self, step, time_step=None, disp_resp=None, velc_resp=None, accl_resp=None, args=None):
+        force = np.zeros(self.ndof)
+        q, v = disp_resp, velc_resp
+        dx = q[self.lpr_x] - q[self.hpr_x]  # LPR centre relative to the HPR centre, m
+        dy = q[self.lpr_y] - q[self.hpr_y]
+        r = math.hypot(dx, dy)
+        penetration = r - self.rub.clearance_m
+        if step < len(self.in_contact):
+            self.in_contact[step] = penetration > 0.0
+        if penetration <= 0.0:
+            return force
+        normal = self.rub.normal_force_n(penetration)
+        nx, ny = dx / r, dy / r  # from the HPR centre towards the LPR centre
+        tx, ty = -ny, nx  # +90 degrees about +z
+        # LPR surface speed relative to the HPR surface at the contact point, m/s
+        slip = ((v[self.lpr_x] - v[self.hpr_x]) * tx + (v[self.lpr_y] - v[self.hpr_y]) * ty
+                + (self.lpr_speed_rad_s + v[self.lpr_twist]) * self.rub.seal_radius_m
+                - (self.hpr_speed_rad_s + v[self.hpr_twist]) * self.bore_radius_m)
+        sense = math.copysign(1.0, slip) if slip != 0.0 else 0.0
+        friction = self.rub.friction_coefficient * normal * sense
+        fx = -normal * nx - friction * tx  # on the LPR node, N; the HPR node gets the opposite
+        fy = -normal * ny - friction * ty
+        force[self.lpr_x], force[self.lpr_y] = fx, fy
+        force[self.hpr_x], force[self.hpr_y] = -fx, -fy
+        force[self.lpr_twist] = -friction * self.rub.seal_radius_m  # N m: brakes the LPR (spins +z)
+        force[self.hpr_twist] = friction * self.bore_radius_m  # brakes the HPR (spins -z)
+        self.max_normal_force_n = max(self.max_normal_force_n, normal)
+        self.max_penetration_m = max(self.max_penetration_m, penetration)
+        return force
+
+
+# --------------------------------------------------------------------------------------------------------
+# The ROSS model of the transient: compare_campbell's coupled MultiRotor plus damping and drive clamps
+# --------------------------------------------------------------------------------------------------------
+
+
+@dataclass
+class TransientModel:
+    rotor: object  # ROSS MultiRotor
+    lpr_rub_node: int  # global ROSS node numbers
+    hpr_rub_node: int
+    unbalance_nodes: list[int]
+    unbalance_kg_m: list[float]
+    unbalance_phase_rad: list[float]
+    speed_ratio: float  # signed Omega_H / Omega_L
+
+
+def build_transient_model(config: dict) -> TransientModel:
+    materials = compare_campbell.make_materials(config)
+    coupled = compare_campbell.coupled_rotor(config, materials, rub_stiffness=0.0)  # no linear rub spring
+    multi = coupled.rotor
+    if abs(coupled.gear_ratio + config["speed_ratio"]) > 1e-9 * coupled.gear_ratio:
+        sys.exit(f"MultiRotor speed ratio -{coupled.gear_ratio} differs from the file's {config['speed_ratio']}")
+    shafts = {"lpr": (config["lpr"], coupled.lpr_nodes), "hpr": (config["hpr"], coupled.hpr_nodes)}
+
+    # bearing dampers (compare_campbell's bearings are undamped) and Rayleigh damping of shafts and disks
+    damping = config.get("damping", {})
+    structural_damping = (damping.get("mass_proportional_1_s", 0.0) * multi.M0
+                          + damping.get("stiffness_proportional_s", 0.0) * multi.K0)
+    damper_dofs, damper_n_s_m = [], []
+    for shaft, nodes in shafts.values():
+        for bearing in shaft.get("bearings", []):
+            node = nodes[compare_campbell.locate(shaft, bearing)]
+            damper_dofs += [NDOF * node + X, NDOF * node + Y]
+            damper_n_s_m += [bearing.get("damping_xx_n_s_m", 0.0), bearing.get("damping_yy_n_s_m", 0.0)]
+    mesh_damping_hook = multi.add_coupling_damping
+
+    def add_bearing_and_structural_damping(c0):
+        c0 = mesh_damping_hook(c0) + structural_damping
+        c0[damper_dofs, damper_dofs] += damper_n_s_m
+        return c0
+
+    # torsional drive conditions as springs to ground (ROSS 3.1.0 has no such element)
+    largest_torsional_stiffness = float(np.max(np.diag(multi.K0)[THETA_Z::NDOF]))
+    clamp_dofs, clamp_n_m_rad = [], []
+    for shaft, nodes in shafts.values():
+        drive = shaft.get("drive", {"kind": "free"})
+        if drive["kind"] == "free":
+            continue
+        node = nodes[compare_campbell.locate(shaft, drive)]
+        clamp_dofs.append(NDOF * node + THETA_Z)
+        if drive["kind"] == "fixed":
+            clamp_n_m_rad.append(FIXED_DRIVE_FACTOR * largest_torsional_stiffness)
+        else:  # "spring"; its damping is left out (not in the default rotor)
+            clamp_n_m_rad.append(drive["stiffness_n_m_rad"])
+    mesh_stiffness_hook = multi.add_coupling_stiffness
+
+    def add_drive_springs(k0):
+        k0 = mesh_stiffness_hook(k0)
+        k0[clamp_dofs, clamp_dofs] += clamp_n_m_rad
+        return k0
+
+    multi.add_coupling_damping = add_bearing_and_structural_damping
+    multi.add_coupling_stiffness = add_drive_springs
+
+    nodes_u, magnitudes, phases = [], [], []
+    for shaft, nodes in shafts.values():
+        for disk in shaft.get("disks", []):
+            if disk.get("unbalance_kg_m", 0.0) != 0.0:
+                nodes_u.append(nodes[compare_campbell.locate(shaft, disk)])
+                magnitudes.append(disk["unbalance_kg_m"])
+                phases.append(math.radians(disk.get("unbalance_phase_deg", 0.0)))
+    rub = config["rub"]
+    lpr_rub = coupled.lpr_nodes[compare_campbell.locate(config["lpr"], rub, "lpr_node", "lpr_z_m")]
+    hpr_rub = coupled.hpr_nodes[compare_campbell.locate(config["hpr"], rub, "hpr_node", "hpr_z_m")]
+    return TransientModel(multi, lpr_rub, hpr_rub, nodes_u, magnitudes, phases, config["speed_ratio"])
+
+
+# --------------------------------------------------------------------------------------------------------
+# Timing of ROSS's paths
+# --------------------------------------------------------------------------------------------------------
+
+
+@dataclass
+class Timing:
+    name: str
+    steps: int
+    wall_s: float  # the timed call, setup included
+    setup_s: float  # per-call setup, estimated from a short call
+    rub: InterShaftRubForce | None
+
+    @property
+    def us_per_step(self) -> float:
+        return 1e6 * max(self.wall_s - self.setup_s, 0.0) / self.steps
+
+
+def run_ross(model: TransientModel, path: str, speed_rad_s: float, dt_s: float, n_steps: int,
+             rub: RubParameters) -> tuple[float, InterShaftRubForce | None]:
+    """One ROSS run of n_steps steps from rest; returns (wall s, the rub hook if any)."""
+    t = np.arange(n_steps + 1) * dt_s
+    multi = model.rotor
+    unbalance = multi.unbalance_force_over_time(model.unbalance_nodes, model.unbalance_kg_m,
+                                                model.unbalance_phase_rad, speed_rad_s, t)
+    hook, options = None, {}
+    if path in ("simple", "robust"):
+        hook = InterShaftRubForce(rub, multi.ndof, model.lpr_rub_node, model.hpr_rub_node, speed_rad_s,
+                                  model.speed_ratio * speed_rad_s, len(t))
+        options = dict(method="newmark", add_to_RHS=hook, newmark_type=path)
+    elif path == "newmark-linear":
+        options = dict(method="newmark")
+    elif path != "lsim":
+        raise ValueError(path)
+    started = time.perf_counter()
+    with contextlib.redirect_stdout(io.StringIO()), warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        result = multi.run_time_response(speed_rad_s, unbalance.T, t, **options)
+    wall = time.perf_counter() - started
+    if not np.all(np.isfinite(result.yout)):
+        sys.exit(f"ROSS {path}: the response diverged")
+    return wall, hook
+
+
+def time_ross(model: TransientModel, path: str, name: str, speed_rad_s: float, dt_s: float, duration_s: float,
+              rub: RubParameters) -> Timing:
+    run_ross(model, path, speed_rad_s, dt_s, JIT_WARMUP_STEPS, rub)  # compiles numba kernels, warms caches
+    setup, _ = run_ross(model, path, speed_rad_s, dt_s, OVERHEAD_STEPS, rub)
+    n_steps = max(round(duration_s / dt_s), 2 * OVERHEAD_STEPS)
+    wall, hook = run_ross(model, path, speed_rad_s, dt_s, n_steps, rub)
+    # the short call's time per step is mostly setup; scale it out so only the per-step cost remains
+    setup_only = max(0.0, (setup * n_steps - wall * OVERHEAD_STEPS) / (n_steps - OVERHEAD_STEPS))
+    return Timing(name, n_steps, wall, setup_only, hook)
+
+
+# --------------------------------------------------------------------------------------------------------
+# rubsim's figure
+# --------------------------------------------------------------------------------------------------------
+
+
+@dataclass
+class RubsimBench:
+    us_per_step: float
+    simulated_s_per_wall_s: float
+    line: str
+
+
+def run_rubsim_bench(binary: str, rotor_file: Path, speed_rpm: float, dt_s: float, steps: int) -> RubsimBench:
+    if not Path(binary).exists():
+        sys.exit(f"rubsim binary {binary} not found: run `cargo build --release` in {compare_campbell.REPO} "
+                 "or set RUBSIM")
+    command = [binary, "bench", "--config", str(rotor_file), "--speed-rpm", repr(speed_rpm), "--dt", repr(dt_s),
+               "--steps", str(steps), "--sweep-points", "1", "--sweep-revs", "1"]
+    done = subprocess.run(command, capture_output=True, text=True)
+    if done.returncode != 0:
+        sys.exit(f"rubsim bench failed ({' '.join(command)}):\n{done.stderr}")
+    for line in done.stdout.splitlines():
+        per_step = re.search(r"([\d.]+)\s*µs/step,", line)
+        rate = re.search(r"([\d.]+)\s*simulated s per wall s", line)
+        if line.strip().startswith("stepping") and per_step and rate:
+            return RubsimBench(float(per_step.group(1)), float(rate.group(1)), line.strip())
+    sys.exit(f"could not read the stepping line of rubsim bench:\n{done.stdout}")
+
+
+# --------------------------------------------------------------------------------------------------------
+# Main
+# --------------------------------------------------------------------------------------------------------
+
+PATHS = {
+    "simple": "ROSS Newmark (simple, default), rub hook: contact explicit, evaluated at the step start",
+    "robust": "ROSS Newmark (robust), rub hook: contact inside Newton (finite-difference Jacobian)",
+    "newmark-linear": "ROSS Newmark, linear (no rub, unbalance only)",
+    "lsim": "ROSS lsim, linear (no rub, unbalance only; run_time_response's default path)",
+}
+
+
+def main() -> None:
+    global rs
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--rotor", type=Path, default=compare_campbell.DEFAULT_ROTOR,
+                        help="rotor TOML (default: %(default)s)")
+    parser.add_argument("--speed-rpm", type=float, default=5600.0, help="LPR speed, rpm (default: %(default)s)")
+    parser.add_argument("--dt", type=float, default=1e-5, help="time step, s (default: %(default)s)")
+    parser.add_argument("--duration", type=float, default=0.05,
+                        help="simulated time of the main (simple Newmark) ROSS run, s (default: %(default)s)")
+    parser.add_argument("--robust-duration", type=float, default=0.005,
+                        help="simulated time of the robust-Newmark run, s; 0 skips it (default: %(default)s)")
+    parser.add_argument("--linear-duration", type=float, default=0.05,
+                        help="simulated time of the linear Newmark and lsim runs, s; 0 skips them "
+                             "(default: %(default)s)")
+    parser.add_argument("--rubsim-steps", type=int, default=100000,
+                        help="rubsim bench: warm-up steps, then as many timed steps (default: %(default)s)")
+    args = parser.parse_args()
+
+    rs = compare_campbell.rs = compare_campbell.import_ross()
+    config = tomllib.loads(args.rotor.read_text())
+    speed_rad_s = args.speed_rpm * compare_campbell.RPM
+    rub = RubParameters.from_file(config["rub"])
+    started = time.perf_counter()
+    model = build_transient_model(config)
+    build_s = time.perf_counter() - started
+
+    blas_threads = os.environ.get("OPENBLAS_NUM_THREADS", "?")
+    print(f"ROSS {rs.__version__} (numpy {np.__version__}), rotor file {args.rotor}, {os.cpu_count()} CPUs, "
+          f"BLAS threads {blas_threads}")
+    print(f"case: LPR {args.speed_rpm:g} rpm, HPR {model.speed_ratio * args.speed_rpm:g} rpm, dt = {args.dt:g} s, "
+          f"from rest; ROSS MultiRotor with {model.rotor.ndof} DOF (built in {build_s:.1f} s)")
+    modal_penetration = config["rub"].get("modal_penetration_m", 1e-5)
+    print(f"rub: nodes {model.lpr_rub_node} (LPR) <-> {model.hpr_rub_node} (HPR), clearance "
+          f"{rub.clearance_m:g} m, Liu law with E* = {rub.effective_modulus_pa:.4g} Pa (tangent stiffness "
+          f"{rub.tangent_stiffness_n_m(modal_penetration):.3g} N/m at {modal_penetration:g} m), "
+          f"mu = {rub.friction_coefficient:g}, friction torques on both shafts\n")
+
+    runs = [("simple", args.duration), ("robust", args.robust_duration), ("newmark-linear", args.linear_duration),
+            ("lsim", args.linear_duration)]
+    timings = []
+    for path, duration in runs:
+        if duration <= 0:
+            continue
+        timing = time_ross(model, path, PATHS[path], speed_rad_s, args.dt, duration, rub)
+        timings.append(timing)
+        contact = ""
+        if timing.rub is not None:
+            steps_in_contact = int(timing.rub.in_contact[1:].sum())
+            contact = (f"; in contact {100.0 * steps_in_contact / timing.steps:.0f} % of the steps, max normal "
+                       f"force {timing.rub.max_normal_force_n:.3g} N")
+        print(f"{timing.name}:\n  {timing.steps} steps ({timing.steps * args.dt:g} simulated s) in "
+              f"{timing.wall_s:.2f} s wall (per-call setup {timing.setup_s:.2f} s): {timing.us_per_step:.0f} µs/step, "
+              f"{timing.us_per_step * 1e-6 / args.dt:.1f} s wall per simulated s{contact}")
+
+    bench = run_rubsim_bench(os.environ.get("RUBSIM", str(compare_campbell.DEFAULT_RUBSIM)), args.rotor,
+                             args.speed_rpm, args.dt, args.rubsim_steps)
+    rubsim_wall_per_simulated_s = 1.0 / bench.simulated_s_per_wall_s
+    print(f"\nrubsim bench (same speed and dt, {args.rubsim_steps} warm-up steps from rest, then "
+          f"{args.rubsim_steps} timed, one thread):\n  {bench.line}")
+    print(f"  {bench.us_per_step:.2f} µs/step, {rubsim_wall_per_simulated_s:.2f} s wall per simulated s")
+
+    print("\nRatio ROSS / rubsim (measured in this run):")
+    for timing in timings:
+        ross_wall_per_simulated_s = timing.us_per_step * 1e-6 / args.dt
+        print(f"  {timing.name}:\n    per step {timing.us_per_step / bench.us_per_step:.0f}x, per simulated s "
+              f"{ross_wall_per_simulated_s / rubsim_wall_per_simulated_s:.0f}x")
+    print("\nNotes: ROSS starts from rest (no initial-condition input), rubsim is timed in continuous rub after its "
+          "warm-up; the simple Newmark's cost does not depend on contact. ROSS's unbalance does not follow the "
+          "twist. Timings are wall clock on a shared machine: approximate.")
+
+
+if __name__ == "__main__":
+    main()
