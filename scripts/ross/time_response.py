@@ -10,8 +10,8 @@ speed_ratio x that (-1.2: counter-rotating), constant speeds, dt = 1e-5 s, Newma
 the four disk unbalances, bearing damping, the shafts' Rayleigh damping, and the inter-shaft rub at the rub
 nodes (L15 <-> H8 by default).
 
-What is timed in ROSS (choice (a) of the issue: a genuine rotor-rotor contact, no stand-in)
---------------------------------------------------------------------------------------------
+What is timed in ROSS: a genuine rotor-rotor contact force, no stand-in
+-----------------------------------------------------------------------
 * Model: the coupled ROSS MultiRotor of compare_campbell.py (imported, not copied), with the rub spring set to
   zero, so the two shafts are joined only by the contact force below. 30 nodes x 6 DOF = 180 DOF for the
   default rotor (rubsim has 5 DOF a node and removes the two clamped drive DOFs: 148).
@@ -23,8 +23,11 @@ What is timed in ROSS (choice (a) of the issue: a genuine rotor-rotor contact, n
   node) is a stiff torsional spring to ground there (1e3 x the largest torsional diagonal entry of K0), added
   through the coupling-stiffness hook; a "spring" drive uses the file's stiffness. (compare_campbell's huge
   inertia clamp is not used: its Ip would enter the gyroscopic matrix at speed.)
-* Unbalance: ROSS's MultiRotor.unbalance_force_over_time, which turns the HPR unbalances at -1.2 x the LPR
-  speed. It is ROSS's rigid-phase unbalance: unlike rubsim, the phase does not follow the twist theta_z.
+* Unbalance: ROSS's formula (Rotor.unbalance_force_over_time), called once per rotor with that rotor's signed
+  speed. MultiRotor's own override is not used: in 3.1.0 it scales the driven rotor's force with the driven
+  speed squared but turns it with the DRIVING rotor's angle, so the HPR unbalance would whirl at +Omega_L
+  instead of -1.2 Omega_L (checked: it whirls at +586.4 rad/s at 5600 rpm). It is a rigid-phase unbalance:
+  unlike rubsim's, its phase does not follow the twist theta_z.
 * Rub: a per-step force callback, ROSS's `add_to_RHS` hook of Rotor.run_time_response (the hook ROSS's own
   Rubbing fault uses). It applies model.md section 4.3 between the two rub nodes: Liu's cylindrical contact law
   for the normal force (clearance, seal length, seal and coating moduli from the file; its tangent stiffness
@@ -48,13 +51,21 @@ rubsim's figure comes from `rubsim bench --sweep-points 1 --sweep-revs 1` (binar
 the RUBSIM environment variable), at the same speed and dt: it starts from rest, steps --rubsim-steps warm-up
 steps into continuous rub, then times as many steps on one thread.
 
-Caveats printed with the results: ROSS starts from rest (its Newmark has no initial-condition input), so in a
-short run the rotor may not yet touch; the simple path costs the same with or without contact, the robust
-one costs more in contact. BLAS is limited to one thread (as in compare_campbell.py and as rubsim's bench);
-set OPENBLAS_NUM_THREADS before running to change that. Timings on a busy machine are approximate.
+Same case? The script also runs `rubsim simulate` from rest at the same speed and dt for the length of the
+first ROSS rub run and compares the rub nodes' relative radial displacement r(t) with ROSS's. With the default
+rotor they agree to about 0.1 µm out of 120 µm before the first contact and touch first at the same step
+(0.032 s); in rub the orbits drift apart by up to about 5 µm (of 134 µm) within 0.1 s.
+
+Caveats: ROSS starts from rest (its Newmark takes no initial state); the default rotor first touches at
+0.032 s in both ROSS and rubsim, so about half of the default 0.1 s run is in contact, while rubsim is
+timed after 1 s of warm-up, 99 % in contact. The script therefore also prints ROSS's wall time per step for
+the steps in and out of contact, from time stamps taken in the hook. The simple path costs the same in and
+out of contact, the robust one more in contact. BLAS is limited to one thread (as in compare_campbell.py,
+and rubsim's bench is single-threaded); set OPENBLAS_NUM_THREADS before running to change that. Timings on a
+busy machine are approximate.
 
 Run with Python >= 3.13 and ROSS 3.1.0 (see README.md next to this file):
-    /tmp/ross-venv/bin/python scripts/ross/time_response.py [--duration 0.05]
+    /tmp/ross-venv/bin/python scripts/ross/time_response.py [--duration 0.1]
 """
 
 from __future__ import annotations
@@ -67,6 +78,7 @@ import os
 import re
 import subprocess
 import sys
+import tempfile
 import time
 import tomllib
 import warnings
@@ -83,7 +95,7 @@ NDOF = compare_campbell.NDOF  # ROSS node: x, y, z, alpha, beta, theta (torsion)
 X, Y, THETA_Z = 0, 1, 5  # local DOF indices in a ROSS node
 FIXED_DRIVE_FACTOR = 1e3  # torsional spring of a "fixed" drive / largest torsional diagonal of K0
 JIT_WARMUP_STEPS = 20  # first ROSS call of each path: numba compiles its Newmark kernels
-OVERHEAD_STEPS = 50  # second short call: the per-call setup (matrix assembly, results object) is subtracted
+SETUP_STEPS = 2  # second call, almost no steps: its wall time is the per-call setup (matrices, lsim's expm)
 
 rs = None  # the ross module, set in main()
 
@@ -126,7 +138,8 @@ class InterShaftRubForce:
 
     ROSS calls it as hook(step, time_step=..., disp_resp=..., velc_resp=..., accl_resp=..., args=...) and adds
     the returned vector (length ndof) to the right-hand side. It also keeps, per step, whether the last
-    evaluation was in contact, and the largest normal force and penetration seen.
+    evaluation was in contact and when the step's first evaluation happened (so the wall time of every step
+    is known), and the largest normal force and penetration seen.
     """
 
     def __init__(self, rub: RubParameters, ndof: int, lpr_node: int, hpr_node: int, lpr_speed_rad_s: float,
@@ -139,8 +152,15 @@ class InterShaftRubForce:
         self.hpr_speed_rad_s = hpr_speed_rad_s  # signed: negative for the counter-rotating HPR
         self.bore_radius_m = rub.seal_radius_m + rub.clearance_m
         self.in_contact = np.zeros(n_steps, dtype=bool)
+        self.step_started_s = np.full(n_steps, np.nan)  # perf_counter at the first call of each step
         self.max_normal_force_n = 0.0
         self.max_penetration_m = 0.0
+
+    def step_wall_us(self, in_contact: bool) -> tuple[float, int]:
+        """Mean wall time of the steps that were (or were not) in contact, µs, and how many there were."""
+        durations = np.diff(self.step_started_s[1:])  # step k lasts from its first call to step k + 1's
+        selected = durations[self.in_contact[1:-1] == in_contact]
+        return (1e6 * float(np.mean(selected)) if len(selected) else float("nan")), len(selected)
 
     def __call__(self, step, time_step=None, disp_resp=None, velc_resp=None, accl_resp=None, args=None):
         force = np.zeros(self.ndof)
@@ -151,6 +171,8 @@ class InterShaftRubForce:
         penetration = r - self.rub.clearance_m
         if step < len(self.in_contact):
             self.in_contact[step] = penetration > 0.0
+            if self.step_started_s[step] != self.step_started_s[step]:  # NaN: first call of this step
+                self.step_started_s[step] = time.perf_counter()
         if penetration <= 0.0:
             return force
         normal = self.rub.normal_force_n(penetration)
@@ -179,14 +201,33 @@ class InterShaftRubForce:
 
 
 @dataclass
+class Unbalances:
+    nodes: list[int]  # global ROSS nodes of one rotor's unbalanced disks
+    kg_m: list[float]
+    phase_rad: list[float]
+
+
+@dataclass
 class TransientModel:
     rotor: object  # ROSS MultiRotor
     lpr_rub_node: int  # global ROSS node numbers
     hpr_rub_node: int
-    unbalance_nodes: list[int]
-    unbalance_kg_m: list[float]
-    unbalance_phase_rad: list[float]
+    unbalances: dict[str, Unbalances]  # "lpr" and "hpr"
     speed_ratio: float  # signed Omega_H / Omega_L
+
+    def unbalance_force(self, lpr_speed_rad_s: float, t_s: np.ndarray) -> np.ndarray:
+        """Unbalance forces (ndof x len(t)), each rotor's disks turning at that rotor's signed speed.
+
+        The base-class Rotor.unbalance_force_over_time is called on the MultiRotor (same DOF numbering) to
+        bypass MultiRotor's override, whose driven-rotor force turns with the driving rotor's angle.
+        """
+        speeds = {"lpr": lpr_speed_rad_s, "hpr": self.speed_ratio * lpr_speed_rad_s}
+        force = np.zeros((self.rotor.ndof, len(t_s)))
+        for name, unbalance in self.unbalances.items():
+            if unbalance.nodes:
+                force += rs.Rotor.unbalance_force_over_time(self.rotor, unbalance.nodes, unbalance.kg_m,
+                                                            unbalance.phase_rad, speeds[name], t_s)
+        return force
 
 
 def build_transient_model(config: dict) -> TransientModel:
@@ -207,14 +248,8 @@ def build_transient_model(config: dict) -> TransientModel:
             node = nodes[compare_campbell.locate(shaft, bearing)]
             damper_dofs += [NDOF * node + X, NDOF * node + Y]
             damper_n_s_m += [bearing.get("damping_xx_n_s_m", 0.0), bearing.get("damping_yy_n_s_m", 0.0)]
-    mesh_damping_hook = multi.add_coupling_damping
 
-    def add_bearing_and_structural_damping(c0):
-        c0 = mesh_damping_hook(c0) + structural_damping
-        c0[damper_dofs, damper_dofs] += damper_n_s_m
-        return c0
-
-    # torsional drive conditions as springs to ground (ROSS 3.1.0 has no such element)
+    # torsional drive conditions as springs (and dampers) to ground (ROSS 3.1.0 has no such element)
     largest_torsional_stiffness = float(np.max(np.diag(multi.K0)[THETA_Z::NDOF]))
     clamp_dofs, clamp_n_m_rad = [], []
     for shaft, nodes in shafts.values():
@@ -225,29 +260,38 @@ def build_transient_model(config: dict) -> TransientModel:
         clamp_dofs.append(NDOF * node + THETA_Z)
         if drive["kind"] == "fixed":
             clamp_n_m_rad.append(FIXED_DRIVE_FACTOR * largest_torsional_stiffness)
-        else:  # "spring"; its damping is left out (not in the default rotor)
+        else:  # "spring"
             clamp_n_m_rad.append(drive["stiffness_n_m_rad"])
+            damper_dofs.append(NDOF * node + THETA_Z)
+            damper_n_s_m.append(drive.get("damping_n_m_s_rad", 0.0))
     mesh_stiffness_hook = multi.add_coupling_stiffness
+    mesh_damping_hook = multi.add_coupling_damping
 
     def add_drive_springs(k0):
         k0 = mesh_stiffness_hook(k0)
         k0[clamp_dofs, clamp_dofs] += clamp_n_m_rad
         return k0
 
+    def add_bearing_and_structural_damping(c0):
+        c0 = mesh_damping_hook(c0) + structural_damping
+        c0[damper_dofs, damper_dofs] += damper_n_s_m
+        return c0
+
     multi.add_coupling_damping = add_bearing_and_structural_damping
     multi.add_coupling_stiffness = add_drive_springs
 
-    nodes_u, magnitudes, phases = [], [], []
-    for shaft, nodes in shafts.values():
+    unbalances = {}
+    for name, (shaft, nodes) in shafts.items():
+        unbalances[name] = Unbalances([], [], [])
         for disk in shaft.get("disks", []):
             if disk.get("unbalance_kg_m", 0.0) != 0.0:
-                nodes_u.append(nodes[compare_campbell.locate(shaft, disk)])
-                magnitudes.append(disk["unbalance_kg_m"])
-                phases.append(math.radians(disk.get("unbalance_phase_deg", 0.0)))
+                unbalances[name].nodes.append(nodes[compare_campbell.locate(shaft, disk)])
+                unbalances[name].kg_m.append(disk["unbalance_kg_m"])
+                unbalances[name].phase_rad.append(math.radians(disk.get("unbalance_phase_deg", 0.0)))
     rub = config["rub"]
     lpr_rub = coupled.lpr_nodes[compare_campbell.locate(config["lpr"], rub, "lpr_node", "lpr_z_m")]
     hpr_rub = coupled.hpr_nodes[compare_campbell.locate(config["hpr"], rub, "hpr_node", "hpr_z_m")]
-    return TransientModel(multi, lpr_rub, hpr_rub, nodes_u, magnitudes, phases, config["speed_ratio"])
+    return TransientModel(multi, lpr_rub, hpr_rub, unbalances, config["speed_ratio"])
 
 
 # --------------------------------------------------------------------------------------------------------
@@ -260,8 +304,9 @@ class Timing:
     name: str
     steps: int
     wall_s: float  # the timed call, setup included
-    setup_s: float  # per-call setup, estimated from a short call
+    setup_s: float  # per-call setup: the wall time of a call of SETUP_STEPS steps
     rub: InterShaftRubForce | None
+    rub_gap_m: np.ndarray  # relative radial displacement of the rub nodes at every step, m
 
     @property
     def us_per_step(self) -> float:
@@ -269,12 +314,11 @@ class Timing:
 
 
 def run_ross(model: TransientModel, path: str, speed_rad_s: float, dt_s: float, n_steps: int,
-             rub: RubParameters) -> tuple[float, InterShaftRubForce | None]:
-    """One ROSS run of n_steps steps from rest; returns (wall s, the rub hook if any)."""
+             rub: RubParameters) -> tuple[float, InterShaftRubForce | None, np.ndarray]:
+    """One ROSS run of n_steps steps from rest; returns (wall s, the rub hook if any, rub-node gap r in m)."""
     t = np.arange(n_steps + 1) * dt_s
     multi = model.rotor
-    unbalance = multi.unbalance_force_over_time(model.unbalance_nodes, model.unbalance_kg_m,
-                                                model.unbalance_phase_rad, speed_rad_s, t)
+    unbalance = model.unbalance_force(speed_rad_s, t)
     hook, options = None, {}
     if path in ("simple", "robust"):
         hook = InterShaftRubForce(rub, multi.ndof, model.lpr_rub_node, model.hpr_rub_node, speed_rad_s,
@@ -291,18 +335,18 @@ def run_ross(model: TransientModel, path: str, speed_rad_s: float, dt_s: float, 
     wall = time.perf_counter() - started
     if not np.all(np.isfinite(result.yout)):
         sys.exit(f"ROSS {path}: the response diverged")
-    return wall, hook
+    lpr, hpr = NDOF * model.lpr_rub_node, NDOF * model.hpr_rub_node
+    gap = np.hypot(result.yout[:, lpr + X] - result.yout[:, hpr + X], result.yout[:, lpr + Y] - result.yout[:, hpr + Y])
+    return wall, hook, gap
 
 
 def time_ross(model: TransientModel, path: str, name: str, speed_rad_s: float, dt_s: float, duration_s: float,
               rub: RubParameters) -> Timing:
     run_ross(model, path, speed_rad_s, dt_s, JIT_WARMUP_STEPS, rub)  # compiles numba kernels, warms caches
-    setup, _ = run_ross(model, path, speed_rad_s, dt_s, OVERHEAD_STEPS, rub)
-    n_steps = max(round(duration_s / dt_s), 2 * OVERHEAD_STEPS)
-    wall, hook = run_ross(model, path, speed_rad_s, dt_s, n_steps, rub)
-    # the short call's time per step is mostly setup; scale it out so only the per-step cost remains
-    setup_only = max(0.0, (setup * n_steps - wall * OVERHEAD_STEPS) / (n_steps - OVERHEAD_STEPS))
-    return Timing(name, n_steps, wall, setup_only, hook)
+    setup, _, _ = run_ross(model, path, speed_rad_s, dt_s, SETUP_STEPS, rub)
+    n_steps = max(round(duration_s / dt_s), 10)
+    wall, hook, gap = run_ross(model, path, speed_rad_s, dt_s, n_steps, rub)
+    return Timing(name, n_steps, wall, setup, hook, gap)
 
 
 # --------------------------------------------------------------------------------------------------------
@@ -317,10 +361,15 @@ class RubsimBench:
     line: str
 
 
-def run_rubsim_bench(binary: str, rotor_file: Path, speed_rpm: float, dt_s: float, steps: int) -> RubsimBench:
+def rubsim_binary() -> str:
+    binary = os.environ.get("RUBSIM", str(compare_campbell.DEFAULT_RUBSIM))
     if not Path(binary).exists():
         sys.exit(f"rubsim binary {binary} not found: run `cargo build --release` in {compare_campbell.REPO} "
                  "or set RUBSIM")
+    return binary
+
+
+def run_rubsim_bench(binary: str, rotor_file: Path, speed_rpm: float, dt_s: float, steps: int) -> RubsimBench:
     command = [binary, "bench", "--config", str(rotor_file), "--speed-rpm", repr(speed_rpm), "--dt", repr(dt_s),
                "--steps", str(steps), "--sweep-points", "1", "--sweep-revs", "1"]
     done = subprocess.run(command, capture_output=True, text=True)
@@ -332,6 +381,45 @@ def run_rubsim_bench(binary: str, rotor_file: Path, speed_rpm: float, dt_s: floa
         if line.strip().startswith("stepping") and per_step and rate:
             return RubsimBench(float(per_step.group(1)), float(rate.group(1)), line.strip())
     sys.exit(f"could not read the stepping line of rubsim bench:\n{done.stdout}")
+
+
+def same_case_check(binary: str, rotor_file: Path, speed_rpm: float, dt_s: float, ross: Timing,
+                    clearance_m: float) -> str:
+    """Is it the same case? `rubsim simulate` from rest at the same speed and dt, against ROSS's rub-node gap.
+
+    rubsim writes a subsampled response.csv; its samples are matched to ROSS's steps by time. Before the first
+    contact both are linear and must agree closely; after it, the contact laws' different time treatment
+    (explicit in ROSS's simple Newmark, Newton in rubsim) lets the orbits drift apart slowly.
+    """
+    with tempfile.TemporaryDirectory(prefix="rubsim-ross-time-") as out:
+        command = [binary, "simulate", "--config", str(rotor_file), "--speed-rpm", repr(speed_rpm), "--dt",
+                   repr(dt_s), "--duration-s", repr(ross.steps * dt_s), "--out", out]
+        done = subprocess.run(command, capture_output=True, text=True)
+        if done.returncode != 0:
+            return f"  (rubsim simulate failed, no check: {done.stderr.strip()[:300]})"
+        rows = compare_campbell.read_csv(Path(out) / "response.csv")
+    t_s = np.array([float(r["time_s"]) for r in rows])
+    rubsim_gap = np.array([float(r["rub_radial_displacement_m"]) for r in rows])
+    steps = np.round(t_s / dt_s).astype(int)
+    keep = steps < len(ross.rub_gap_m)
+    t_s, rubsim_gap, ross_gap = t_s[keep], rubsim_gap[keep], ross.rub_gap_m[steps[keep]]
+    touching = rubsim_gap > clearance_m
+    rubsim_first = t_s[np.argmax(touching)] if touching.any() else float("nan")
+    ross_touching = ross.rub_gap_m > clearance_m
+    ross_first = np.argmax(ross_touching) * dt_s if ross_touching.any() else float("nan")
+    before = t_s < rubsim_first if touching.any() else np.ones_like(t_s, dtype=bool)
+    difference_um = 1e6 * np.abs(ross_gap - rubsim_gap)
+
+    def when(t: float) -> str:
+        return "none in the run" if math.isnan(t) else f"{t:.5f} s"
+
+    return (f"  rub-node gap r(t) against `rubsim simulate` from rest, same speed and dt ({len(t_s)} samples):\n"
+            f"  before the first contact max |r_ROSS - r_rubsim| = {difference_um[before].max():.2f} µm "
+            f"(max r {1e6 * rubsim_gap[before].max():.1f} µm); first contact at {when(ross_first)} (ROSS) and "
+            f"{when(rubsim_first)} (rubsim, sampled every {t_s[1] - t_s[0]:.0e} s);\n"
+            f"  over the whole run max |r_ROSS - r_rubsim| = {difference_um.max():.2f} µm; at the end "
+            f"r = {1e6 * ross_gap[-1]:.1f} µm (ROSS) and {1e6 * rubsim_gap[-1]:.1f} µm (rubsim); in contact "
+            f"{100 * ross_touching[1:].mean():.0f} % (ROSS) and {100 * touching.mean():.0f} % (rubsim) of the time")
 
 
 # --------------------------------------------------------------------------------------------------------
@@ -353,17 +441,19 @@ def main() -> None:
                         help="rotor TOML (default: %(default)s)")
     parser.add_argument("--speed-rpm", type=float, default=5600.0, help="LPR speed, rpm (default: %(default)s)")
     parser.add_argument("--dt", type=float, default=1e-5, help="time step, s (default: %(default)s)")
-    parser.add_argument("--duration", type=float, default=0.05,
-                        help="simulated time of the main (simple Newmark) ROSS run, s (default: %(default)s)")
-    parser.add_argument("--robust-duration", type=float, default=0.005,
-                        help="simulated time of the robust-Newmark run, s; 0 skips it (default: %(default)s)")
-    parser.add_argument("--linear-duration", type=float, default=0.05,
+    parser.add_argument("--duration", type=float, default=0.1,
+                        help="simulated time of the simple-Newmark rub run, s (default: %(default)s; the default "
+                             "rotor first touches at 0.032 s)")
+    parser.add_argument("--robust-duration", type=float, default=0.1,
+                        help="simulated time of the robust-Newmark rub run, s; 0 skips it (default: %(default)s)")
+    parser.add_argument("--linear-duration", type=float, default=0.1,
                         help="simulated time of the linear Newmark and lsim runs, s; 0 skips them "
                              "(default: %(default)s)")
     parser.add_argument("--rubsim-steps", type=int, default=100000,
                         help="rubsim bench: warm-up steps, then as many timed steps (default: %(default)s)")
     args = parser.parse_args()
 
+    binary = rubsim_binary()  # fail before the long ROSS runs
     rs = compare_campbell.rs = compare_campbell.import_ross()
     config = tomllib.loads(args.rotor.read_text())
     speed_rad_s = args.speed_rpm * compare_campbell.RPM
@@ -372,16 +462,19 @@ def main() -> None:
     model = build_transient_model(config)
     build_s = time.perf_counter() - started
 
-    blas_threads = os.environ.get("OPENBLAS_NUM_THREADS", "?")
     print(f"ROSS {rs.__version__} (numpy {np.__version__}), rotor file {args.rotor}, {os.cpu_count()} CPUs, "
-          f"BLAS threads {blas_threads}")
+          f"OPENBLAS_NUM_THREADS={os.environ.get('OPENBLAS_NUM_THREADS')}")
     print(f"case: LPR {args.speed_rpm:g} rpm, HPR {model.speed_ratio * args.speed_rpm:g} rpm, dt = {args.dt:g} s, "
           f"from rest; ROSS MultiRotor with {model.rotor.ndof} DOF (built in {build_s:.1f} s)")
     modal_penetration = config["rub"].get("modal_penetration_m", 1e-5)
-    print(f"rub: nodes {model.lpr_rub_node} (LPR) <-> {model.hpr_rub_node} (HPR), clearance "
+    print(f"rub: ROSS nodes {model.lpr_rub_node} (LPR) <-> {model.hpr_rub_node} (HPR), clearance "
           f"{rub.clearance_m:g} m, Liu law with E* = {rub.effective_modulus_pa:.4g} Pa (tangent stiffness "
           f"{rub.tangent_stiffness_n_m(modal_penetration):.3g} N/m at {modal_penetration:g} m), "
-          f"mu = {rub.friction_coefficient:g}, friction torques on both shafts\n")
+          f"mu = {rub.friction_coefficient:g}, friction torques on both shafts")
+    print("unbalance: ROSS's Rotor formula per rotor at its signed speed (MultiRotor's override would turn the HPR "
+          "unbalance with the LPR's angle); bearing and Rayleigh damping and drive clamps through MultiRotor's hooks")
+    print("timed: a genuine rotor-rotor contact force through ROSS's add_to_RHS hook (no stand-in); the linear "
+          "runs are references only\n")
 
     runs = [("simple", args.duration), ("robust", args.robust_duration), ("newmark-linear", args.linear_duration),
             ("lsim", args.linear_duration)]
@@ -391,30 +484,41 @@ def main() -> None:
             continue
         timing = time_ross(model, path, PATHS[path], speed_rad_s, args.dt, duration, rub)
         timings.append(timing)
-        contact = ""
-        if timing.rub is not None:
-            steps_in_contact = int(timing.rub.in_contact[1:].sum())
-            contact = (f"; in contact {100.0 * steps_in_contact / timing.steps:.0f} % of the steps, max normal "
-                       f"force {timing.rub.max_normal_force_n:.3g} N")
         print(f"{timing.name}:\n  {timing.steps} steps ({timing.steps * args.dt:g} simulated s) in "
-              f"{timing.wall_s:.2f} s wall (per-call setup {timing.setup_s:.2f} s): {timing.us_per_step:.0f} µs/step, "
-              f"{timing.us_per_step * 1e-6 / args.dt:.1f} s wall per simulated s{contact}")
+              f"{timing.wall_s:.2f} s wall, of which {timing.setup_s:.2f} s per-call setup: "
+              f"{timing.us_per_step:.0f} µs/step, {timing.us_per_step * 1e-6 / args.dt:.1f} s wall per simulated s")
+        if timing.rub is not None:
+            in_contact_us, in_contact_steps = timing.rub.step_wall_us(True)
+            free_us, free_steps = timing.rub.step_wall_us(False)
+            contact = (f"{in_contact_steps} steps in contact at {in_contact_us:.0f} µs/step, max normal force "
+                       f"{timing.rub.max_normal_force_n:.0f} N, max penetration "
+                       f"{1e6 * timing.rub.max_penetration_m:.1f} µm" if in_contact_steps else "no step in contact")
+            print(f"  {contact}; {free_steps} steps out of contact at {free_us:.0f} µs/step")
 
-    bench = run_rubsim_bench(os.environ.get("RUBSIM", str(compare_campbell.DEFAULT_RUBSIM)), args.rotor,
-                             args.speed_rpm, args.dt, args.rubsim_steps)
-    rubsim_wall_per_simulated_s = 1.0 / bench.simulated_s_per_wall_s
-    print(f"\nrubsim bench (same speed and dt, {args.rubsim_steps} warm-up steps from rest, then "
-          f"{args.rubsim_steps} timed, one thread):\n  {bench.line}")
+    bench = run_rubsim_bench(binary, args.rotor, args.speed_rpm, args.dt, args.rubsim_steps)
+    rubsim_wall_per_simulated_s = bench.us_per_step * 1e-6 / args.dt
+    print(f"\nrubsim bench (same speed and dt; {args.rubsim_steps} warm-up steps from rest, then "
+          f"{args.rubsim_steps} timed on one thread):\n  {bench.line}")
     print(f"  {bench.us_per_step:.2f} µs/step, {rubsim_wall_per_simulated_s:.2f} s wall per simulated s")
+    simple = next((t for t in timings if t.rub is not None), None)
+    if simple is not None:
+        print(f"\nSame case? {simple.name.split(':')[0]}:")
+        print(same_case_check(binary, args.rotor, args.speed_rpm, args.dt, simple, rub.clearance_m))
 
-    print("\nRatio ROSS / rubsim (measured in this run):")
+    print("\nRatio ROSS / rubsim, measured in this run (the same at equal dt per step and per simulated s):")
     for timing in timings:
         ross_wall_per_simulated_s = timing.us_per_step * 1e-6 / args.dt
-        print(f"  {timing.name}:\n    per step {timing.us_per_step / bench.us_per_step:.0f}x, per simulated s "
-              f"{ross_wall_per_simulated_s / rubsim_wall_per_simulated_s:.0f}x")
-    print("\nNotes: ROSS starts from rest (no initial-condition input), rubsim is timed in continuous rub after its "
-          "warm-up; the simple Newmark's cost does not depend on contact. ROSS's unbalance does not follow the "
-          "twist. Timings are wall clock on a shared machine: approximate.")
+        line = (f"  {timing.name}:\n    {ross_wall_per_simulated_s:.1f} s / {rubsim_wall_per_simulated_s:.2f} s "
+                f"per simulated s = {timing.us_per_step / bench.us_per_step:.0f}x")
+        if timing.rub is not None:
+            in_contact_us, steps = timing.rub.step_wall_us(True)
+            if steps:
+                line += (f"; steps in contact only: {in_contact_us * 1e-6 / args.dt:.1f} s per simulated s = "
+                         f"{in_contact_us / bench.us_per_step:.0f}x")
+        print(line)
+    print("\nNotes: ROSS starts from rest (its Newmark takes no initial state), so part of its run is before the "
+          "first contact; rubsim is timed after its warm-up, mostly in contact. ROSS's unbalance does not follow "
+          "the twist. Wall-clock timings on a shared 2-core machine: approximate.")
 
 
 if __name__ == "__main__":

@@ -318,6 +318,91 @@ impl RowBand {
     }
 }
 
+impl RowBand {
+    /// Both sweeps for half bandwidths lower = upper = H ≥ 2 (and more than 2H rows), the H unknowns
+    /// a row needs carried in a local window (registers) instead of reloaded: a vector reload of an
+    /// unknown stored a moment before misses the store-to-load forwarding and stalls the chain at
+    /// every row. (Two blocks side by side would overlap their chains, but two windows do not fit
+    /// in the registers.)
+    fn solve_windowed<const H: usize>(&self, inverse_pivots: &[f64], x: &mut [f64]) {
+        let n = self.n;
+        let width = self.width();
+        for i in 0..H {
+            self.forward_row(i, x);
+        }
+        let mut window: [f64; H] = x[..H].try_into().expect("window");
+        for (i, xi) in x.iter_mut().enumerate().skip(H) {
+            let row: &[f64; H] = self.data[i * width..i * width + H].try_into().expect("band row");
+            *xi = subtract_window(*xi, row, &window);
+            window = shift_in_last(window, *xi);
+        }
+        for i in (n - H..n).rev() {
+            self.backward_row(i, inverse_pivots[i], x);
+        }
+        let mut window: [f64; H] = x[n - H..].try_into().expect("window");
+        for i in (0..n - H).rev() {
+            let start = i * width + self.lower + 1;
+            let row: &[f64; H] = self.data[start..start + H].try_into().expect("band row");
+            // The window holds x_(i+1) .. x_(i+H), newest first.
+            let value = subtract_window_reversed(x[i] * inverse_pivots[i], row, &window);
+            x[i] = value;
+            window = shift_in_first(window, value);
+        }
+    }
+}
+
+/// b − Σ_k l_k w_k, the last two (newest) terms subtracted last.
+#[inline(always)]
+fn subtract_window<const H: usize>(b: f64, l: &[f64; H], w: &[f64; H]) -> f64 {
+    let mut sums = [0.0; 2];
+    for k in 0..H - 2 {
+        sums[k % 2] += l[k] * w[k];
+    }
+    ((b - (sums[0] + sums[1])) - l[H - 2] * w[H - 2]) - l[H - 1] * w[H - 1]
+}
+
+/// b − Σ_k u_k w_k, the first two (newest) terms subtracted last.
+#[inline(always)]
+fn subtract_window_reversed<const H: usize>(b: f64, u: &[f64; H], w: &[f64; H]) -> f64 {
+    let mut sums = [0.0; 2];
+    for k in 2..H {
+        sums[k % 2] += u[k] * w[k];
+    }
+    ((b - (sums[0] + sums[1])) - u[1] * w[1]) - u[0] * w[0]
+}
+
+/// The window moved one row on: oldest out, `value` in at the end.
+#[inline(always)]
+fn shift_in_last<const H: usize>(w: [f64; H], value: f64) -> [f64; H] {
+    std::array::from_fn(|k| if k + 1 < H { w[k + 1] } else { value })
+}
+
+/// The window moved one row back: `value` in at the front.
+#[inline(always)]
+fn shift_in_first<const H: usize>(w: [f64; H], value: f64) -> [f64; H] {
+    std::array::from_fn(|k| if k == 0 { value } else { w[k - 1] })
+}
+
+impl Block {
+    /// Both sweeps on the block's gathered right-hand side.
+    fn solve(&self, x: &mut [f64]) {
+        let f = &self.factors;
+        let m = self.dofs.len();
+        match (f.lower, f.upper) {
+            (7, 7) if m > 14 => f.solve_windowed::<7>(&self.inverse_pivots, x),
+            (8, 8) if m > 16 => f.solve_windowed::<8>(&self.inverse_pivots, x),
+            _ => {
+                for i in 0..m {
+                    f.forward_row(i, x);
+                }
+                for i in (0..m).rev() {
+                    f.backward_row(i, self.inverse_pivots[i], x);
+                }
+            }
+        }
+    }
+}
+
 impl BandLu {
     pub fn factor(matrix: BandMatrix) -> Result<BandLu, ZeroPivot> {
         let n = matrix.n;
@@ -399,20 +484,8 @@ impl BandLu {
                 *w = b[dof];
             }
         }
-        let longest = self.blocks.first().map_or(0, |b| b.dofs.len());
-        // Row t of every block in turn (forward), then row len − 1 − t (backward).
-        for t in 0..longest {
-            for block in self.blocks.iter().take_while(|b| b.dofs.len() > t) {
-                let x = &mut work[block.offset..block.offset + block.dofs.len()];
-                block.factors.forward_row(t, x);
-            }
-        }
-        for t in 0..longest {
-            for block in self.blocks.iter().take_while(|b| b.dofs.len() > t) {
-                let m = block.dofs.len();
-                let x = &mut work[block.offset..block.offset + m];
-                block.factors.backward_row(m - 1 - t, block.inverse_pivots[m - 1 - t], x);
-            }
+        for block in &self.blocks {
+            block.solve(&mut work[block.offset..block.offset + block.dofs.len()]);
         }
         for block in &self.blocks {
             for (w, &dof) in work[block.offset..].iter().zip(&block.dofs) {
