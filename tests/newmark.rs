@@ -389,6 +389,15 @@ fn bad_steps_fail_and_leave_the_state_unchanged() {
         assert!(error.to_string().contains("invalid step"), "{error}");
         assert_eq!(state, before);
     }
+    // A state gone non-finite (as after a divergence) is reported, not stepped on.
+    for bad in [f64::NAN, f64::INFINITY] {
+        let mut broken = before.clone();
+        broken.v[7] = bad;
+        let kept = broken.clone();
+        let error = newmark.step(&mut broken, 1e-5, spin).unwrap_err();
+        assert!(error.to_string().contains("non-finite"), "{error}");
+        assert_eq!(format!("{broken:?}"), format!("{kept:?}"), "the state is left as it was");
+    }
 }
 
 #[test]

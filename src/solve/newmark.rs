@@ -354,9 +354,11 @@ impl Newmark {
         let refactored = self.ensure_factorization(dt, start, end_speeds_rad_s, time_s)?;
         let (beta, gamma) = (self.settings.beta, self.settings.gamma);
         let sc = &mut self.scratch;
-        for i in 0..state.q.len() {
-            sc.q_pred[i] = state.q[i] + dt * state.v[i] + (0.5 - beta) * dt * dt * state.a[i];
-            sc.v_pred[i] = state.v[i] + (1.0 - gamma) * dt * state.a[i];
+        let (c_qa, c_va) = ((0.5 - beta) * dt * dt, (1.0 - gamma) * dt);
+        let predictors = sc.q_pred.iter_mut().zip(sc.v_pred.iter_mut());
+        for ((qp, vp), ((q, v), a)) in predictors.zip(state.q.iter().zip(&state.v).zip(&state.a)) {
+            *qp = q + dt * v + c_qa * a;
+            *vp = v + c_va * a;
         }
         sc.a.copy_from_slice(&state.a);
         let mut factorization = self.factorization.take().expect("ensured");
@@ -376,9 +378,10 @@ impl Newmark {
 
         state.time_s = time_s;
         state.rotors = rotors;
-        state.q.copy_from_slice(&self.scratch.q);
-        state.v.copy_from_slice(&self.scratch.v);
-        state.a.copy_from_slice(&self.scratch.a);
+        // The new vectors change places with the old (the scratch is rewritten before it is read).
+        std::mem::swap(&mut state.q, &mut self.scratch.q);
+        std::mem::swap(&mut state.v, &mut self.scratch.v);
+        std::mem::swap(&mut state.a, &mut self.scratch.a);
         self.accept(state, condensed && !self.forces.dofs().is_empty());
         Ok(report)
     }
@@ -518,6 +521,9 @@ impl Newmark {
                 g_norm += *g * *g;
             }
             report.residual = g_norm.sqrt();
+            if !g_norm.is_finite() {
+                return Err(StepError::NonFinite { time_s });
+            }
             // ∂g/∂f = I − D Z_S, D sparse. Factored at the first iteration and reused at the second
             // (the chord method: the Jacobian hardly moves within a step), refactored after that.
             if iteration != 2 {
@@ -554,11 +560,7 @@ impl Newmark {
         }
         sc.a.copy_from_slice(a_lin);
         factorization.z.add_product(&sc.force, &mut sc.a);
-        for i in 0..sc.a.len() {
-            sc.q[i] = sc.q_pred[i] + c_q * sc.a[i];
-            sc.v[i] = sc.v_pred[i] + c_v * sc.a[i];
-        }
-        if sc.a.iter().chain(&sc.q).chain(&sc.v).any(|x| !x.is_finite()) {
+        if !correct(&sc.a, (&sc.q_pred, c_q, &mut sc.q), (&sc.v_pred, c_v, &mut sc.v)) {
             return Err(StepError::NonFinite { time_s });
         }
         Ok(report)
@@ -604,6 +606,9 @@ impl Newmark {
                 sc.residual[dof] -= sc.evaluation.force[k];
             }
             report.residual = norm(&sc.residual);
+            if !report.residual.is_finite() {
+                return Err(StepError::NonFinite { time_s });
+            }
 
             // y = J⁻¹ R, then the Woodbury correction for the nonlinear part.
             factorization.lu.solve_in_place(&mut sc.residual);
@@ -630,11 +635,7 @@ impl Newmark {
                 return Err(StepError::NonFinite { time_s });
             }
             if relative <= self.settings.tolerance {
-                for i in 0..sc.a.len() {
-                    sc.q[i] = sc.q_pred[i] + c_q * sc.a[i];
-                    sc.v[i] = sc.v_pred[i] + c_v * sc.a[i];
-                }
-                if sc.q.iter().chain(&sc.v).any(|x| !x.is_finite()) {
+                if !correct(&sc.a, (&sc.q_pred, c_q, &mut sc.q), (&sc.v_pred, c_v, &mut sc.v)) {
                     return Err(StepError::NonFinite { time_s });
                 }
                 return Ok(report);
@@ -715,6 +716,22 @@ impl Influence {
     fn on(&self, dofs: &[usize]) -> DMatrix<f64> {
         DMatrix::from_fn(dofs.len(), self.count, |i, k| self.columns[k * self.dofs + dofs[i]])
     }
+}
+
+/// The Newmark correction q = q̃ + c_q a, q̇ = ṽ + c_v a; whether every q and q̇ is finite (a NaN or
+/// infinity anywhere in a, q or q̇ makes their sum non-finite: one test instead of 3n).
+fn correct(
+    a: &[f64],
+    (q_pred, c_q, q): (&[f64], f64, &mut [f64]),
+    (v_pred, c_v, v): (&[f64], f64, &mut [f64]),
+) -> bool {
+    let mut sum = 0.0;
+    for ((((ai, qp), vp), qi), vi) in a.iter().zip(q_pred).zip(v_pred).zip(q.iter_mut()).zip(v.iter_mut()) {
+        *qi = qp + c_q * ai;
+        *vi = vp + c_v * ai;
+        sum += *qi + *vi;
+    }
+    sum.is_finite()
 }
 
 fn gather(dofs: &[usize], full: &[f64], out: &mut [f64]) {
