@@ -218,7 +218,7 @@ impl NonlinearForces {
         };
         let rub = element.law.evaluate(&motion, approach_speed_m_s);
         if rub.in_contact {
-            let slots = [element.lpr, element.hpr].concat();
+            let slots = [lx, ly, lz, hx, hy, hz];
             scatter(sink, &slots, &rub.generalized_forces(), |i, j| {
                 (rub.stiffness[(i, j)], rub.damping[(i, j)], 0.0)
             });

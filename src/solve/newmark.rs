@@ -525,8 +525,10 @@ impl Newmark {
                 return Err(StepError::NonFinite { time_s });
             }
             // ∂g/∂f = I − D Z_S, D sparse. Factored at the first iteration and reused at the second
-            // (the chord method: the Jacobian hardly moves within a step), refactored after that.
-            if iteration != 2 {
+            // and third (the chord method: the Jacobian hardly moves within a step, and a third
+            // iteration, common at a few hundred steps a revolution, costs less than a refactoring),
+            // refactored after that.
+            if iteration == 1 || iteration > 3 {
                 let system = sc.newton.matrix_mut();
                 for (i, row) in system.chunks_exact_mut(s).enumerate() {
                     row.fill(0.0);
