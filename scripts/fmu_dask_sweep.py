@@ -65,7 +65,9 @@ def main():
     work = bag.map_partitions(simulate_partition, str(args.fmu.resolve()), args.speed_rpm, args.duration, args.step)
     started = time.time()
     if args.scheduler in ("processes", "threads", "synchronous"):
-        with dask.config.set(scheduler=args.scheduler, num_workers=args.workers):
+        # chunksize=1: the local process pool otherwise hands a batch of tasks to one worker, and a
+        # handful of long partitions would run one after the other.
+        with dask.config.set(scheduler=args.scheduler, num_workers=args.workers, chunksize=1):
             results = work.compute()
     else:
         from dask.distributed import Client
