@@ -181,10 +181,10 @@ pub struct ZeroPivot {
 /// The rows and columns of a finite-element matrix fall apart into groups that never meet: here the
 /// two rotors (no inter-shaft bearing) and, within each, bending and torsion (coupled only by the
 /// nonlinear forces). Each group, in its original order, is a band of its own, narrower than the whole
-/// (bending DOFs of neighbouring nodes lie within 7 of each other, torsion DOFs within 1). A triangular
-/// solve is a chain of dependent steps; the blocks' chains are independent and are run side by side,
-/// a row of each in turn, so the processor overlaps them: the solve takes about as long as the longest
-/// block instead of the whole matrix.
+/// (bending DOFs of neighbouring nodes lie within 7 of each other, torsion DOFs within 1), so each
+/// block's triangular sweeps are shorter and narrower than the whole matrix's: the default rotor's
+/// 148 DOFs fall into blocks of 84, 36, 20 and 8 (at rest, without the gyroscopic coupling of the two
+/// lateral planes, into more).
 ///
 /// Each block is stored by rows (row i holds columns i − lower ..= i + upper at offsets 0 .. width):
 /// unit lower L below the diagonal; above it U divided by its diagonal, whose inverse is kept apart,

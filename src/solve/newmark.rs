@@ -33,9 +33,9 @@
 //!
 //! Stop: ‖Δa‖ ≤ tolerance · (1 + ‖a_n‖), Euclidean norms, a_n the acceleration the step starts from
 //! (the scale of the step, known before it; with the converging ‖a‖ in its place the condensed path
-//! would need Zᵀa_lin, an n × |S| product a step, for no better test). A step that does not converge within the
-//! iteration limit, or that produces a non-finite number, fails with an error and leaves the state
-//! as it was.
+//! would need Zᵀa_lin, an n × |S| product a step, for no better test). A step that does not converge
+//! within the iteration limit, or that produces a non-finite number, fails with an error and leaves
+//! the state as it was.
 
 use super::banded::{BandLu, BandMatrix, subtract_products};
 use super::small::SmallLu;
@@ -656,7 +656,7 @@ fn reference_speed(speed_rad_s: f64) -> f64 {
 }
 
 /// Z = J⁻¹ E, the response of the linear system to a unit load on each DOF of S, stored by columns:
-/// Zᵀx is |S| long dot products and Z c |S| sweeps of y += c_k z_k, both over contiguous memory.
+/// Z c is |S| sweeps of y += c_k z_k over contiguous memory.
 struct Influence {
     /// |S|.
     count: usize,
