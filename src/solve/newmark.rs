@@ -445,8 +445,7 @@ impl Newmark {
         let mut lu = BandLu::factor(j).map_err(|_| StepError::SingularMatrix { time_s })?;
         let z = Influence::new(&mut lu, self.forces.dofs());
         let mut damping_total = self.damping.clone();
-        damping_total.add_scaled(speeds[0], &self.gyroscopic[0]);
-        damping_total.add_scaled(speeds[1], &self.gyroscopic[1]);
+        total_damping(&self.damping, &self.gyroscopic, speeds, &mut damping_total);
         self.factorization = Some(Factorization {
             dt,
             speeds,
@@ -477,9 +476,7 @@ impl Newmark {
         let damping = match &factorization.damping_total {
             Some(total) => total,
             None => {
-                sc.damping_now.clone_from(&self.damping);
-                sc.damping_now.add_scaled(rotors.speed_rad_s[0], &self.gyroscopic[0]);
-                sc.damping_now.add_scaled(rotors.speed_rad_s[1], &self.gyroscopic[1]);
+                total_damping(&self.damping, &self.gyroscopic, rotors.speed_rad_s, &mut sc.damping_now);
                 &sc.damping_now
             }
         };
@@ -583,9 +580,7 @@ impl Newmark {
         let dofs = self.forces.dofs();
         let s = dofs.len();
         // C_t at the end of the step.
-        sc.damping_now.clone_from(&self.damping);
-        sc.damping_now.add_scaled(rotors.speed_rad_s[0], &self.gyroscopic[0]);
-        sc.damping_now.add_scaled(rotors.speed_rad_s[1], &self.gyroscopic[1]);
+        total_damping(&self.damping, &self.gyroscopic, rotors.speed_rad_s, &mut sc.damping_now);
 
         // The starting guess is the step's starting acceleration: the scale of the convergence test.
         let scale = 1.0 + norm(&sc.a);
@@ -718,6 +713,13 @@ impl Influence {
     fn on(&self, dofs: &[usize]) -> DMatrix<f64> {
         DMatrix::from_fn(dofs.len(), self.count, |i, k| self.columns[k * self.dofs + dofs[i]])
     }
+}
+
+/// C_t = C + Ω_L G_L + Ω_H G_H at the signed speeds, written into `out` (same bands).
+fn total_damping(damping: &BandMatrix, gyroscopic: &[BandMatrix; 2], speeds: [f64; 2], out: &mut BandMatrix) {
+    out.clone_from(damping);
+    out.add_scaled(speeds[0], &gyroscopic[0]);
+    out.add_scaled(speeds[1], &gyroscopic[1]);
 }
 
 /// The Newmark correction q = q̃ + c_q a, q̇ = ṽ + c_v a; whether every q and q̇ is finite (a NaN or
