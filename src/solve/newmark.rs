@@ -310,8 +310,8 @@ impl Newmark {
             &mut factorization,
             &state.rotors,
             state.rub_approach_speed_m_s,
-            0.0,
-            0.0,
+            (0.0, 0.0),
+            false,
             state.time_s,
         );
         self.mass_factorization = Some(factorization);
@@ -368,7 +368,10 @@ impl Newmark {
         let condensed = factorization.speeds == end_speeds_rad_s && !self.reference_path;
         let result = if condensed {
             self.scratch.force.copy_from_slice(&state.nonlinear_forces);
-            self.solve_condensed(&mut factorization, &rotors, approach, c_q, c_v, time_s)
+            // Which start a step takes depends on its Δt and speeds only (a restored state replays).
+            let step_angle = end_speeds_rad_s.iter().fold(0.0f64, |m, w| m.max(w.abs())) * dt;
+            let predicted_start = step_angle > PREDICTED_START_STEP_ANGLE_RAD;
+            self.solve_condensed(&mut factorization, &rotors, approach, (c_q, c_v), predicted_start, time_s)
         } else {
             self.solve_acceleration(&mut factorization, &rotors, approach, c_q, c_v, time_s)
         };
@@ -465,8 +468,8 @@ impl Newmark {
         factorization: &mut Factorization,
         rotors: &RotorMotion,
         approach_speed: Option<f64>,
-        c_q: f64,
-        c_v: f64,
+        (c_q, c_v): (f64, f64),
+        predicted_start: bool,
         time_s: f64,
     ) -> Result<StepReport, StepError> {
         let sc = &mut self.scratch;
@@ -488,6 +491,28 @@ impl Newmark {
         // is formed once, at the end. `sc.a` still holds the step's starting acceleration.
         let scale = 1.0 + norm(&sc.a);
         let z_s = factorization.z.rows_on(); // Z_S row-major: (k, j) at k s + j
+        if predicted_start && s > 0 {
+            // Start from the forces at the Newmark predictor (a = a_n, with this step's rotor angles)
+            // instead of the last step's forces: see PREDICTED_START_STEP_ANGLE_RAD.
+            for (k, &dof) in dofs.iter().enumerate() {
+                let a = sc.a[dof];
+                sc.a_s[k] = a;
+                sc.q_s[k] = sc.q_pred[dof] + c_q * a;
+                sc.v_s[k] = sc.v_pred[dof] + c_v * a;
+            }
+            let (q_s, v_s, a_s) = (&sc.q_s, &sc.v_s, &sc.a_s);
+            let jacobian = &mut sc.jacobian;
+            self.forces.evaluate_newton(
+                rotors,
+                q_s,
+                v_s,
+                a_s,
+                approach_speed,
+                (c_q, c_v),
+                &mut sc.force,
+                jacobian,
+            );
+        }
         let mut report = StepReport::default();
         for iteration in 1..=self.settings.max_iterations {
             report.iterations = iteration;
@@ -641,6 +666,14 @@ impl Newmark {
         Err(StepError::NotConverged { time_s, iterations: report.iterations, increment: report.increment })
     }
 }
+
+/// Above this rotation a step (max |Ω| Δt, rad) the condensed Newton starts from the forces at the
+/// Newmark predictor, one force evaluation, instead of the last step's: they differ from the step's
+/// forces by O(Δt²) instead of O(Δt), which spares the third iteration larger steps need. Measured
+/// on the default rotor in continuous rub at 5600 rpm (|Ω_H| = 704 rad/s): Δt = 2e-5 s, 2.56 -> 2.00
+/// iterations a step (11.6 -> 10.1 µs); 4.1e-5 s, 2.99 -> 2.00; 1.5e-5 s, 2.05 -> 2.00 but 9.6 ->
+/// 10.1 µs; 1e-5 s, 2.00 either way, so the extra evaluation only costs there.
+const PREDICTED_START_STEP_ANGLE_RAD: f64 = 0.012;
 
 /// The speed at which the iteration matrix is built for a step at `speed`: the nearest point of a
 /// geometric grid with ratio 1 + 1e-3 (on ln(1 + |Ω|), so that it also covers standstill).
