@@ -57,7 +57,7 @@ def main():
         fmu.setReal([vr["lpr_speed"]], [speed])
         fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
         t = start_time + (k + 1) * h
-        values = fmu.getReal(outputs)
+        fmu.getReal(outputs)  # read as a coupled master would; the values are not needed here
         contact += fmu.getBoolean([vr["rub_contact"]])[0]
     stepped_s = time.perf_counter() - began
     end_stepped = fmu.getReal(outputs)
@@ -82,7 +82,6 @@ def main():
           f"{1e6 * single_s / internal_steps:.2f} µs per internal step")
     print(f"  DoStep overhead at h = {h:g} s: {stepped_s / single_s:.2f}x the solver alone; "
           f"end states {'identical' if same else 'DIFFERENT'}")
-    del values
     if not same:
         raise SystemExit("the two runs of the segment disagree")
 

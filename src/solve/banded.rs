@@ -263,12 +263,10 @@ impl RowBand {
     /// Forward row i of L y = b (unit L), on x = the block's gathered vector.
     #[inline(always)]
     fn forward_row(&self, i: usize, x: &mut [f64]) {
-        // Rows where the band is whole, for the bandwidths the finite elements give (bending 7 or 8,
-        // torsion 1), with fixed-size rows: the generic row's slicing costs more than its arithmetic.
+        // Torsion rows (half bandwidth 1) where the band is whole, with a fixed-size row: the generic
+        // row's slicing costs more than its arithmetic. Long bending blocks take `solve_windowed`.
         match self.lower {
             1 if i >= 1 => self.forward_row_fixed::<1>(i, x),
-            7 if i >= 7 => self.forward_row_fixed::<7>(i, x),
-            8 if i >= 8 => self.forward_row_fixed::<8>(i, x),
             _ => {
                 let width = self.width();
                 let row = &self.data[i * width..(i + 1) * width];
@@ -293,8 +291,6 @@ impl RowBand {
     fn backward_row(&self, i: usize, inverse_pivot: f64, x: &mut [f64]) {
         match self.upper {
             1 if i + 1 < self.n => self.backward_row_fixed::<1>(i, inverse_pivot, x),
-            7 if i + 7 < self.n => self.backward_row_fixed::<7>(i, inverse_pivot, x),
-            8 if i + 8 < self.n => self.backward_row_fixed::<8>(i, inverse_pivot, x),
             _ => {
                 let width = self.width();
                 let row = &self.data[i * width..(i + 1) * width];

@@ -448,7 +448,7 @@ impl Newmark {
         let mut lu = BandLu::factor(j).map_err(|_| StepError::SingularMatrix { time_s })?;
         let z = Influence::new(&mut lu, self.forces.dofs());
         let mut damping_total = self.damping.clone();
-        total_damping(&self.damping, &self.gyroscopic, speeds, &mut damping_total);
+        add_gyroscopic(&mut damping_total, &self.gyroscopic, speeds);
         self.factorization = Some(Factorization {
             dt,
             speeds,
@@ -479,7 +479,8 @@ impl Newmark {
         let damping = match &factorization.damping_total {
             Some(total) => total,
             None => {
-                total_damping(&self.damping, &self.gyroscopic, rotors.speed_rad_s, &mut sc.damping_now);
+                sc.damping_now.clone_from(&self.damping);
+                add_gyroscopic(&mut sc.damping_now, &self.gyroscopic, rotors.speed_rad_s);
                 &sc.damping_now
             }
         };
@@ -605,7 +606,8 @@ impl Newmark {
         let dofs = self.forces.dofs();
         let s = dofs.len();
         // C_t at the end of the step.
-        total_damping(&self.damping, &self.gyroscopic, rotors.speed_rad_s, &mut sc.damping_now);
+        sc.damping_now.clone_from(&self.damping);
+        add_gyroscopic(&mut sc.damping_now, &self.gyroscopic, rotors.speed_rad_s);
 
         // The starting guess is the step's starting acceleration: the scale of the convergence test.
         let scale = 1.0 + norm(&sc.a);
@@ -748,11 +750,10 @@ impl Influence {
     }
 }
 
-/// C_t = C + Ω_L G_L + Ω_H G_H at the signed speeds, written into `out` (same bands).
-fn total_damping(damping: &BandMatrix, gyroscopic: &[BandMatrix; 2], speeds: [f64; 2], out: &mut BandMatrix) {
-    out.clone_from(damping);
-    out.add_scaled(speeds[0], &gyroscopic[0]);
-    out.add_scaled(speeds[1], &gyroscopic[1]);
+/// C + Ω_L G_L + Ω_H G_H at the signed speeds: `damping` (holding C) gets the gyroscopic terms.
+fn add_gyroscopic(damping: &mut BandMatrix, gyroscopic: &[BandMatrix; 2], speeds: [f64; 2]) {
+    damping.add_scaled(speeds[0], &gyroscopic[0]);
+    damping.add_scaled(speeds[1], &gyroscopic[1]);
 }
 
 /// The Newmark correction q = q̃ + c_q a, q̇ = ṽ + c_v a; whether every q and q̇ is finite (a NaN or
