@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="rubsim" guid="{ba06e045-8179-b391-3d33-013379d23232}" description="Counter-rotating aero-engine dual rotor with inter-shaft rub-impact: Timoshenko FE, coupled bending-torsion, Liu contact with Coulomb friction, Newmark-beta" author="rubsim" version="0.1.0" generationTool="rubsim 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="rubsim" guid="{120bb1b7-8e0d-1146-17eb-d88a47e66363}" description="Counter-rotating aero-engine dual rotor with inter-shaft rub-impact: Timoshenko FE, coupled bending-torsion, Liu contact with Coulomb friction, Newmark-beta" author="rubsim" version="0.1.0" generationTool="rubsim 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="rubsim" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad/s">
@@ -27,6 +27,9 @@
     </Unit>
     <Unit name="s">
       <BaseUnit s="1"/>
+    </Unit>
+    <Unit name="Hz">
+      <BaseUnit s="-1"/>
     </Unit>
   </UnitDefinitions>
   <LogCategories>
@@ -90,6 +93,12 @@
     </ScalarVariable>
     <ScalarVariable name="hysteresis_restitution" valueReference="25" description="Restitution of the Lankarani–Nikravesh contact damping; 0 means purely elastic contact" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.0" min="0.0" max="1.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="reduced_order_model" valueReference="26" description="true: integrate the Craig–Bampton reduction (disk and rub nodes physical); false: the full model (the rotor file&apos;s choice unless set)" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="reduction_cutoff" valueReference="27" description="Highest fixed-interface mode the reduced-order model keeps (the rotor file&apos;s unless set)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="2000.0" unit="Hz" min="1.0" max="1000000000.0"/>
     </ScalarVariable>
     <ScalarVariable name="D1_x" valueReference="100" description="LP compressor disk D1 (LPR): x" causality="output" variability="continuous" initial="calculated">
       <Real unit="m" displayUnit="um"/>
@@ -181,8 +190,6 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="19" dependencies=""/>
-      <Unknown index="20" dependencies=""/>
       <Unknown index="21" dependencies=""/>
       <Unknown index="22" dependencies=""/>
       <Unknown index="23" dependencies=""/>
@@ -210,10 +217,10 @@
       <Unknown index="45" dependencies=""/>
       <Unknown index="46" dependencies=""/>
       <Unknown index="47" dependencies=""/>
+      <Unknown index="48" dependencies=""/>
+      <Unknown index="49" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="19"/>
-      <Unknown index="20"/>
       <Unknown index="21"/>
       <Unknown index="22"/>
       <Unknown index="23"/>
@@ -241,6 +248,8 @@
       <Unknown index="45"/>
       <Unknown index="46"/>
       <Unknown index="47"/>
+      <Unknown index="48"/>
+      <Unknown index="49"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

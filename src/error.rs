@@ -4,6 +4,7 @@ use crate::analysis::sweep::SweepError;
 use crate::config::ConfigError;
 use crate::solve::modal::ModalError;
 use crate::solve::newmark::StepError;
+use crate::solve::reduction::ReductionError;
 use std::fmt;
 
 #[derive(Debug, Clone, PartialEq)]
@@ -12,6 +13,8 @@ pub enum Error {
     Modal(ModalError),
     /// A time step failed (no convergence, divergence, bad input).
     Step(StepError),
+    /// The reduced-order model could not be built.
+    Reduction(ReductionError),
     Sweep(SweepError),
     /// A request that cannot be carried out as given (a bad option value).
     Usage(String),
@@ -28,6 +31,7 @@ impl fmt::Display for Error {
             Error::Config(e) => e.fmt(f),
             Error::Modal(e) => write!(f, "modal analysis: {e}"),
             Error::Step(e) => write!(f, "time integration: {e}"),
+            Error::Reduction(e) => e.fmt(f),
             Error::Sweep(e) => e.fmt(f),
             Error::Usage(reason) => f.write_str(reason),
             Error::Output { path, reason } => write!(f, "cannot write {path}: {reason}"),
@@ -52,6 +56,12 @@ impl From<ModalError> for Error {
 impl From<StepError> for Error {
     fn from(e: StepError) -> Self {
         Error::Step(e)
+    }
+}
+
+impl From<ReductionError> for Error {
+    fn from(e: ReductionError) -> Self {
+        Error::Reduction(e)
     }
 }
 

@@ -80,7 +80,7 @@ fn linear_response_strobes_to_five_poincare_points() {
     let model = Model::new(&config).unwrap();
     let w = rpm_to_rad_s(5000.0);
     let speeds = [w, config.speed_ratio * w];
-    let mut newmark = Newmark::new(&model, NewmarkSettings::from(&config.integrator));
+    let mut newmark = Newmark::new(&model, NewmarkSettings::from(&config.integrator)).unwrap();
     let mut state = newmark.state_at_rest(0.0, speeds).unwrap();
     let revolution = TAU / w;
     let recording = Recording { watches: default_watches(&model), from_s: 150.0 * revolution, every: 64 };

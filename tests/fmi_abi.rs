@@ -370,3 +370,50 @@ fn every_variable_can_be_read_with_its_type() {
     }
     unsafe { fmi2FreeInstance(c) };
 }
+
+#[test]
+fn the_reduced_order_model_is_a_parameter() {
+    // The same run-in on the full model and on the Craig–Bampton model chosen by the Boolean
+    // parameter: the disk and rub-node outputs agree to a fraction of a per cent (through the first
+    // contacts), and the reduced instance's states replay like the full one's.
+    let full = instantiate();
+    let reduced = instantiate();
+    let on: fmi2Boolean = FMI2_TRUE;
+    unsafe {
+        assert_eq!(fmi2SetBoolean(reduced, &REDUCED_ORDER_MODEL, 1, &on), OK);
+        assert_eq!(set_real(reduced, REDUCTION_CUTOFF, 0.5), ERROR, "below the 1 Hz minimum");
+        assert_eq!(set_real(reduced, REDUCTION_CUTOFF, 2000.0), OK);
+    }
+    start(full, None);
+    start(reduced, None);
+    let mut chosen: fmi2Boolean = FMI2_FALSE;
+    unsafe { assert_eq!(fmi2GetBoolean(reduced, &REDUCED_ORDER_MODEL, 1, &mut chosen), OK) };
+    assert_eq!(chosen, FMI2_TRUE);
+    let h = 5e-4;
+    let (a, b) = (run(full, 0.0, h, 80), run(reduced, 0.0, h, 80));
+    let node_outputs = 0..18; // D1 … D4 and the rub nodes come first among the Real outputs
+    let scale = a.iter().flat_map(|o| o[node_outputs.clone()].to_vec()).fold(0.0f64, |m, x| m.max(x.abs()));
+    let deviation = a
+        .iter()
+        .zip(&b)
+        .flat_map(|(x, y)| node_outputs.clone().map(move |i| (x[i] - y[i]).abs()))
+        .fold(0.0f64, f64::max);
+    let real_outputs = VARIABLES
+        .iter()
+        .filter(|v| v.causality == rubsim::fmi::variables::Causality::Output && v.kind.type_name() == "Real");
+    let force = real_outputs.clone().position(|v| v.value_reference == RUB_NORMAL_FORCE).unwrap();
+    assert!(real_outputs.take(18).all(|v| (NODE_OUTPUTS..NODE_OUTPUTS + 18).contains(&v.value_reference)));
+    assert!(a.iter().filter(|o| o[force] > 0.0).count() > 10, "the run rubs");
+    assert!(deviation < 5e-3 * scale, "outputs differ by {deviation:e} of {scale:e}");
+
+    let mut state: fmi2FMUstate = null_mut();
+    unsafe { assert_eq!(fmi2GetFMUstate(reduced, &mut state), OK) };
+    let first = run(reduced, 0.04, h, 10);
+    unsafe { assert_eq!(fmi2SetFMUstate(reduced, state), OK) };
+    assert_eq!(run(reduced, 0.04, h, 10), first, "replay of the reduced model");
+    unsafe {
+        assert_eq!(fmi2FreeFMUstate(reduced, &mut state), OK);
+        fmi2FreeInstance(full);
+        fmi2FreeInstance(reduced);
+    }
+}

@@ -71,7 +71,7 @@ fn undamped_free_vibration_conserves_energy_with_gyroscopics() {
     without_damping(&mut config);
     without_unbalance(&mut config);
     let model = Model::new(&config).unwrap();
-    let mut newmark = Newmark::new(&model, NewmarkSettings::from(&config.integrator));
+    let mut newmark = Newmark::new(&model, NewmarkSettings::from(&config.integrator)).unwrap();
     let spin = speeds(&config, 6000.0);
     // Both rotors deflected in their first modes (the LPR's is the first of the coupled system, the
     // HPR's comes from its own), plus a twist, so that every kind of DOF moves.
@@ -100,7 +100,7 @@ fn newmark_is_second_order_in_the_time_step() {
     let spin = speeds(&config, 5000.0);
     let end_time = 0.02;
     let run = |dt: f64| -> Vec<f64> {
-        let mut newmark = Newmark::new(&model, NewmarkSettings::from(&config.integrator));
+        let mut newmark = Newmark::new(&model, NewmarkSettings::from(&config.integrator)).unwrap();
         let mut state =
             state_from(&mut newmark, first_mode(&model, 1e-4), vec![0.0; model.dof_count()], spin);
         let steps = (end_time / dt).round() as usize;
@@ -161,7 +161,7 @@ fn linear_steady_state_equals_the_harmonic_solution() {
     let q0: Vec<f64> = (0..n).map(|i| (x_l[i] + x_h[i]).re).collect();
     let v0: Vec<f64> =
         (0..n).map(|i| (x_l[i] * c64::new(0.0, w_l) + x_h[i] * c64::new(0.0, w_h)).re).collect();
-    let mut newmark = Newmark::new(&model, NewmarkSettings::from(&config.integrator));
+    let mut newmark = Newmark::new(&model, NewmarkSettings::from(&config.integrator)).unwrap();
     let mut state = state_from(&mut newmark, q0, v0, spin);
     // |λ| = 6/5: 5 LPR revolutions are 6 HPR revolutions, the common period.
     let revolution = 2.0 * PI / w_l;
@@ -275,7 +275,7 @@ fn unbalance_torque_drives_the_torsion_section_4_1_predicts() {
             (x_l[i] * c64::new(0.0, w_l) + x_h[i] * c64::new(0.0, w_h)).re + twist_rate
         })
         .collect();
-    let mut newmark = Newmark::new(&model, NewmarkSettings::from(&config.integrator));
+    let mut newmark = Newmark::new(&model, NewmarkSettings::from(&config.integrator)).unwrap();
     let mut state = state_from(&mut newmark, q0, v0, spin);
     let dt = 2.0 * PI / w_l / 512.0;
     let d4 = model.free_dof(model.disks.iter().find(|d| d.name == "D4").unwrap().node, Dof::ThetaZ).unwrap();
@@ -309,7 +309,7 @@ fn rub_torsion(friction: f64) -> (f64, f64, bool) {
     let mut config = RotorConfig::default_rotor();
     config.rub.friction_coefficient = friction;
     let model = Model::new(&config).unwrap();
-    let mut newmark = Newmark::new(&model, NewmarkSettings::from(&config.integrator));
+    let mut newmark = Newmark::new(&model, NewmarkSettings::from(&config.integrator)).unwrap();
     let spin = speeds(&config, 5600.0);
     let mut state = newmark.state_at_rest(0.0, spin).unwrap();
     let dt = 2.0 * PI / spin[0] / 512.0;
@@ -345,7 +345,7 @@ fn friction_of_the_rub_drives_torsional_vibration() {
 fn a_saved_state_replays_bit_for_bit() {
     let config = RotorConfig::default_rotor();
     let model = Model::new(&config).unwrap();
-    let mut newmark = Newmark::new(&model, NewmarkSettings::from(&config.integrator));
+    let mut newmark = Newmark::new(&model, NewmarkSettings::from(&config.integrator)).unwrap();
     let mut state = newmark.state_at_rest(0.0, speeds(&config, 5000.0)).unwrap();
     let dt = 1e-5;
     // A run-up, so that the factorisation changes along the way.
@@ -360,7 +360,7 @@ fn a_saved_state_replays_bit_for_bit() {
         first.push(state.q.clone());
     }
     // A fresh integrator (no cached factorisation) continues from the saved state identically.
-    let mut other = Newmark::new(&model, NewmarkSettings::from(&config.integrator));
+    let mut other = Newmark::new(&model, NewmarkSettings::from(&config.integrator)).unwrap();
     let mut replay = saved.clone();
     for (i, k) in (500..1500).enumerate() {
         other.step(&mut replay, dt, ramp(k)).unwrap();
@@ -373,7 +373,7 @@ fn a_saved_state_replays_bit_for_bit() {
 fn bad_steps_fail_and_leave_the_state_unchanged() {
     let config = RotorConfig::default_rotor();
     let model = Model::new(&config).unwrap();
-    let mut newmark = Newmark::new(&model, NewmarkSettings::from(&config.integrator));
+    let mut newmark = Newmark::new(&model, NewmarkSettings::from(&config.integrator)).unwrap();
     let spin = speeds(&config, 5000.0);
     let mut state = newmark.state_at_rest(0.0, spin).unwrap();
     newmark.step(&mut state, 1e-5, spin).unwrap();
@@ -404,7 +404,7 @@ fn bad_steps_fail_and_leave_the_state_unchanged() {
 fn run_up_integrates_the_rotor_angle_exactly() {
     let config = RotorConfig::default_rotor();
     let model = Model::new(&config).unwrap();
-    let mut newmark = Newmark::new(&model, NewmarkSettings::from(&config.integrator));
+    let mut newmark = Newmark::new(&model, NewmarkSettings::from(&config.integrator)).unwrap();
     let mut state = newmark.state_at_rest(0.0, [0.0, 0.0]).unwrap();
     // Ω_L = α t from rest: Θ_L = α t²/2, exactly with the trapezoid rule for a linear speed.
     let alpha = 200.0; // rad/s²
@@ -460,8 +460,8 @@ fn condensed_newton_agrees_with_the_full_residual_reference() {
     let model = Model::new(&config).unwrap();
     let spin = speeds(&config, 5600.0);
     let dt = 2.0 * PI / spin[0] / 512.0;
-    let mut fast = Newmark::new(&model, NewmarkSettings::from(&config.integrator));
-    let mut reference = Newmark::new(&model, NewmarkSettings::from(&config.integrator));
+    let mut fast = Newmark::new(&model, NewmarkSettings::from(&config.integrator)).unwrap();
+    let mut reference = Newmark::new(&model, NewmarkSettings::from(&config.integrator)).unwrap();
     reference.use_reference_path(true);
     let mut a = fast.state_at_rest(0.0, spin).unwrap();
     let mut b = reference.state_at_rest(0.0, spin).unwrap();
@@ -490,7 +490,7 @@ fn a_saved_state_replays_bit_for_bit_at_constant_speed_in_contact() {
     let model = Model::new(&config).unwrap();
     let spin = speeds(&config, 5600.0);
     let dt = 2.0 * PI / spin[0] / 512.0;
-    let mut newmark = Newmark::new(&model, NewmarkSettings::from(&config.integrator));
+    let mut newmark = Newmark::new(&model, NewmarkSettings::from(&config.integrator)).unwrap();
     let mut state = newmark.state_at_rest(0.0, spin).unwrap();
     for _ in 0..3000 {
         newmark.step(&mut state, dt, spin).unwrap();
@@ -502,7 +502,7 @@ fn a_saved_state_replays_bit_for_bit_at_constant_speed_in_contact() {
         contact_steps += usize::from(newmark.forces().rub.as_ref().unwrap().in_contact);
     }
     assert!(contact_steps > 100, "the replayed stretch rubs ({contact_steps} steps in contact)");
-    let mut other = Newmark::new(&model, NewmarkSettings::from(&config.integrator));
+    let mut other = Newmark::new(&model, NewmarkSettings::from(&config.integrator)).unwrap();
     let mut replay = saved;
     for _ in 0..2000 {
         other.step(&mut replay, dt, spin).unwrap();

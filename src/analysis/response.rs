@@ -6,6 +6,7 @@ use crate::config::RotorId;
 use crate::model::{Dof, Model};
 use crate::rad_s_to_rpm;
 use crate::solve::newmark::{Newmark, State, StepError};
+use crate::solve::reduction::Coordinates;
 use std::f64::consts::TAU;
 
 /// Rotor speeds against time: piecewise linear through the points, held before the first and after
@@ -164,9 +165,9 @@ pub struct Recording {
     pub every: usize,
 }
 
-/// The free DOF of a node, if not constrained.
-fn dof_value(model: &Model, values: &[f64], node: usize, dof: Dof) -> f64 {
-    model.free_dof(node, dof).map_or(0.0, |i| values[i])
+/// A DOF of a node from a vector in the integrator's coordinates (zero where the DOF is constrained).
+fn dof_value(model: &Model, coordinates: &Coordinates, values: &[f64], node: usize, dof: Dof) -> f64 {
+    model.free_dof(node, dof).map_or(0.0, |i| coordinates.value(values, i))
 }
 
 /// Steps `state` until `until_s` with the speeds of `profile`, in steps of exactly `dt` (one factorised
@@ -220,11 +221,19 @@ pub fn revolution_crossing(before: &State, after: &State) -> Option<f64> {
     crossing.map(|k| ((k - r0) / (r1 - r0)).clamp(0.0, 1.0))
 }
 
-/// [x, y, θz, ẋ, ẏ, θ̇z] of a node, interpolated linearly at fraction f between two states.
-pub fn node_state(model: &Model, node: usize, before: &State, after: &State, f: f64) -> [f64; 6] {
+/// [x, y, θz, ẋ, ẏ, θ̇z] of a node, interpolated linearly at fraction f between two states (in the
+/// integrator's `coordinates`).
+pub fn node_state(
+    model: &Model,
+    coordinates: &Coordinates,
+    node: usize,
+    before: &State,
+    after: &State,
+    f: f64,
+) -> [f64; 6] {
+    let value = |state, dof| dof_value(model, coordinates, state, node, dof);
     let lerp = |values: fn(&State) -> &Vec<f64>, dof| {
-        let (x0, x1) =
-            (dof_value(model, values(before), node, dof), dof_value(model, values(after), node, dof));
+        let (x0, x1) = (value(values(before), dof), value(values(after), dof));
         x0 + f * (x1 - x0)
     };
     [
@@ -271,7 +280,7 @@ pub fn simulate(
                 nodes: recording
                     .watches
                     .iter()
-                    .map(|w| node_state(model, w.node, before, after, f))
+                    .map(|w| node_state(model, newmark.coordinates(), w.node, before, after, f))
                     .collect(),
             });
         }
@@ -284,9 +293,10 @@ pub fn simulate(
         history.lpr_angle_rad.push(after.rotors.angle_rad[0]);
         history.hpr_angle_rad.push(after.rotors.angle_rad[1]);
         for (watch, node) in recording.watches.iter().zip(history.nodes.iter_mut()) {
-            node.x_m.push(dof_value(model, &after.q, watch.node, Dof::X));
-            node.y_m.push(dof_value(model, &after.q, watch.node, Dof::Y));
-            node.theta_z_rad.push(dof_value(model, &after.q, watch.node, Dof::ThetaZ));
+            let value = |dof| dof_value(model, newmark.coordinates(), &after.q, watch.node, dof);
+            node.x_m.push(value(Dof::X));
+            node.y_m.push(value(Dof::Y));
+            node.theta_z_rad.push(value(Dof::ThetaZ));
         }
         if let Some(rub) = &newmark.forces().rub {
             let h = &mut history.rub;

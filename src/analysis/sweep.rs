@@ -231,7 +231,8 @@ pub fn sweep(
                         let tick = &tick;
                         let observer = &observer;
                         scope.spawn(move || {
-                            let mut newmark = Newmark::new(model, integrator);
+                            let mut newmark = Newmark::new(model, integrator)
+                                .map_err(|e| SweepError::Setup(e.to_string()))?;
                             speeds
                                 .iter()
                                 .map(|&rpm| {
@@ -263,7 +264,8 @@ pub fn sweep(
             // the down branch shows the hysteresis of the rub (a rub that started on the way up can
             // persist below its onset speed). Sequential by nature; a parameter study runs its cases
             // in parallel instead.
-            let mut newmark = Newmark::new(model, integrator);
+            let mut newmark =
+                Newmark::new(model, integrator).map_err(|e| SweepError::Setup(e.to_string()))?;
             let mut state: Option<State> = None;
             let mut down = Vec::with_capacity(settings.speeds_rpm.len());
             let mut all = Vec::with_capacity(2 * settings.speeds_rpm.len());
@@ -361,12 +363,14 @@ impl Observer {
                 max_force = max_force.max(rub.normal_force_n);
             }
             if let Some(f) = revolution_crossing(before, after) {
-                poincare.push(node_state(model, self.disk_node, before, after, f));
-                let [lpr, hpr] = self.rub_nodes.map(|node| node_state(model, node, before, after, f));
+                let coordinates = newmark.coordinates();
+                poincare.push(node_state(model, coordinates, self.disk_node, before, after, f));
+                let [lpr, hpr] =
+                    self.rub_nodes.map(|node| node_state(model, coordinates, node, before, after, f));
                 rub_section_poincare.push(vec![lpr[0] - hpr[0], lpr[1] - hpr[1]]);
             }
             if window_steps.is_multiple_of(decimation) {
-                spectrum_samples.push(x_dof.map_or(0.0, |i| after.q[i]));
+                spectrum_samples.push(x_dof.map_or(0.0, |i| newmark.coordinates().value(&after.q, i)));
             }
         })
         .map_err(fail)?;

@@ -260,6 +260,24 @@ pub struct IntegratorConfig {
     /// A step that needs more Newton iterations fails with an error.
     #[serde(default = "default_newton_iterations")]
     pub newton_max_iterations: usize,
+    /// The model the time response runs on: the full finite-element model, or its Craig–Bampton
+    /// reduction (x, y, θz of the disk and rub nodes kept physical).
+    #[serde(default)]
+    pub reduction: ReductionMethod,
+    /// Highest fixed-interface mode the reduction keeps, Hz (unused by the full model).
+    #[serde(default = "default_reduction_cutoff")]
+    pub reduction_cutoff_hz: f64,
+}
+
+/// The model a time response runs on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ReductionMethod {
+    /// Every free DOF.
+    #[default]
+    Full,
+    /// Craig–Bampton: boundary DOFs physical plus fixed-interface modes up to the cutoff.
+    CraigBampton,
 }
 
 fn default_gamma() -> f64 {
@@ -274,6 +292,11 @@ fn default_newton_tolerance() -> f64 {
 fn default_newton_iterations() -> usize {
     50
 }
+/// PROPOSAL: 2 kHz, about 15 times the highest running frequency of the default rotor (6500 rpm
+/// of the HPR is 130 Hz); measured by `rubsim bench`.
+fn default_reduction_cutoff() -> f64 {
+    2000.0
+}
 
 impl Default for IntegratorConfig {
     fn default() -> Self {
@@ -282,6 +305,8 @@ impl Default for IntegratorConfig {
             newmark_beta: default_beta(),
             newton_tolerance: default_newton_tolerance(),
             newton_max_iterations: default_newton_iterations(),
+            reduction: ReductionMethod::Full,
+            reduction_cutoff_hz: default_reduction_cutoff(),
         }
     }
 }

@@ -265,4 +265,11 @@ fn check_integrator(c: &mut Checker, config: &RotorConfig) {
     if integrator.newton_max_iterations == 0 {
         c.fail("integrator.newton_max_iterations", "must be at least 1");
     }
+    let cutoff = integrator.reduction_cutoff_hz;
+    if cutoff.is_nan() || cutoff <= 0.0 {
+        c.fail(
+            "integrator.reduction_cutoff_hz",
+            format!("must be positive (inf keeps every mode), got {cutoff}"),
+        );
+    }
 }

@@ -13,7 +13,7 @@
 
 pub mod variables;
 
-use crate::config::{RotorConfig, RotorId};
+use crate::config::{ReductionMethod, RotorConfig, RotorId};
 use crate::fmi::variables::{Kind, Unit, ValueRef, Variable};
 use crate::fmi::{Log, LogCategory, ModelInfo, Slave, StepFailure};
 use crate::model::{Dof, Model};
@@ -40,6 +40,7 @@ pub struct Parameters {
     pub rotor_file: String,
     pub reals: Vec<(ValueRef, f64)>,
     pub hpr_speed_from_ratio: bool,
+    pub reduced_order_model: bool,
     /// Value references the master set (these override the rotor file).
     pub set_by_master: Vec<ValueRef>,
 }
@@ -58,6 +59,7 @@ impl Default for Parameters {
             rotor_file: "default.toml".into(),
             reals,
             hpr_speed_from_ratio: true,
+            reduced_order_model: false,
             set_by_master: Vec::new(),
         }
     }
@@ -186,6 +188,16 @@ impl RotorSlave {
         if let Some(v) = set(HYSTERESIS_RESTITUTION) {
             config.rub.hysteresis_restitution = (v > 0.0).then_some(v);
         }
+        if parameters.is_set(REDUCED_ORDER_MODEL) {
+            config.integrator.reduction = if parameters.reduced_order_model {
+                ReductionMethod::CraigBampton
+            } else {
+                ReductionMethod::Full
+            };
+        }
+        if let Some(v) = set(REDUCTION_CUTOFF) {
+            config.integrator.reduction_cutoff_hz = v;
+        }
         for k in 0..4 {
             if let Some(v) = set(UNBALANCE + k) {
                 let name = WATCHED[k as usize];
@@ -225,7 +237,8 @@ impl RotorSlave {
             };
             watched[k] = [Dof::X, Dof::Y, Dof::ThetaZ].map(|dof| model.free_dof(node, dof));
         }
-        let mut newmark = Newmark::new(&model, NewmarkSettings::from(&config.integrator));
+        let mut newmark =
+            Newmark::new(&model, NewmarkSettings::from(&config.integrator)).map_err(|e| e.to_string())?;
         let speeds = self.speeds(&config, parameters);
         let state = newmark.state_at_rest(time, speeds).map_err(|e| e.to_string())?;
         Ok(Runtime {
@@ -255,7 +268,8 @@ impl RotorSlave {
         let Some(runtime) = &self.runtime else { return 0.0 };
         let k = ((vr - NODE_OUTPUTS) / 3) as usize;
         let component = ((vr - NODE_OUTPUTS) % 3) as usize;
-        runtime.watched[k][component].map_or(0.0, |dof| runtime.dynamics.state.q[dof])
+        runtime.watched[k][component]
+            .map_or(0.0, |dof| runtime.newmark.coordinates().value(&runtime.dynamics.state.q, dof))
     }
 
     fn rub_state(&self) -> i32 {
@@ -309,13 +323,13 @@ impl Slave for RotorSlave {
     }
 
     fn set_boolean(&mut self, vr: ValueRef, value: bool) -> Result<(), String> {
-        if vr == HPR_SPEED_FROM_RATIO {
-            self.parameters.hpr_speed_from_ratio = value;
-            self.parameters.mark(vr);
-            Ok(())
-        } else {
-            Err(format!("no settable Boolean with value reference {vr}"))
+        match vr {
+            HPR_SPEED_FROM_RATIO => self.parameters.hpr_speed_from_ratio = value,
+            REDUCED_ORDER_MODEL => self.parameters.reduced_order_model = value,
+            _ => return Err(format!("no settable Boolean with value reference {vr}")),
         }
+        self.parameters.mark(vr);
+        Ok(())
     }
 
     fn set_string(&mut self, vr: ValueRef, value: &str) -> Result<(), String> {
@@ -344,6 +358,9 @@ impl Slave for RotorSlave {
             }
             NEWMARK_GAMMA => runtime.map_or(self.parameters.real(vr), |r| r.config.integrator.newmark_gamma),
             NEWMARK_BETA => runtime.map_or(self.parameters.real(vr), |r| r.config.integrator.newmark_beta),
+            REDUCTION_CUTOFF => {
+                runtime.map_or(self.parameters.real(vr), |r| r.config.integrator.reduction_cutoff_hz)
+            }
             HYSTERESIS_RESTITUTION => runtime
                 .map_or(self.parameters.real(vr), |r| r.config.rub.hysteresis_restitution.unwrap_or(0.0)),
             v if (UNBALANCE..UNBALANCE + 4).contains(&v) => runtime
@@ -374,6 +391,9 @@ impl Slave for RotorSlave {
     fn get_boolean(&self, vr: ValueRef) -> bool {
         match vr {
             HPR_SPEED_FROM_RATIO => self.parameters.hpr_speed_from_ratio,
+            REDUCED_ORDER_MODEL => self.runtime.as_ref().map_or(self.parameters.reduced_order_model, |r| {
+                r.config.integrator.reduction == ReductionMethod::CraigBampton
+            }),
             RUB_CONTACT => self.runtime.as_ref().is_some_and(|r| r.dynamics.rub.in_contact),
             _ => false,
         }
@@ -392,9 +412,10 @@ impl Slave for RotorSlave {
         log.log(
             LogCategory::Events,
             &format!(
-                "built the model of \"{}\": {} free DOFs, speed ratio {}, internal step {time_step} s",
+                "built the model of \"{}\": {} free DOFs ({}), speed ratio {}, internal step {time_step} s",
                 self.parameters.rotor_file,
                 runtime.model.dof_count(),
+                runtime.newmark.coordinates().describe(),
                 runtime.config.speed_ratio
             ),
         );
@@ -480,7 +501,7 @@ impl Slave for RotorSlave {
                     self.runtime = Some(self.build(&saved.parameters, dynamics.state.time_s)?);
                 }
                 let runtime = self.runtime.as_mut().expect("built");
-                if dynamics.state.q.len() != runtime.model.dof_count() {
+                if dynamics.state.q.len() != runtime.newmark.coordinate_count() {
                     return Err("the saved state belongs to a different model".into());
                 }
                 runtime.dynamics = dynamics.clone();
@@ -573,6 +594,7 @@ mod serial {
             w.f64(*v);
         }
         w.bool(p.hpr_speed_from_ratio);
+        w.bool(p.reduced_order_model);
         w.u32(p.set_by_master.len() as u32);
         for vr in &p.set_by_master {
             w.u32(*vr);
@@ -619,6 +641,7 @@ mod serial {
         let count = r.u32()? as usize;
         let reals = (0..count).map(|_| Ok((r.u32()?, r.f64()?))).collect::<Result<Vec<_>, String>>()?;
         let hpr_speed_from_ratio = r.bool()?;
+        let reduced_order_model = r.bool()?;
         let count = r.u32()? as usize;
         let set_by_master = (0..count).map(|_| r.u32()).collect::<Result<Vec<_>, String>>()?;
         let inputs = [r.f64()?, r.f64()?];
@@ -674,7 +697,13 @@ mod serial {
             return Err("serialized state has trailing bytes".into());
         }
         Ok(SlaveState {
-            parameters: Parameters { rotor_file, reals, hpr_speed_from_ratio, set_by_master },
+            parameters: Parameters {
+                rotor_file,
+                reals,
+                hpr_speed_from_ratio,
+                reduced_order_model,
+                set_by_master,
+            },
             inputs,
             dynamics,
         })

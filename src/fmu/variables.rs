@@ -22,6 +22,8 @@ pub const NEWMARK_GAMMA: ValueRef = 22;
 pub const NEWMARK_BETA: ValueRef = 23;
 pub const RUB_WINDOW: ValueRef = 24;
 pub const HYSTERESIS_RESTITUTION: ValueRef = 25;
+pub const REDUCED_ORDER_MODEL: ValueRef = 26;
+pub const REDUCTION_CUTOFF: ValueRef = 27;
 /// x, y, θz of D1 … D4, then of the LPR and the HPR rub node: NODE_OUTPUTS + 3 k + {0, 1, 2}.
 pub const NODE_OUTPUTS: ValueRef = 100;
 pub const RUB_NORMAL_FORCE: ValueRef = 120;
@@ -127,7 +129,7 @@ const RUB_HPR: [Variable; 3] = node(
 );
 
 /// The variable table.
-pub static VARIABLES: [Variable; 47] = [
+pub static VARIABLES: [Variable; 49] = [
     Variable {
         name: "lpr_speed",
         value_reference: LPR_SPEED,
@@ -240,6 +242,19 @@ pub static VARIABLES: [Variable; 47] = [
         "Restitution of the Lankarani–Nikravesh contact damping; 0 means purely elastic contact",
         bounded(0.0, None, 0.0, 1.0),
     ),
+    parameter(
+        "reduced_order_model",
+        REDUCED_ORDER_MODEL,
+        "true: integrate the Craig–Bampton reduction (disk and rub nodes physical); false: the full model \
+         (the rotor file's choice unless set)",
+        Kind::Boolean { start: Some(false) },
+    ),
+    parameter(
+        "reduction_cutoff",
+        REDUCTION_CUTOFF,
+        "Highest fixed-interface mode the reduced-order model keeps (the rotor file's unless set)",
+        bounded(2000.0, Some("Hz"), 1.0, 1e9),
+    ),
     D1[0],
     D1[1],
     D1[2],
@@ -317,7 +332,7 @@ pub static VARIABLES: [Variable; 47] = [
     },
 ];
 
-pub static UNITS: [Unit; 8] = [
+pub static UNITS: [Unit; 9] = [
     Unit { name: "rad/s", base: &[("s", -1), ("rad", 1)], display: &[("rpm", 30.0 / std::f64::consts::PI)] },
     Unit { name: "m", base: &[("m", 1)], display: &[("um", 1e6)] },
     Unit { name: "rad", base: &[("rad", 1)], display: &[] },
@@ -326,4 +341,5 @@ pub static UNITS: [Unit; 8] = [
     Unit { name: "Pa", base: &[("kg", 1), ("m", -1), ("s", -2)], display: &[] },
     Unit { name: "kg.m", base: &[("kg", 1), ("m", 1)], display: &[] },
     Unit { name: "s", base: &[("s", 1)], display: &[] },
+    Unit { name: "Hz", base: &[("s", -1)], display: &[] },
 ];

@@ -97,9 +97,17 @@ impl NonlinearForces {
         NonlinearForces { dofs, rub, unbalances, unbalance_torque: model.unbalance_torque }
     }
 
-    /// The free-DOF index of each member of S.
+    /// The free-DOF index of each member of S (or, after [`Self::renumber`], its coordinate).
     pub fn dofs(&self) -> &[usize] {
         &self.dofs
+    }
+
+    /// Moves S to other coordinates in which the same DOFs are kept as they are (a reduced model's
+    /// physical coordinates): `coordinate` maps each free-DOF index to its new index.
+    pub fn renumber(&mut self, coordinate: impl Fn(usize) -> usize) {
+        for dof in &mut self.dofs {
+            *dof = coordinate(*dof);
+        }
     }
 
     /// A zeroed evaluation of the right size.

@@ -399,36 +399,40 @@ impl Block {
     }
 }
 
+/// The connected components of the graph on `0..n` with the given edges (a matrix's nonzero
+/// entries): the groups of DOFs that never meet, each ascending, in the order of their first DOF.
+pub fn connected_components(n: usize, edges: impl Iterator<Item = (usize, usize)>) -> Vec<Vec<usize>> {
+    // Union–find with path halving; the smaller index is the root.
+    let mut parent: Vec<usize> = (0..n).collect();
+    fn root(parent: &mut [usize], mut i: usize) -> usize {
+        while parent[i] != i {
+            parent[i] = parent[parent[i]];
+            i = parent[i];
+        }
+        i
+    }
+    for (i, j) in edges {
+        let (a, b) = (root(&mut parent, i), root(&mut parent, j));
+        parent[a.max(b)] = a.min(b);
+    }
+    let mut groups: Vec<Vec<usize>> = Vec::new();
+    let mut group_of_root = vec![usize::MAX; n];
+    for i in 0..n {
+        let r = root(&mut parent, i);
+        if group_of_root[r] == usize::MAX {
+            group_of_root[r] = groups.len();
+            groups.push(Vec::new());
+        }
+        groups[group_of_root[r]].push(i);
+    }
+    groups
+}
+
 impl BandLu {
     pub fn factor(matrix: BandMatrix) -> Result<BandLu, ZeroPivot> {
         let n = matrix.n;
-        // Connected components of the matrix graph (union–find over the nonzero entries).
-        let mut parent: Vec<usize> = (0..n).collect();
-        fn root(parent: &mut [usize], mut i: usize) -> usize {
-            while parent[i] != i {
-                parent[i] = parent[parent[i]];
-                i = parent[i];
-            }
-            i
-        }
-        for i in 0..n {
-            for j in matrix.columns(i) {
-                if matrix.get(i, j) != 0.0 {
-                    let (a, b) = (root(&mut parent, i), root(&mut parent, j));
-                    parent[a.max(b)] = a.min(b);
-                }
-            }
-        }
-        let mut groups: Vec<Vec<usize>> = Vec::new();
-        let mut group_of_root = vec![usize::MAX; n];
-        for i in 0..n {
-            let r = root(&mut parent, i);
-            if group_of_root[r] == usize::MAX {
-                group_of_root[r] = groups.len();
-                groups.push(Vec::new());
-            }
-            groups[group_of_root[r]].push(i);
-        }
+        let coupled = (0..n).flat_map(|i| matrix.columns(i).map(move |j| (i, j)));
+        let groups = connected_components(n, coupled.filter(|&(i, j)| matrix.get(i, j) != 0.0));
         let mut blocks = Vec::with_capacity(groups.len());
         let mut offset = 0;
         for dofs in groups {

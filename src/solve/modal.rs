@@ -392,7 +392,7 @@ fn solver_failed(e: faer::linalg::evd::EvdError) -> ModalError {
 /// full relative precision; the stiffness form L_M⁻¹ K L_M⁻ᵀ would lose (ω_max/ω_min)² · ε on them.
 /// The shift σ = 1 rad²/s² is used only when rigid-body modes make K singular (the eigenvectors do
 /// not depend on it).
-fn undamped_modes(
+pub(crate) fn undamped_modes(
     mass: &Mat<f64>,
     stiffness: &Mat<f64>,
     rigid: usize,

@@ -38,21 +38,34 @@
 //! the state as it was.
 
 use super::banded::{BandLu, BandMatrix, subtract_products};
+use super::reduction::{Coordinates, CraigBampton, ReductionError};
 use super::small::SmallLu;
 use super::vector::dot;
-use crate::config::IntegratorConfig;
+use crate::config::{IntegratorConfig, ReductionMethod};
 use crate::model::Model;
 use crate::model::forces::{ForceEvaluation, NonlinearForces, RotorMotion};
+use faer::Mat;
 use nalgebra::DMatrix;
 use std::fmt;
 
-/// γ, β and the Newton settings.
+/// γ, β, the Newton settings and the model the integration runs on.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NewmarkSettings {
     pub gamma: f64,
     pub beta: f64,
     pub tolerance: f64,
     pub max_iterations: usize,
+    pub reduction: Reduction,
+}
+
+/// The model the time integration runs on.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Reduction {
+    /// Every free DOF.
+    Full,
+    /// Craig–Bampton coordinates ([`super::reduction`]): x, y, θz of the disk and rub nodes kept
+    /// physical, the fixed-interface modes up to `cutoff_hz`.
+    CraigBampton { cutoff_hz: f64 },
 }
 
 impl From<&IntegratorConfig> for NewmarkSettings {
@@ -62,6 +75,12 @@ impl From<&IntegratorConfig> for NewmarkSettings {
             beta: config.newmark_beta,
             tolerance: config.newton_tolerance,
             max_iterations: config.newton_max_iterations,
+            reduction: match config.reduction {
+                ReductionMethod::Full => Reduction::Full,
+                ReductionMethod::CraigBampton => {
+                    Reduction::CraigBampton { cutoff_hz: config.reduction_cutoff_hz }
+                }
+            },
         }
     }
 }
@@ -149,8 +168,10 @@ struct Factorization {
 /// The integrator of one model (it keeps its own band copies of the matrices, so it does not borrow
 /// the model).
 pub struct Newmark {
-    /// Number of free DOFs.
+    /// Number of coordinates: the free DOFs, or the reduced coordinates.
     dofs: usize,
+    /// What the state vectors hold.
+    coordinates: Coordinates,
     settings: NewmarkSettings,
     mass: BandMatrix,
     stiffness: BandMatrix,
@@ -193,26 +214,45 @@ struct Scratch {
 }
 
 impl Newmark {
-    pub fn new(model: &Model, settings: NewmarkSettings) -> Newmark {
+    /// The integrator of `model`, on the full model or its reduction as `settings.reduction` says.
+    pub fn new(model: &Model, settings: NewmarkSettings) -> Result<Newmark, ReductionError> {
+        let mut forces = NonlinearForces::new(model);
+        let full =
+            [&model.mass, &model.stiffness, &model.damping, &model.gyroscopic_lpr, &model.gyroscopic_hpr];
+        let (coordinates, reduced) = match settings.reduction {
+            Reduction::Full => (Coordinates::Physical, None),
+            Reduction::CraigBampton { cutoff_hz } => {
+                let mut physical = CraigBampton::physical_dofs(model);
+                physical.extend_from_slice(forces.dofs());
+                physical.sort_unstable();
+                physical.dedup();
+                let cb = CraigBampton::new(model, &physical, cutoff_hz)?;
+                let projected: [Mat<f64>; 5] = full.map(|m| cb.project(m));
+                forces.renumber(|dof| cb.coordinate(dof).expect("the forces act on physical coordinates"));
+                (Coordinates::Reduced(cb), Some(projected))
+            }
+        };
+        let matrices = match &reduced {
+            Some(projected) => projected.each_ref(),
+            None => full,
+        };
         let (mut lower, mut upper) = (0, 0);
-        for matrix in
-            [&model.mass, &model.stiffness, &model.damping, &model.gyroscopic_lpr, &model.gyroscopic_hpr]
-        {
+        for matrix in matrices {
             let (l, u) = BandMatrix::bandwidths(matrix);
             lower = lower.max(l);
             upper = upper.max(u);
         }
         let band = |m| BandMatrix::from_dense(m, lower, upper);
-        let n = model.dof_count();
-        let forces = NonlinearForces::new(model);
+        let [mass, stiffness, damping, gyroscopic_lpr, gyroscopic_hpr] = matrices.map(band);
+        let n = mass.size();
         let s = forces.dofs().len();
-        let damping = band(&model.damping);
-        Newmark {
+        Ok(Newmark {
             dofs: n,
+            coordinates,
             settings,
-            mass: band(&model.mass),
-            stiffness: band(&model.stiffness),
-            gyroscopic: [band(&model.gyroscopic_lpr), band(&model.gyroscopic_hpr)],
+            mass,
+            stiffness,
+            gyroscopic: [gyroscopic_lpr, gyroscopic_hpr],
             evaluation: forces.new_evaluation(),
             scratch: Scratch {
                 q: vec![0.0; n],
@@ -237,7 +277,17 @@ impl Newmark {
             factorization: None,
             mass_factorization: None,
             reference_path: false,
-        }
+        })
+    }
+
+    /// What the state vectors q, q̇, q̈ hold: [`Coordinates::value`] reads a free DOF from them.
+    pub fn coordinates(&self) -> &Coordinates {
+        &self.coordinates
+    }
+
+    /// Length of the state vectors (the free DOFs, or the reduced coordinates).
+    pub fn coordinate_count(&self) -> usize {
+        self.dofs
     }
 
     /// Makes every step take the general Newton path on the full residual instead of the condensed
@@ -250,7 +300,7 @@ impl Newmark {
         &self.settings
     }
 
-    /// The DOFs the nonlinear forces act on.
+    /// The coordinates the nonlinear forces act on.
     pub fn nonlinear_dofs(&self) -> &[usize] {
         self.forces.dofs()
     }

@@ -2,8 +2,8 @@
 
 use super::{BenchArgs, load_file};
 use rubsim::analysis::sweep::{SweepSettings, SweepStart, sweep};
-use rubsim::model::Model;
-use rubsim::solve::newmark::{Newmark, NewmarkSettings};
+use rubsim::model::{Dof, Model};
+use rubsim::solve::newmark::{Newmark, NewmarkSettings, Reduction};
 use rubsim::{Error, rpm_to_rad_s};
 use std::time::Instant;
 
@@ -20,6 +20,97 @@ fn peak_memory_mib() -> f64 {
         .map_or(f64::NAN, |kib| kib / 1024.0)
 }
 
+/// What one stepping run from rest measured: the timing over the second half, the D4 orbit over
+/// the first [`EARLY_S`], and the rub over the second half.
+struct SteppingRun {
+    coordinates: usize,
+    description: String,
+    per_step_us: f64,
+    simulated_per_wall: f64,
+    iterations_per_step: f64,
+    /// D4 (x, y) at every step up to EARLY_S, m.
+    early_orbit: Vec<[f64; 2]>,
+    rub: RubWindow,
+}
+
+/// The rub over the timed window.
+#[derive(Default)]
+struct RubWindow {
+    contact_fraction: f64,
+    r_min_m: f64,
+    r_max_m: f64,
+    max_force_n: f64,
+    mean_force_n: f64,
+}
+
+/// The early transient compared between the full and the reduced model: the approach to the first
+/// contacts, before the rub's sensitivity to initial conditions (it is quasi-periodic or chaotic)
+/// makes trajectories part.
+const EARLY_S: f64 = 0.05;
+
+/// `2 steps` from rest at constant speed; the second half timed.
+fn stepping(
+    model: &Model,
+    settings: NewmarkSettings,
+    speeds: [f64; 2],
+    dt: f64,
+    steps: usize,
+) -> Result<SteppingRun, Error> {
+    let mut newmark = Newmark::new(model, settings)?;
+    let observed = model.disks.iter().find(|d| d.name == "D4").or(model.disks.last()).map(|d| d.node);
+    let free = |dof| observed.and_then(|node| model.free_dof(node, dof));
+    let (x, y) = (free(Dof::X), free(Dof::Y));
+    let mut state = newmark.state_at_rest(0.0, speeds)?;
+    let mut early_orbit = Vec::new();
+    for _ in 0..steps {
+        newmark.step(&mut state, dt, speeds)?;
+        if state.time_s <= EARLY_S + 0.5 * dt {
+            let value = |dof: Option<usize>| dof.map_or(0.0, |i| newmark.coordinates().value(&state.q, i));
+            early_orbit.push([value(x), value(y)]);
+        }
+    }
+    let (mut iterations, mut rub) = (0usize, RubWindow { r_min_m: f64::INFINITY, ..Default::default() });
+    let started = Instant::now();
+    for _ in 0..steps {
+        iterations += newmark.step(&mut state, dt, speeds)?.iterations;
+        if let Some(r) = &newmark.forces().rub {
+            rub.contact_fraction += f64::from(u8::from(r.in_contact));
+            rub.r_min_m = rub.r_min_m.min(r.radial_displacement_m);
+            rub.r_max_m = rub.r_max_m.max(r.radial_displacement_m);
+            rub.max_force_n = rub.max_force_n.max(r.normal_force_n);
+            rub.mean_force_n += r.normal_force_n;
+        }
+    }
+    let wall = started.elapsed().as_secs_f64();
+    rub.contact_fraction /= steps as f64;
+    rub.mean_force_n /= steps as f64;
+    Ok(SteppingRun {
+        coordinates: newmark.coordinate_count(),
+        description: newmark.coordinates().describe(),
+        per_step_us: 1e6 * wall / steps as f64,
+        simulated_per_wall: steps as f64 * dt / wall,
+        iterations_per_step: iterations as f64 / steps as f64,
+        early_orbit,
+        rub,
+    })
+}
+
+fn print_stepping(run: &SteppingRun) {
+    let r = &run.rub;
+    println!(
+        "    {:.2} µs/step, {:.3} simulated s per wall s, {:.2} Newton iterations/step; rub over the timed \
+         window: contact {:.0} % of the steps, r {:.1}–{:.1} µm, normal force mean {:.1} N, max {:.1} N",
+        run.per_step_us,
+        run.simulated_per_wall,
+        run.iterations_per_step,
+        100.0 * r.contact_fraction,
+        1e6 * r.r_min_m,
+        1e6 * r.r_max_m,
+        r.mean_force_n,
+        r.max_force_n
+    );
+}
+
 pub fn run_bench(args: &BenchArgs) -> Result<(), Error> {
     let rotor = load_file(&args.config)?;
     let model = Model::new(&rotor)?;
@@ -30,28 +121,38 @@ pub fn run_bench(args: &BenchArgs) -> Result<(), Error> {
         return Err(Error::Usage("need --dt > 0 and --steps > 0".into()));
     }
 
-    let mut newmark = Newmark::new(&model, integrator);
-    let mut state = newmark.state_at_rest(0.0, speeds)?;
-    for _ in 0..args.steps {
-        newmark.step(&mut state, args.dt, speeds)?;
-    }
-    let (mut iterations, mut contact) = (0usize, 0usize);
-    let started = Instant::now();
-    for _ in 0..args.steps {
-        iterations += newmark.step(&mut state, args.dt, speeds)?.iterations;
-        contact += usize::from(newmark.forces().rub.as_ref().is_some_and(|r| r.in_contact));
-    }
-    let wall = started.elapsed().as_secs_f64();
-    let per_step_us = 1e6 * wall / args.steps as f64;
+    let full_settings = NewmarkSettings { reduction: Reduction::Full, ..integrator };
+    let full = stepping(&model, full_settings, speeds, args.dt, args.steps)?;
     println!("rubsim bench: default rotor with rub, {} free DOFs, single thread", model.dof_count());
     println!(
-        "  stepping at {} rpm, dt = {:e} s: {per_step_us:.2} µs/step, {:.3} simulated s per wall s, \
-         {:.2} Newton iterations/step, in contact {:.0} % of the steps",
-        args.speed_rpm,
-        args.dt,
-        args.steps as f64 * args.dt / wall,
-        iterations as f64 / args.steps as f64,
-        100.0 * contact as f64 / args.steps as f64
+        "  stepping at {} rpm, dt = {:e} s, full model ({} DOFs):",
+        args.speed_rpm, args.dt, full.coordinates
+    );
+    print_stepping(&full);
+
+    let cutoff_hz = args.reduction_cutoff_hz;
+    let reduced_settings = NewmarkSettings { reduction: Reduction::CraigBampton { cutoff_hz }, ..integrator };
+    let reduced = stepping(&model, reduced_settings, speeds, args.dt, args.steps)?;
+    println!("  the same on the {}:", reduced.description);
+    print_stepping(&reduced);
+    let size = full.early_orbit.iter().fold(0.0f64, |m, p| m.max(p[0].hypot(p[1])));
+    let deviation = full
+        .early_orbit
+        .iter()
+        .zip(&reduced.early_orbit)
+        .fold(0.0f64, |m, (a, b)| m.max((a[0] - b[0]).hypot(a[1] - b[1])));
+    let relative = |reduced: f64, full: f64| 100.0 * (reduced - full) / full;
+    println!(
+        "    error against the full model: D4 orbit over the first {EARLY_S} s (first contacts) within \
+         {:.3} µm of {:.1} µm ({:.2} %); timed window: r_max {:+.2} %, mean normal force {:+.2} %, \
+         contact fraction {:+.2} points; {:.2}× faster",
+        1e6 * deviation,
+        1e6 * size,
+        100.0 * deviation / size,
+        relative(reduced.rub.r_max_m, full.rub.r_max_m),
+        relative(reduced.rub.mean_force_n, full.rub.mean_force_n),
+        100.0 * (reduced.rub.contact_fraction - full.rub.contact_fraction),
+        full.per_step_us / reduced.per_step_us
     );
 
     let mut settings = SweepSettings::new(4500.0, 6500.0, args.sweep_points, SweepStart::Rest);

@@ -246,6 +246,9 @@ struct BenchArgs {
     /// Timed steps (after as many warm-up steps).
     #[arg(long, default_value_t = 100_000)]
     steps: usize,
+    /// Cutoff of the Craig–Bampton model compared with the full one, Hz.
+    #[arg(long, default_value_t = 2000.0)]
+    reduction_cutoff_hz: f64,
     /// Speeds of the timed bifurcation sweep (from rest, 4500–6500 rpm, all cores).
     #[arg(long, default_value_t = 200)]
     sweep_points: usize,

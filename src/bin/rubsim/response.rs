@@ -68,7 +68,7 @@ pub fn run_simulate(args: &SimulateArgs) -> Result<(), Error> {
     }
     let recording = Recording { watches, from_s: args.record_from_s, every: args.record_every };
 
-    let mut newmark = Newmark::new(&model, NewmarkSettings::from(&rotor.integrator));
+    let mut newmark = Newmark::new(&model, NewmarkSettings::from(&rotor.integrator))?;
     let mut state = newmark.state_at_rest(0.0, profile.at(0.0))?;
     let progress = Progress::new("simulate");
     let history = simulate(&model, &mut newmark, &mut state, &profile, dt, duration, &recording, |t| {
