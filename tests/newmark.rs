@@ -495,6 +495,14 @@ fn a_saved_state_replays_bit_for_bit_at_constant_speed_in_contact() {
     for _ in 0..3000 {
         newmark.step(&mut state, dt, spin).unwrap();
     }
+    // Save where the state carries a Newton matrix into the next step (the replay must rebuild it).
+    for _ in 0..1000 {
+        if !state.newton_jacobian.is_empty() {
+            break;
+        }
+        newmark.step(&mut state, dt, spin).unwrap();
+    }
+    assert!(!state.newton_jacobian.is_empty(), "no step carried its Newton matrix");
     let saved = state.clone();
     let mut contact_steps = 0;
     for _ in 0..2000 {

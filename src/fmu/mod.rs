@@ -616,6 +616,12 @@ mod serial {
             w.bool(s.rub_approach_speed_m_s.is_some());
             w.f64(s.rub_approach_speed_m_s.unwrap_or(0.0));
             w.f64s(&s.nonlinear_forces);
+            w.f64s(&s.newton_jacobian);
+            w.u32(s.newton_fresh_steps);
+            for (time, forces) in &s.force_history {
+                w.f64(*time);
+                w.f64s(forces);
+            }
             let r = &d.rub;
             for v in [
                 r.normal_force_n,
@@ -657,6 +663,10 @@ mod serial {
             let has_approach = r.bool()?;
             let approach = r.f64()?;
             let nonlinear_forces = r.f64s()?;
+            let newton_jacobian = r.f64s()?;
+            let newton_fresh_steps = r.u32()?;
+            let mut history = || -> Result<(f64, Vec<f64>), String> { Ok((r.f64()?, r.f64s()?)) };
+            let force_history = [history()?, history()?];
             let mut rub = RubOutputs::default();
             for field in [
                 &mut rub.normal_force_n,
@@ -684,6 +694,9 @@ mod serial {
                     rotors,
                     rub_approach_speed_m_s: has_approach.then_some(approach),
                     nonlinear_forces,
+                    newton_jacobian,
+                    newton_fresh_steps,
+                    force_history,
                 },
                 rub,
                 last_contact_s,

@@ -23,7 +23,12 @@
 //! nonlinear forces alone: with a_lin = −J⁻¹(C_t ṽ + K q̃), a = a_lin + Z f and f = F(a_S) is a
 //! system of |S| unknowns (iteration matrix I − D Z_S), after which a = a_lin + Z f costs one
 //! n × |S| product. The general path above, on the full residual, is kept for steps whose J is not
-//! exact and as the reference it is tested against.
+//! exact and as the reference it is tested against. The condensed Newton starts from the forces
+//! extrapolated (quadratically) from the last three steps, and its matrix I − D Z_S is carried from
+//! step to step while it converges at once ([`Carry`]); both are part of the [`State`].
+//!
+//! The same integration runs on the full model or on its Craig–Bampton reduction
+//! ([`super::reduction`]), whose coordinates then fill the state vectors.
 //!
 //! At constant speed J is exact and factorised once. During speed changes it is built at the speeds
 //! rounded to a 0.1 % grid and refactored when a rounded speed changes; the residual always uses the
@@ -39,7 +44,7 @@
 
 use super::banded::{BandLu, BandMatrix, subtract_products};
 use super::reduction::{Coordinates, CraigBampton, ReductionError};
-use super::small::SmallLu;
+use super::small::{Singular, SmallLu};
 use super::vector::dot;
 use crate::config::{IntegratorConfig, ReductionMethod};
 use crate::model::Model;
@@ -106,6 +111,16 @@ pub struct State {
     /// The nonlinear forces on the DOF set S at this state (the condensed Newton starts from them, so
     /// a restored state replays exactly).
     pub nonlinear_forces: Vec<f64>,
+    /// The force Jacobian D (|S| × |S|, row-major) the condensed Newton matrix I − D Z_S carried
+    /// into the next step was formed from (empty: the next step forms its own). Part of the state so
+    /// that a restored state iterates with the same matrix and replays exactly.
+    pub newton_jacobian: Vec<f64>,
+    /// Steps left that form their own Newton matrix before carrying one is tried again.
+    pub newton_fresh_steps: u32,
+    /// The forces on S at the two accepted steps before this one, most recent first, with their
+    /// times (the forces empty where there is none yet): the condensed Newton starts from the quadratic through
+    /// these and `nonlinear_forces`, extrapolated to the step's end.
+    pub force_history: [(f64, Vec<f64>); 2],
 }
 
 /// How a step converged.
@@ -154,6 +169,8 @@ impl std::error::Error for StepError {}
 
 /// The factorised iteration matrix and Z = J⁻¹E for one (Δt, speeds).
 struct Factorization {
+    /// Tells factorisations apart (the Newton matrix built on this one's Z_S remembers it).
+    generation: u64,
     dt: f64,
     speeds: [f64; 2],
     lu: BandLu,
@@ -186,6 +203,8 @@ pub struct Newmark {
     scratch: Scratch,
     /// Always take the general (full-residual) Newton path; for tests of the condensed one.
     reference_path: bool,
+    /// Factorisations built so far (the next one's generation).
+    generations: u64,
 }
 
 /// Work vectors reused from step to step.
@@ -205,8 +224,8 @@ struct Scratch {
     force: Vec<f64>,
     /// D = ∂F/∂a + c_v ∂F/∂q̇ + c_q ∂F/∂q (|S| × |S|, row-major).
     jacobian: Vec<f64>,
-    /// The Newton matrix I − D Z_S of the condensed path, and its factors.
-    newton: SmallLu,
+    /// The Newton matrix I − D Z_S of the condensed path.
+    newton: NewtonMatrix,
     /// g(f) = f − F, then the Newton step.
     newton_step: Vec<f64>,
     /// For each DOF of S, the DOFs its force depends on (D's sparsity pattern).
@@ -268,7 +287,7 @@ impl Newmark {
                 damping_now: damping.clone(),
                 force: vec![0.0; s],
                 jacobian: vec![0.0; s * s],
-                newton: SmallLu::new(s),
+                newton: NewtonMatrix::new(s),
                 newton_step: vec![0.0; s],
                 pattern: forces.pattern(),
             },
@@ -277,6 +296,7 @@ impl Newmark {
             factorization: None,
             mass_factorization: None,
             reference_path: false,
+            generations: 0,
         })
     }
 
@@ -326,6 +346,9 @@ impl Newmark {
             },
             rub_approach_speed_m_s: None,
             nonlinear_forces: vec![0.0; self.forces.dofs().len()],
+            newton_jacobian: Vec::new(),
+            newton_fresh_steps: 0,
+            force_history: [(0.0, Vec::new()), (0.0, Vec::new())],
         };
         self.initialize(&mut state)?;
         Ok(state)
@@ -345,7 +368,9 @@ impl Newmark {
                 let mut lu = BandLu::factor(self.mass.clone())
                     .map_err(|_| StepError::SingularMatrix { time_s: state.time_s })?;
                 let z = Influence::new(&mut lu, self.forces.dofs());
+                self.generations += 1;
                 Factorization {
+                    generation: self.generations,
                     dt: 0.0,
                     speeds: [0.0; 2],
                     z_s: z.on(self.forces.dofs()),
@@ -356,16 +381,24 @@ impl Newmark {
             }
         };
         self.scratch.force.copy_from_slice(&state.nonlinear_forces);
+        // Its Newton matrix (D = ∂F/∂a alone) is of no use to the steps: formed here, not carried.
         let result = self.solve_condensed(
             &mut factorization,
             &state.rotors,
             state.rub_approach_speed_m_s,
             (0.0, 0.0),
-            false,
+            Carry::FreshFor(1),
             state.time_s,
         );
         self.mass_factorization = Some(factorization);
         result?;
+        state.newton_jacobian.clear();
+        state.newton_fresh_steps = 0;
+        // The forces before do not belong to this (possibly discontinuous) start.
+        for (time, forces) in &mut state.force_history {
+            *time = 0.0;
+            forces.clear();
+        }
         state.a.copy_from_slice(&self.scratch.a);
         let evaluated = !self.forces.dofs().is_empty();
         self.accept(state, evaluated);
@@ -417,24 +450,45 @@ impl Newmark {
         // refactorisations) iterate on the full residual.
         let condensed = factorization.speeds == end_speeds_rad_s && !self.reference_path;
         let result = if condensed {
-            self.scratch.force.copy_from_slice(&state.nonlinear_forces);
-            // Which start a step takes depends on its Δt and speeds only (a restored state replays).
-            let step_angle = end_speeds_rad_s.iter().fold(0.0f64, |m, w| m.max(w.abs())) * dt;
-            let predicted_start = step_angle > PREDICTED_START_STEP_ANGLE_RAD;
-            self.solve_condensed(&mut factorization, &rotors, approach, (c_q, c_v), predicted_start, time_s)
+            // Everything the condensed Newton starts from is in the state (a restored state replays).
+            extrapolate_forces(state, time_s, &mut self.scratch.force);
+            let carry = if state.newton_jacobian.is_empty() {
+                Carry::FreshFor(state.newton_fresh_steps)
+            } else {
+                Carry::Matrix(&state.newton_jacobian)
+            };
+            self.solve_condensed(&mut factorization, &rotors, approach, (c_q, c_v), carry, time_s)
+                .map(|(report, next)| (report, Some(next)))
         } else {
             self.solve_acceleration(&mut factorization, &rotors, approach, c_q, c_v, time_s)
+                .map(|report| (report, None))
         };
         self.factorization = Some(factorization);
-        let mut report = result?;
+        let (mut report, next_carry) = result?;
         report.refactored = refactored;
 
+        // The forces of the state left behind join the history.
+        state.force_history.swap(0, 1);
+        let (time, forces) = &mut state.force_history[0];
+        *time = state.time_s;
+        forces.clone_from(&state.nonlinear_forces);
         state.time_s = time_s;
         state.rotors = rotors;
         // The new vectors change places with the old (the scratch is rewritten before it is read).
         std::mem::swap(&mut state.q, &mut self.scratch.q);
         std::mem::swap(&mut state.v, &mut self.scratch.v);
         std::mem::swap(&mut state.a, &mut self.scratch.a);
+        match next_carry {
+            Some(NextCarry::Matrix) => {
+                state.newton_jacobian.clone_from(&self.scratch.newton.from);
+                state.newton_fresh_steps = 0;
+            }
+            Some(NextCarry::FreshFor(steps)) => {
+                state.newton_jacobian.clear();
+                state.newton_fresh_steps = steps;
+            }
+            None => {}
+        }
         self.accept(state, condensed && !self.forces.dofs().is_empty());
         Ok(report)
     }
@@ -499,7 +553,9 @@ impl Newmark {
         let z = Influence::new(&mut lu, self.forces.dofs());
         let mut damping_total = self.damping.clone();
         add_gyroscopic(&mut damping_total, &self.gyroscopic, speeds);
+        self.generations += 1;
         self.factorization = Some(Factorization {
+            generation: self.generations,
             dt,
             speeds,
             z_s: z.on(self.forces.dofs()),
@@ -511,17 +567,20 @@ impl Newmark {
     }
 
     /// The condensed Newton iteration (J exact): the linear part is solved once, then Newton runs on
-    /// the nonlinear forces f of S, starting from `scratch.force`. Predictors in `scratch.q_pred`,
-    /// `scratch.v_pred`; q = q̃ + c_q a and q̇ = ṽ + c_v a. The result is left in `scratch`.
+    /// the nonlinear forces f of S, starting from `scratch.force`, with the Newton matrix `carried`
+    /// from earlier steps if given (see [`Carry`]). Predictors in `scratch.q_pred`, `scratch.v_pred`;
+    /// q = q̃ + c_q a and q̇ = ṽ + c_v a. The result is left in `scratch`, the matrix to carry into
+    /// the next step in `scratch.newton`.
     fn solve_condensed(
         &mut self,
         factorization: &mut Factorization,
         rotors: &RotorMotion,
         approach_speed: Option<f64>,
         (c_q, c_v): (f64, f64),
-        predicted_start: bool,
+        carry: Carry,
         time_s: f64,
-    ) -> Result<StepReport, StepError> {
+    ) -> Result<(StepReport, NextCarry), StepError> {
+        let singular = |_| StepError::SingularMatrix { time_s };
         let sc = &mut self.scratch;
         let dofs = self.forces.dofs();
         let s = dofs.len();
@@ -542,28 +601,14 @@ impl Newmark {
         // is formed once, at the end. `sc.a` still holds the step's starting acceleration.
         let scale = 1.0 + norm(&sc.a);
         let z_s = factorization.z.rows_on(); // Z_S row-major: (k, j) at k s + j
-        if predicted_start && s > 0 {
-            // Start from the forces at the Newmark predictor (a = a_n, with this step's rotor angles)
-            // instead of the last step's forces: see PREDICTED_START_STEP_ANGLE_RAD.
-            for (k, &dof) in dofs.iter().enumerate() {
-                let a = sc.a[dof];
-                sc.a_s[k] = a;
-                sc.q_s[k] = sc.q_pred[dof] + c_q * a;
-                sc.v_s[k] = sc.v_pred[dof] + c_v * a;
+        let generation = factorization.generation;
+        let carried = match carry {
+            Carry::Matrix(d) => {
+                sc.newton.carry(d, &sc.pattern, z_s, generation).map_err(singular)?;
+                true
             }
-            let (q_s, v_s, a_s) = (&sc.q_s, &sc.v_s, &sc.a_s);
-            let jacobian = &mut sc.jacobian;
-            self.forces.evaluate_newton(
-                rotors,
-                q_s,
-                v_s,
-                a_s,
-                approach_speed,
-                (c_q, c_v),
-                &mut sc.force,
-                jacobian,
-            );
-        }
+            Carry::FreshFor(_) => false,
+        };
         let mut report = StepReport::default();
         for iteration in 1..=self.settings.max_iterations {
             report.iterations = iteration;
@@ -597,25 +642,12 @@ impl Newmark {
             if !g_norm.is_finite() {
                 return Err(StepError::NonFinite { time_s });
             }
-            // ∂g/∂f = I − D Z_S, D sparse. Factored at the first iteration and reused at the second
-            // and third (the chord method: the Jacobian hardly moves within a step, and a third
-            // iteration, common at a few hundred steps a revolution, costs less than a refactoring),
-            // refactored after that.
-            if iteration == 1 || iteration > 3 {
-                let system = sc.newton.matrix_mut();
-                for (i, row) in system.chunks_exact_mut(s).enumerate() {
-                    row.fill(0.0);
-                    row[i] = 1.0;
-                    for &k in &sc.pattern[i] {
-                        let d = sc.jacobian[i * s + k];
-                        for (entry, z) in row.iter_mut().zip(&z_s[k * s..(k + 1) * s]) {
-                            *entry -= d * z;
-                        }
-                    }
-                }
-                sc.newton.factor().map_err(|_| StepError::SingularMatrix { time_s })?;
+            // ∂g/∂f = I − D Z_S, formed at the first iteration unless carried, kept for the second
+            // (the chord method: it hardly moves within a step), formed anew from the third on.
+            if (iteration == 1 && !carried) || iteration >= 3 {
+                sc.newton.form(&sc.jacobian, &sc.pattern, z_s, generation).map_err(singular)?;
             }
-            sc.newton.solve_in_place(&mut sc.newton_step);
+            sc.newton.solve_in_place(&mut sc.newton_step, &mut sc.a_s);
             let z = &factorization.z;
             let increment = z.gram_form(&sc.newton_step, &sc.newton_step).max(0.0).sqrt();
             for (f, df) in sc.force.iter_mut().zip(&sc.newton_step) {
@@ -638,7 +670,29 @@ impl Newmark {
         if !correct(&sc.a, (&sc.q_pred, c_q, &mut sc.q), (&sc.v_pred, c_v, &mut sc.v)) {
             return Err(StepError::NonFinite { time_s });
         }
-        Ok(report)
+        // What the next step starts with.
+        let next = if s == 0 {
+            NextCarry::FreshFor(0)
+        } else if carried && report.iterations <= 2 {
+            if report.increment > CARRY_REFRESH_FRACTION * self.settings.tolerance {
+                // Close to needing a third iteration: refresh it from the last Jacobian now.
+                sc.newton.form(&sc.jacobian, &sc.pattern, z_s, generation).map_err(singular)?;
+            }
+            sc.newton.prepare_inverse();
+            NextCarry::Matrix
+        } else if carried {
+            // The carried matrix fell short (a third iteration): form it fresh for a while.
+            NextCarry::FreshFor(FRESH_STEPS_AFTER_A_MISS)
+        } else {
+            match carry {
+                Carry::FreshFor(0) | Carry::Matrix(_) => {
+                    sc.newton.prepare_inverse();
+                    NextCarry::Matrix
+                }
+                Carry::FreshFor(n) => NextCarry::FreshFor(n - 1),
+            }
+        };
+        Ok((report, next))
     }
 
     /// Newton iterations for the acceleration; the starting guess is in `scratch.a` and the predictors
@@ -719,13 +773,154 @@ impl Newmark {
     }
 }
 
-/// Above this rotation a step (max |Ω| Δt, rad) the condensed Newton starts from the forces at the
-/// Newmark predictor, one force evaluation, instead of the last step's: they differ from the step's
-/// forces by O(Δt²) instead of O(Δt), which spares the third iteration larger steps need. Measured
-/// on the default rotor in continuous rub at 5600 rpm (|Ω_H| = 704 rad/s): Δt = 2e-5 s, 2.56 -> 2.00
-/// iterations a step (11.6 -> 10.1 µs); 4.1e-5 s, 2.99 -> 2.00; 1.5e-5 s, 2.05 -> 2.00 but 9.6 ->
-/// 10.1 µs; 1e-5 s, 2.00 either way, so the extra evaluation only costs there.
-const PREDICTED_START_STEP_ANGLE_RAD: f64 = 0.012;
+/// How a step's condensed Newton gets its matrix I − D Z_S.
+///
+/// D Z_S is small (the contact stiffness times βΔt² against the masses) and changes little from step
+/// to step, so a matrix formed at an earlier step still converges at once when the step starts close
+/// to its solution, as it does from the extrapolated forces ([`extrapolate_forces`], error O(Δt³)):
+/// the chord method across steps, which spares forming and factoring it. Whether it does depends on
+/// how fast the contact changes against Δt, so it is decided step by step from the state: a step
+/// that needed a third iteration with a carried matrix makes the next [`FRESH_STEPS_AFTER_A_MISS`]
+/// steps form their own at their first iteration (Newton's method proper), then carrying is tried
+/// again. Measured on the default rotor in continuous rub at 5600 rpm: at Δt = 1e-5 s the matrix is
+/// carried (2.00 iterations a step, and it is formed anew at a few per cent of the steps); from
+/// Δt = 1.5e-5 s on a carried matrix misses and the steps form their own.
+#[derive(Debug, Clone, Copy)]
+enum Carry<'a> {
+    /// The matrix formed at an earlier step from this D.
+    Matrix(&'a [f64]),
+    /// Form it at the first iteration; try carrying again after this many more steps.
+    FreshFor(u32),
+}
+
+/// What a step hands to the next.
+#[derive(Debug, Clone, Copy)]
+enum NextCarry {
+    /// The matrix the step ended with ([`NewtonMatrix::from`]).
+    Matrix,
+    FreshFor(u32),
+}
+
+/// Steps that form their own Newton matrix after a carried one fell short.
+const FRESH_STEPS_AFTER_A_MISS: u32 = 32;
+
+/// A carried matrix whose step converged with a last increment above this fraction of the
+/// tolerance is formed anew for the next step (from the last Jacobian, at no extra iteration): it is
+/// about to fall short.
+const CARRY_REFRESH_FRACTION: f64 = 0.6;
+
+/// The condensed Newton matrix I − D Z_S: its LU factors, and its inverse while it is carried from
+/// step to step (a Newton step is then one product with it, a short chain of independent sums where
+/// the triangular solves are a long dependent one; forming it costs about two factorisations).
+struct NewtonMatrix {
+    lu: SmallLu,
+    inverse: Vec<f64>,
+    /// Whether `inverse` belongs to the current factors.
+    inverse_ready: bool,
+    /// The D and the factorisation generation (of Z_S) the factors were formed from.
+    from: Vec<f64>,
+    generation: Option<u64>,
+}
+
+impl NewtonMatrix {
+    fn new(s: usize) -> NewtonMatrix {
+        NewtonMatrix {
+            lu: SmallLu::new(s),
+            inverse: vec![0.0; s * s],
+            inverse_ready: false,
+            from: Vec::new(),
+            generation: None,
+        }
+    }
+
+    /// Forms and factors I − D Z_S; D sparse with the given row `pattern`, Z_S row-major.
+    fn form(
+        &mut self,
+        d: &[f64],
+        pattern: &[Vec<usize>],
+        z_s: &[f64],
+        generation: u64,
+    ) -> Result<(), Singular> {
+        let s = pattern.len();
+        for (i, row) in self.lu.matrix_mut().chunks_exact_mut(s).enumerate() {
+            row.fill(0.0);
+            row[i] = 1.0;
+            for &k in &pattern[i] {
+                let d_ik = d[i * s + k];
+                for (entry, z) in row.iter_mut().zip(&z_s[k * s..(k + 1) * s]) {
+                    *entry -= d_ik * z;
+                }
+            }
+        }
+        self.from.clear();
+        self.from.extend_from_slice(d);
+        self.generation = Some(generation);
+        self.inverse_ready = false;
+        self.lu.factor()
+    }
+
+    /// The matrix carried in by a state (formed from `d` on the same Z_S): reused when this one was
+    /// formed from exactly that, else formed again (a restored state, a new factorisation), so the
+    /// iteration depends on the state alone.
+    fn carry(
+        &mut self,
+        d: &[f64],
+        pattern: &[Vec<usize>],
+        z_s: &[f64],
+        generation: u64,
+    ) -> Result<(), Singular> {
+        if !(self.inverse_ready && self.generation == Some(generation) && self.from == d) {
+            self.form(d, pattern, z_s, generation)?;
+            self.prepare_inverse();
+        }
+        Ok(())
+    }
+
+    fn prepare_inverse(&mut self) {
+        if !self.inverse_ready {
+            self.lu.inverse_into(&mut self.inverse);
+            self.inverse_ready = true;
+        }
+    }
+
+    /// g ← (I − D Z_S)⁻¹ g (`work`: a vector of the same length).
+    fn solve_in_place(&self, g: &mut Vec<f64>, work: &mut Vec<f64>) {
+        if self.inverse_ready {
+            let s = g.len();
+            for (w, row) in work.iter_mut().zip(self.inverse.chunks_exact(s)) {
+                *w = dot(row, g);
+            }
+            std::mem::swap(g, work);
+        } else {
+            self.lu.solve_in_place(g);
+        }
+    }
+}
+
+/// The forces at `time_s` extrapolated from the state's (Lagrange, through as many of the state's
+/// forces and its history as there are, up to a quadratic), into `out`.
+fn extrapolate_forces(state: &State, time_s: f64, out: &mut [f64]) {
+    let [(t1, f1), (t2, f2)] = &state.force_history;
+    let t0 = state.time_s;
+    out.copy_from_slice(&state.nonlinear_forces);
+    let known = |f: &Vec<f64>| !f.is_empty() && f.len() == out.len();
+    if !known(f1) {
+        return;
+    }
+    let (w0, w1, w2) = if !known(f2) {
+        ((time_s - t1) / (t0 - t1), (time_s - t0) / (t1 - t0), 0.0)
+    } else {
+        (
+            (time_s - t1) * (time_s - t2) / ((t0 - t1) * (t0 - t2)),
+            (time_s - t0) * (time_s - t2) / ((t1 - t0) * (t1 - t2)),
+            (time_s - t0) * (time_s - t1) / ((t2 - t0) * (t2 - t1)),
+        )
+    };
+    let f2 = if w2 == 0.0 { f1 } else { f2 };
+    for ((o, a), b) in out.iter_mut().zip(f1).zip(f2) {
+        *o = w0 * *o + w1 * a + w2 * b;
+    }
+}
 
 /// The speed at which the iteration matrix is built for a step at `speed`: the nearest point of a
 /// geometric grid with ratio 1 + 1e-3 (on ln(1 + |Ω|), so that it also covers standstill).

@@ -9,6 +9,9 @@
 //! let mut x = [4.0, 3.0];
 //! lu.solve_in_place(&mut x);
 //! assert_eq!(x, [1.0, 2.0]);
+//! let mut inverse = [0.0; 4];
+//! lu.inverse_into(&mut inverse);
+//! assert_eq!(inverse, [-0.5, 1.0, 0.5, 0.0]); // [[0, 2], [1, 1]]⁻¹
 //! ```
 
 /// An n × n matrix (row-major) and, once factored, its LU factors with the row permutation.
@@ -68,6 +71,53 @@ impl SmallLu {
             }
         }
         Ok(())
+    }
+
+    /// The inverse from the factors, row-major, into `inverse` (n × n): the triangular solves on all
+    /// n unit columns at once, row by row, so that each operation is a sweep along a row (they
+    /// vectorise) instead of a chain of dependent scalar updates.
+    pub fn inverse_into(&self, inverse: &mut [f64]) {
+        let n = self.n;
+        // Rows of P I, then L Y = P I, then U X = Y, each row an axpy of earlier (later) rows.
+        inverse.fill(0.0);
+        let mut order: [usize; 64] = [0; 64];
+        assert!(n <= order.len(), "SmallLu::inverse_into handles up to 64 unknowns");
+        for (k, slot) in order.iter_mut().enumerate().take(n) {
+            *slot = k;
+        }
+        for k in 0..n {
+            order.swap(k, self.pivots[k]);
+        }
+        for (i, &column) in order.iter().enumerate().take(n) {
+            inverse[i * n + column] = 1.0;
+        }
+        for i in 1..n {
+            let (done, rest) = inverse.split_at_mut(i * n);
+            let row = &mut rest[..n];
+            for (k, l) in self.a[i * n..i * n + i].iter().enumerate() {
+                if *l != 0.0 {
+                    for (x, y) in row.iter_mut().zip(&done[k * n..(k + 1) * n]) {
+                        *x -= l * y;
+                    }
+                }
+            }
+        }
+        for i in (0..n).rev() {
+            let (head, later) = inverse.split_at_mut((i + 1) * n);
+            let row = &mut head[i * n..];
+            for (k, u) in self.a[i * n + i + 1..(i + 1) * n].iter().enumerate() {
+                if *u != 0.0 {
+                    let source = &later[k * n..(k + 1) * n];
+                    for (x, y) in row.iter_mut().zip(source) {
+                        *x -= u * y;
+                    }
+                }
+            }
+            let scale = 1.0 / self.a[i * n + i];
+            for x in row.iter_mut() {
+                *x *= scale;
+            }
+        }
     }
 
     /// Solves with the factors, overwriting `b` with x.
