@@ -28,18 +28,32 @@ use super::vector::dot;
 use faer::Mat;
 
 /// A square matrix stored by diagonals within its bands: diagonal d (0 ..= lower + upper) holds the
-/// entries (i, i + d − lower), at d n + i.
+/// entries (i, i + d − lower), at d n + i. Each diagonal also knows the rows its nonzeros lie
+/// within, and products sweep only those: a block-diagonal matrix (a reduced model's) has its far
+/// diagonals nonzero only inside its largest block.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BandMatrix {
     n: usize,
     lower: usize,
     upper: usize,
     data: Vec<f64>,
+    /// Per diagonal, the rows first..last that may hold nonzeros (empty when first ≥ last).
+    spans: Vec<(usize, usize)>,
+}
+
+/// The smallest row range holding both (empty ranges count for nothing).
+fn hull(a: (usize, usize), b: (usize, usize)) -> (usize, usize) {
+    match (a.0 < a.1, b.0 < b.1) {
+        (true, true) => (a.0.min(b.0), a.1.max(b.1)),
+        (true, false) => a,
+        (false, _) => b,
+    }
 }
 
 impl BandMatrix {
     pub fn zeros(n: usize, lower: usize, upper: usize) -> BandMatrix {
-        BandMatrix { n, lower, upper, data: vec![0.0; n * (lower + upper + 1)] }
+        let width = lower + upper + 1;
+        BandMatrix { n, lower, upper, data: vec![0.0; n * width], spans: vec![(0, 0); width] }
     }
 
     /// The half bandwidths (lower, upper) of a dense matrix: the farthest nonzero from the diagonal.
@@ -65,8 +79,7 @@ impl BandMatrix {
         let mut band = BandMatrix::zeros(dense.nrows(), lower, upper);
         for i in 0..band.n {
             for j in band.columns(i) {
-                let slot = band.slot(i, j);
-                band.data[slot] = dense[(i, j)];
+                band.add(i, j, dense[(i, j)]);
             }
         }
         band
@@ -74,10 +87,6 @@ impl BandMatrix {
 
     pub fn size(&self) -> usize {
         self.n
-    }
-
-    fn width(&self) -> usize {
-        self.lower + self.upper + 1
     }
 
     fn slot(&self, i: usize, j: usize) -> usize {
@@ -99,6 +108,10 @@ impl BandMatrix {
         assert!(j + self.lower >= i && j <= i + self.upper, "({i}, {j}) is outside the band");
         let slot = self.slot(i, j);
         self.data[slot] += value;
+        if value != 0.0 {
+            let d = j + self.lower - i;
+            self.spans[d] = hull(self.spans[d], (i, i + 1));
+        }
     }
 
     /// self + scale · other, for matrices with the same bands.
@@ -107,15 +120,16 @@ impl BandMatrix {
         for (a, b) in self.data.iter_mut().zip(&other.data) {
             *a += scale * b;
         }
+        for (mine, theirs) in self.spans.iter_mut().zip(&other.spans) {
+            *mine = hull(*mine, *theirs);
+        }
     }
 
     /// y += scale · A x, one diagonal at a time: y_i += scale · A(i, i + d − lower) · x_(i + d − lower).
     pub fn mul_add(&self, scale: f64, x: &[f64], y: &mut [f64]) {
         let n = self.n;
         assert!(x.len() == n && y.len() == n, "sizes");
-        for d in 0..self.width() {
-            // Rows whose column i + d − lower exists.
-            let (first, last) = if d < self.lower { (self.lower - d, n) } else { (0, n - (d - self.lower)) };
+        for (d, &(first, last)) in self.spans.iter().enumerate() {
             if first >= last {
                 continue;
             }
@@ -134,8 +148,8 @@ pub fn subtract_products(y: &mut [f64], a: &BandMatrix, x: &[f64], b: &BandMatri
     let (n, lower) = (a.n, a.lower);
     assert_eq!((n, lower, a.upper), (b.n, b.lower, b.upper), "bands");
     assert!(x.len() == n && z.len() == n && y.len() == n, "sizes");
-    for d in 0..a.width() {
-        let (first, last) = if d < lower { (lower - d, n) } else { (0, n - (d - lower)) };
+    for (d, (&span_a, &span_b)) in a.spans.iter().zip(&b.spans).enumerate() {
+        let (first, last) = hull(span_a, span_b);
         if first >= last {
             continue;
         }
