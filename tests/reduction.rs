@@ -231,3 +231,37 @@ fn a_bad_cutoff_is_refused() {
     let unknown = RotorConfig::default_rotor().with_overrides(&["integrator.reduction=modal"]).unwrap_err();
     assert!(unknown.to_string().contains("reduction"), "{unknown}");
 }
+
+#[test]
+fn the_band_lu_solves_the_reduced_iteration_matrix_through_its_dense_blocks() {
+    // The reduced matrices are block diagonal with dense blocks (each rotor's bending and torsion),
+    // which the band LU solves through their inverses: against a dense LU of the whole.
+    use rubsim::solve::banded::{BandLu, BandMatrix};
+    let config = RotorConfig::default_rotor();
+    let model = Model::new(&config).unwrap();
+    let cb = CraigBampton::new(&model, &CraigBampton::physical_dofs(&model), 2000.0).unwrap();
+    let spin = speeds(&config, 5600.0);
+    let (dt, gamma, beta) = (1e-5, 0.5, 0.25);
+    let damping = cb.project(&model.damping)
+        + spin[0] * cb.project(&model.gyroscopic_lpr)
+        + spin[1] * cb.project(&model.gyroscopic_hpr);
+    let j =
+        cb.project(&model.mass) + (gamma * dt) * damping + (beta * dt * dt) * cb.project(&model.stiffness);
+    let (lower, upper) = BandMatrix::bandwidths(&j);
+    let mut lu = BandLu::factor(BandMatrix::from_dense(&j, lower, upper)).unwrap();
+    // LPR bending (6 physical + 12 modes), HPR bending (6 + 4), LPR torsion (3), HPR torsion (2).
+    assert_eq!(lu.block_sizes(), vec![18, 10, 3, 2]);
+    let r = j.nrows();
+    let rhs: Vec<f64> = (0..r).map(|i| (i as f64 * 0.37).sin()).collect();
+    let mut x = rhs.clone();
+    lu.solve_in_place(&mut x);
+    let reference = j.partial_piv_lu().solve(Mat::from_fn(r, 1, |i, _| rhs[i]));
+    let scale = (0..r).map(|i| reference[(i, 0)].abs()).fold(0.0, f64::max);
+    for (i, xi) in x.iter().enumerate() {
+        assert!(
+            (xi - reference[(i, 0)]).abs() < 1e-12 * scale,
+            "entry {i}: {xi} against {}",
+            reference[(i, 0)]
+        );
+    }
+}

@@ -202,13 +202,16 @@ pub struct ZeroPivot {
 ///
 /// Each block is stored by rows (row i holds columns i − lower ..= i + upper at offsets 0 .. width):
 /// unit lower L below the diagonal; above it U divided by its diagonal, whose inverse is kept apart,
-/// so the backward solve multiplies where it would divide.
+/// so the backward solve multiplies where it would divide. A small block that is dense (as a reduced
+/// model's are) keeps its inverse as well and is solved by one product with it.
 #[derive(Debug, Clone)]
 pub struct BandLu {
     n: usize,
     blocks: Vec<Block>,
     /// The right-hand side gathered block by block.
     work: Vec<f64>,
+    /// Room for one block's product with its inverse.
+    block_work: Vec<f64>,
 }
 
 /// One independent block: its DOFs (ascending) and factors.
@@ -220,7 +223,14 @@ struct Block {
     factors: RowBand,
     /// 1 / U_ii.
     inverse_pivots: Vec<f64>,
+    /// A⁻¹ (row-major) of a small dense block (a reduced model's): its solve is then one product,
+    /// m independent sums, where the triangular sweeps would be a chain of 2m dependent rows for the
+    /// same work.
+    dense_inverse: Option<Vec<f64>>,
 }
+
+/// Dense blocks up to this size are solved through their inverse.
+const DENSE_INVERSE_MAX_SIZE: usize = 32;
 
 /// Row-major band storage.
 #[derive(Debug, Clone)]
@@ -394,8 +404,21 @@ fn shift_in_first<const H: usize>(w: [f64; H], value: f64) -> [f64; H] {
 }
 
 impl Block {
+    /// Solves on the block's gathered right-hand side (`work`: at least as long).
+    fn solve(&self, x: &mut [f64], work: &mut [f64]) {
+        if let Some(inverse) = &self.dense_inverse {
+            let m = x.len();
+            for (w, row) in work.iter_mut().zip(inverse.chunks_exact(m)) {
+                *w = dot(row, x);
+            }
+            x.copy_from_slice(&work[..m]);
+            return;
+        }
+        self.sweeps(x);
+    }
+
     /// Both sweeps on the block's gathered right-hand side.
-    fn solve(&self, x: &mut [f64]) {
+    fn sweeps(&self, x: &mut [f64]) {
         let f = &self.factors;
         let m = self.dofs.len();
         match (f.lower, f.upper) {
@@ -472,12 +495,29 @@ impl BandLu {
                 }
             }
             let inverse_pivots = factors.factor().map_err(|k| ZeroPivot { row: dofs[k] })?;
-            blocks.push(Block { dofs, offset, factors, inverse_pivots });
+            let dense = lower + 1 >= m && upper + 1 >= m && m > 2;
+            let mut block = Block { dofs, offset, factors, inverse_pivots, dense_inverse: None };
+            if dense && m <= DENSE_INVERSE_MAX_SIZE {
+                // Column j of A⁻¹ solved in row j, then transposed.
+                let mut inverse = vec![0.0; m * m];
+                for (j, row) in inverse.chunks_exact_mut(m).enumerate() {
+                    row[j] = 1.0;
+                    block.sweeps(row);
+                }
+                for i in 0..m {
+                    for j in i + 1..m {
+                        inverse.swap(i * m + j, j * m + i);
+                    }
+                }
+                block.dense_inverse = Some(inverse);
+            }
+            blocks.push(block);
             offset += m;
         }
         // Longest blocks first: they set the pace of the interleaved sweeps.
         blocks.sort_by_key(|b| std::cmp::Reverse(b.dofs.len()));
-        Ok(BandLu { n, blocks, work: vec![0.0; n] })
+        let longest = blocks.first().map_or(0, |b| b.dofs.len());
+        Ok(BandLu { n, blocks, work: vec![0.0; n], block_work: vec![0.0; longest] })
     }
 
     pub fn size(&self) -> usize {
@@ -499,7 +539,7 @@ impl BandLu {
             }
         }
         for block in &self.blocks {
-            block.solve(&mut work[block.offset..block.offset + block.dofs.len()]);
+            block.solve(&mut work[block.offset..block.offset + block.dofs.len()], &mut self.block_work);
         }
         for block in &self.blocks {
             for (w, &dof) in work[block.offset..].iter().zip(&block.dofs) {
