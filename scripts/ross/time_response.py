@@ -369,18 +369,24 @@ def rubsim_binary() -> str:
     return binary
 
 
-def run_rubsim_bench(binary: str, rotor_file: Path, speed_rpm: float, dt_s: float, steps: int) -> RubsimBench:
+def run_rubsim_bench(binary: str, rotor_file: Path, speed_rpm: float, dt_s: float,
+                     steps: int) -> tuple[RubsimBench, RubsimBench | None]:
+    """rubsim bench's stepping figures: the full model's, and the reduced-order model's if printed."""
     command = [binary, "bench", "--config", str(rotor_file), "--speed-rpm", repr(speed_rpm), "--dt", repr(dt_s),
                "--steps", str(steps), "--sweep-points", "1", "--sweep-revs", "1"]
     done = subprocess.run(command, capture_output=True, text=True)
     if done.returncode != 0:
         sys.exit(f"rubsim bench failed ({' '.join(command)}):\n{done.stderr}")
+    found = {}
     for line in done.stdout.splitlines():
         per_step = re.search(r"([\d.]+)\s*µs/step,", line)
         rate = re.search(r"([\d.]+)\s*simulated s per wall s", line)
-        if line.strip().startswith("stepping") and per_step and rate:
-            return RubsimBench(float(per_step.group(1)), float(rate.group(1)), line.strip())
-    sys.exit(f"could not read the stepping line of rubsim bench:\n{done.stdout}")
+        for kind in ("stepping", "reduced stepping"):
+            if line.strip().startswith(kind) and per_step and rate:
+                found[kind] = RubsimBench(float(per_step.group(1)), float(rate.group(1)), line.strip())
+    if "stepping" not in found:
+        sys.exit(f"could not read the stepping line of rubsim bench:\n{done.stdout}")
+    return found["stepping"], found.get("reduced stepping")
 
 
 def same_case_check(binary: str, rotor_file: Path, speed_rpm: float, dt_s: float, ross: Timing,
@@ -495,11 +501,13 @@ def main() -> None:
                        f"{1e6 * timing.rub.max_penetration_m:.1f} µm" if in_contact_steps else "no step in contact")
             print(f"  {contact}; {free_steps} steps out of contact at {free_us:.0f} µs/step")
 
-    bench = run_rubsim_bench(binary, args.rotor, args.speed_rpm, args.dt, args.rubsim_steps)
+    bench, reduced = run_rubsim_bench(binary, args.rotor, args.speed_rpm, args.dt, args.rubsim_steps)
     rubsim_wall_per_simulated_s = bench.us_per_step * 1e-6 / args.dt
     print(f"\nrubsim bench (same speed and dt; {args.rubsim_steps} warm-up steps from rest, then "
           f"{args.rubsim_steps} timed on one thread):\n  {bench.line}")
     print(f"  {bench.us_per_step:.2f} µs/step, {rubsim_wall_per_simulated_s:.2f} s wall per simulated s")
+    if reduced is not None:
+        print(f"  {reduced.line}")
     simple = next((t for t in timings if t.rub is not None), None)
     if simple is not None:
         print(f"\nSame case? {simple.name.split(':')[0]}:")
@@ -516,6 +524,9 @@ def main() -> None:
                 line += (f"; steps in contact only: {in_contact_us * 1e-6 / args.dt:.1f} s per simulated s = "
                          f"{in_contact_us / bench.us_per_step:.0f}x")
         print(line)
+        if reduced is not None:
+            print(f"    against rubsim's reduced-order (Craig–Bampton) model, {reduced.us_per_step:.2f} µs/step: "
+                  f"{timing.us_per_step / reduced.us_per_step:.0f}x")
     print("\nNotes: ROSS starts from rest (its Newmark takes no initial state), so part of its run is before the "
           "first contact; rubsim is timed after its warm-up, mostly in contact. ROSS's unbalance does not follow "
           "the twist. Wall-clock timings on a shared 2-core machine: approximate.")

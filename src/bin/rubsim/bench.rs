@@ -1,7 +1,7 @@
 //! `rubsim bench`: the performance figures of the README.
 
 use super::{BenchArgs, load_file};
-use rubsim::analysis::sweep::{SweepSettings, SweepStart, sweep};
+use rubsim::analysis::sweep::{SweepResult, SweepSettings, SweepStart, sweep};
 use rubsim::model::{Dof, Model};
 use rubsim::solve::newmark::{Newmark, NewmarkSettings, Reduction};
 use rubsim::{Error, rpm_to_rad_s};
@@ -95,10 +95,10 @@ fn stepping(
     })
 }
 
-fn print_stepping(run: &SteppingRun) {
+fn print_stepping(label: &str, run: &SteppingRun) {
     let r = &run.rub;
     println!(
-        "    {:.2} µs/step, {:.3} simulated s per wall s, {:.2} Newton iterations/step; rub over the timed \
+        "  {label}: {:.2} µs/step, {:.3} simulated s per wall s, {:.2} Newton iterations/step; rub over the timed \
          window: contact {:.0} % of the steps, r {:.1}–{:.1} µm, normal force mean {:.1} N, max {:.1} N",
         run.per_step_us,
         run.simulated_per_wall,
@@ -124,17 +124,13 @@ pub fn run_bench(args: &BenchArgs) -> Result<(), Error> {
     let full_settings = NewmarkSettings { reduction: Reduction::Full, ..integrator };
     let full = stepping(&model, full_settings, speeds, args.dt, args.steps)?;
     println!("rubsim bench: default rotor with rub, {} free DOFs, single thread", model.dof_count());
-    println!(
-        "  stepping at {} rpm, dt = {:e} s, full model ({} DOFs):",
-        args.speed_rpm, args.dt, full.coordinates
-    );
-    print_stepping(&full);
+    let case = format!("at {} rpm, dt = {:e} s", args.speed_rpm, args.dt);
+    print_stepping(&format!("stepping {case}, full model ({} DOFs)", full.coordinates), &full);
 
     let cutoff_hz = args.reduction_cutoff_hz;
     let reduced_settings = NewmarkSettings { reduction: Reduction::CraigBampton { cutoff_hz }, ..integrator };
     let reduced = stepping(&model, reduced_settings, speeds, args.dt, args.steps)?;
-    println!("  the same on the {}:", reduced.description);
-    print_stepping(&reduced);
+    print_stepping(&format!("reduced stepping {case}, {}", reduced.description), &reduced);
     let size = full.early_orbit.iter().fold(0.0f64, |m, p| m.max(p[0].hypot(p[1])));
     let deviation = full
         .early_orbit
@@ -162,20 +158,37 @@ pub fn run_bench(args: &BenchArgs) -> Result<(), Error> {
     settings.spectrum_samples_per_revolution =
         [32, 16, 8, 4, 2, 1].into_iter().find(|n| args.sweep_steps_per_rev.is_multiple_of(*n)).unwrap_or(1);
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let started = Instant::now();
-    let result = sweep(&model, integrator, &settings, &|_, _| {})?;
-    let sweep_wall = started.elapsed().as_secs_f64();
     let steps = settings.speeds_rpm.len() * 2 * args.sweep_revs * settings.steps_per_revolution;
-    let rubbing = result.points.iter().filter(|p| p.max_normal_force_n > 0.0).count();
+    let timed_sweep = |settings_of_model: NewmarkSettings| -> Result<(SweepResult, f64), Error> {
+        let started = Instant::now();
+        let result = sweep(&model, settings_of_model, &settings, &|_, _| {})?;
+        Ok((result, started.elapsed().as_secs_f64()))
+    };
+    let (full_sweep, full_wall) = timed_sweep(full_settings)?;
+    let rubbing = full_sweep.points.iter().filter(|p| p.max_normal_force_n > 0.0).count();
     println!(
         "  bifurcation sweep: {} speeds 4500–6500 rpm from rest ({rubbing} rubbing), {} + {} revolutions \
-         at {} steps/rev ({steps} steps) on {threads} threads: {sweep_wall:.1} s wall ({:.2} µs/step/thread)",
+         at {} steps/rev ({steps} steps) on {threads} threads: {full_wall:.1} s wall ({:.2} µs/step/thread)",
         settings.speeds_rpm.len(),
         args.sweep_revs,
         args.sweep_revs,
         settings.steps_per_revolution,
-        1e6 * sweep_wall * threads as f64 / steps as f64
+        1e6 * full_wall * threads as f64 / steps as f64
     );
+    if args.reduced_sweep {
+        let (reduced_sweep, reduced_wall) = timed_sweep(reduced_settings)?;
+        let pairs = full_sweep.points.iter().zip(&reduced_sweep.points);
+        let same_rub = pairs.clone().filter(|(a, b)| a.rub == b.rub).count();
+        let rubbing_pairs = pairs.filter(|(a, _)| a.max_normal_force_n > 0.0);
+        let r_max_error =
+            rubbing_pairs.fold(0.0f64, |m, (a, b)| m.max((b.r_max_m - a.r_max_m).abs() / a.r_max_m));
+        println!(
+            "  the same sweep on the reduced model: {reduced_wall:.1} s wall; the rub type of {same_rub} of \
+             {} speeds as the full model's, r_max of the rubbing speeds within {:.2} %",
+            full_sweep.points.len(),
+            100.0 * r_max_error
+        );
+    }
     println!("  peak memory: {:.1} MiB", peak_memory_mib());
     Ok(())
 }

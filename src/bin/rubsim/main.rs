@@ -249,6 +249,10 @@ struct BenchArgs {
     /// Cutoff of the Craig–Bampton model compared with the full one, Hz.
     #[arg(long, default_value_t = 2000.0)]
     reduction_cutoff_hz: f64,
+    /// Also time the bifurcation sweep on the reduced model and compare its rub types with the full
+    /// model's.
+    #[arg(long)]
+    reduced_sweep: bool,
     /// Speeds of the timed bifurcation sweep (from rest, 4500–6500 rpm, all cores).
     #[arg(long, default_value_t = 200)]
     sweep_points: usize,
