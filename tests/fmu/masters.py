@@ -36,7 +36,7 @@ def run_up_input(stop_time):
 OUTPUTS = ["D4_x", "D4_y", "D4_theta_z", "rub_normal_force", "rub_radial_displacement", "rub_state", "lpr_angle", "hpr_angle"]
 
 
-def fmpy_run_up(stop_time, step):
+def fmpy_run_up(stop_time, step, reduced_order_model=False):
     from fmpy import simulate_fmu
 
     result = simulate_fmu(
@@ -46,6 +46,7 @@ def fmpy_run_up(stop_time, step):
         output_interval=step,
         input=run_up_input(stop_time),
         output=OUTPUTS + ["lpr_speed"],
+        start_values={"reduced_order_model": True} if reduced_order_model else {},
     )
     return {name: result[name].tolist() for name in result.dtype.names}
 

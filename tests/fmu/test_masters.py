@@ -40,6 +40,19 @@ def test_fmpy_run_up_and_libcosimpy_agree(master):
             assert abs(a - b) <= 1e-6 * max(abs(b), 1e-9) + 1e-15, f"{name} at {time[k]}: libcosim {a} vs fmpy {b}"
 
 
+def test_the_reduced_order_model_is_a_parameter_fmpy_sets(master):
+    # The same run-up on the full and on the Craig–Bampton model (reduced_order_model = true as a
+    # start value): the disk orbit and the rub gap agree to a fraction of their size.
+    stop, step = 0.3, 1e-4
+    full = master("fmpy_run_up", stop, step).value
+    reduced = master("fmpy_run_up", stop, step, True).value
+    for name in ["D4_x", "D4_y", "rub_radial_displacement"]:
+        a, b = np.array(full[name]), np.array(reduced[name])
+        size = np.max(np.abs(a))
+        assert size > 1e-6, name
+        assert np.max(np.abs(a - b)) < 1e-2 * size, f"{name}: {np.max(np.abs(a - b))} of {size}"
+
+
 def test_bad_calls_return_fmi2error_and_log_why(master):
     outcome = master("fmpy_log_of_bad_calls")
     assert outcome.value == {
