@@ -479,15 +479,16 @@ impl Newmark {
         std::mem::swap(&mut state.v, &mut self.scratch.v);
         std::mem::swap(&mut state.a, &mut self.scratch.a);
         match next_carry {
-            Some(NextCarry::Matrix) => {
+            Some(NextCarry::Matrix { new: true }) => {
                 state.newton_jacobian.clone_from(&self.scratch.newton.from);
                 state.newton_fresh_steps = 0;
             }
+            // The state carries it already.
+            Some(NextCarry::Matrix { new: false }) | None => {}
             Some(NextCarry::FreshFor(steps)) => {
                 state.newton_jacobian.clear();
                 state.newton_fresh_steps = steps;
             }
-            None => {}
         }
         self.accept(state, condensed && !self.forces.dofs().is_empty());
         Ok(report)
@@ -677,9 +678,11 @@ impl Newmark {
             if report.increment > CARRY_REFRESH_FRACTION * self.settings.tolerance {
                 // Close to needing a third iteration: refresh it from the last Jacobian now.
                 sc.newton.form(&sc.jacobian, &sc.pattern, z_s, generation).map_err(singular)?;
+                sc.newton.prepare_inverse();
+                NextCarry::Matrix { new: true }
+            } else {
+                NextCarry::Matrix { new: false }
             }
-            sc.newton.prepare_inverse();
-            NextCarry::Matrix
         } else if carried {
             // The carried matrix fell short (a third iteration): form it fresh for a while.
             NextCarry::FreshFor(FRESH_STEPS_AFTER_A_MISS)
@@ -687,7 +690,7 @@ impl Newmark {
             match carry {
                 Carry::FreshFor(0) | Carry::Matrix(_) => {
                     sc.newton.prepare_inverse();
-                    NextCarry::Matrix
+                    NextCarry::Matrix { new: true }
                 }
                 Carry::FreshFor(n) => NextCarry::FreshFor(n - 1),
             }
@@ -796,8 +799,11 @@ enum Carry<'a> {
 /// What a step hands to the next.
 #[derive(Debug, Clone, Copy)]
 enum NextCarry {
-    /// The matrix the step ended with ([`NewtonMatrix::from`]).
-    Matrix,
+    /// The matrix the step ended with ([`NewtonMatrix::from`]): `new` when it is not the one the
+    /// step was given.
+    Matrix {
+        new: bool,
+    },
     FreshFor(u32),
 }
 
@@ -869,7 +875,10 @@ impl NewtonMatrix {
         z_s: &[f64],
         generation: u64,
     ) -> Result<(), Singular> {
-        if !(self.inverse_ready && self.generation == Some(generation) && self.from == d) {
+        // Compared bit for bit: the same bits are the same matrix (and no NaN test per entry).
+        let same_d =
+            self.from.len() == d.len() && self.from.iter().zip(d).all(|(a, b)| a.to_bits() == b.to_bits());
+        if !(self.inverse_ready && self.generation == Some(generation) && same_d) {
             self.form(d, pattern, z_s, generation)?;
             self.prepare_inverse();
         }
@@ -980,9 +989,21 @@ impl Influence {
         self.gram.chunks_exact(self.count).zip(u).map(|(row, ua)| ua * dot(row, v)).sum()
     }
 
-    /// out += Z c.
+    /// out += Z c, four columns a sweep (a quarter of the loads and stores of `out`).
     fn add_product(&self, c: &[f64], out: &mut [f64]) {
-        for (column, &ck) in self.columns.chunks_exact(self.dofs).zip(c) {
+        let n = self.dofs;
+        let mut quads = self.columns.chunks_exact(4 * n).zip(c.chunks_exact(4));
+        for (columns, c4) in quads.by_ref() {
+            let (z0, rest) = columns.split_at(n);
+            let (z1, rest) = rest.split_at(n);
+            let (z2, z3) = rest.split_at(n);
+            let (z0, z1, z2, z3) = (&z0[..n], &z1[..n], &z2[..n], &z3[..n]);
+            for ((((o, a), b), c), d) in out[..n].iter_mut().zip(z0).zip(z1).zip(z2).zip(z3) {
+                *o += (c4[0] * a + c4[1] * b) + (c4[2] * c + c4[3] * d);
+            }
+        }
+        let done = 4 * (c.len() / 4);
+        for (column, &ck) in self.columns[done * n..].chunks_exact(n).zip(&c[done..]) {
             for (o, z) in out.iter_mut().zip(column) {
                 *o += ck * z;
             }
