@@ -417,3 +417,25 @@ fn the_reduced_order_model_is_a_parameter() {
         fmi2FreeInstance(reduced);
     }
 }
+
+#[test]
+fn many_short_do_steps_end_where_one_long_one_does() {
+    // DoSteps of 1e-4 s and one DoStep over the same 20 ms take the same internal steps of 1e-5 s, so
+    // they must end in the same state bit for bit: nothing in a step may depend on how the clock's
+    // round-off accumulated over the DoSteps.
+    let c = instantiate();
+    assert_eq!(set_real(c, TIME_STEP, 1e-5), OK);
+    start(c, None);
+    let (warm_up, segment, h) = (0.3, 0.02, 1e-4);
+    assert_eq!(unsafe { fmi2DoStep(c, 0.0, warm_up, 0) }, OK);
+    let mut state: fmi2FMUstate = null_mut();
+    unsafe { assert_eq!(fmi2GetFMUstate(c, &mut state), OK) };
+    let short = run(c, warm_up, h, (segment / h) as usize).pop().unwrap();
+    unsafe { assert_eq!(fmi2SetFMUstate(c, state), OK) };
+    assert_eq!(unsafe { fmi2DoStep(c, warm_up, segment, 0) }, OK);
+    assert_eq!(outputs(c), short);
+    unsafe {
+        assert_eq!(fmi2FreeFMUstate(c, &mut state), OK);
+        fmi2FreeInstance(c);
+    }
+}

@@ -117,9 +117,11 @@ pub struct State {
     pub newton_jacobian: Vec<f64>,
     /// Steps left that form their own Newton matrix before carrying one is tried again.
     pub newton_fresh_steps: u32,
-    /// The forces on S at the two accepted steps before this one, most recent first, with their
-    /// times (the forces empty where there is none yet): the condensed Newton starts from the quadratic through
-    /// these and `nonlinear_forces`, extrapolated to the step's end.
+    /// The forces on S at the two accepted steps before this one, most recent first, each with the
+    /// length of the step that followed it, s (the forces empty where there is none yet): the
+    /// condensed Newton starts from the quadratic through these and `nonlinear_forces`, extrapolated
+    /// to the step's end. Step lengths rather than times, so that the extrapolation depends on the
+    /// steps alone, not on how the clock's round-off accumulated.
     pub force_history: [(f64, Vec<f64>); 2],
 }
 
@@ -395,8 +397,8 @@ impl Newmark {
         state.newton_jacobian.clear();
         state.newton_fresh_steps = 0;
         // The forces before do not belong to this (possibly discontinuous) start.
-        for (time, forces) in &mut state.force_history {
-            *time = 0.0;
+        for (length, forces) in &mut state.force_history {
+            *length = 0.0;
             forces.clear();
         }
         state.a.copy_from_slice(&self.scratch.a);
@@ -451,7 +453,7 @@ impl Newmark {
         let condensed = factorization.speeds == end_speeds_rad_s && !self.reference_path;
         let result = if condensed {
             // Everything the condensed Newton starts from is in the state (a restored state replays).
-            extrapolate_forces(state, time_s, &mut self.scratch.force);
+            extrapolate_forces(state, dt, &mut self.scratch.force);
             let carry = if state.newton_jacobian.is_empty() {
                 Carry::FreshFor(state.newton_fresh_steps)
             } else {
@@ -469,8 +471,8 @@ impl Newmark {
 
         // The forces of the state left behind join the history.
         state.force_history.swap(0, 1);
-        let (time, forces) = &mut state.force_history[0];
-        *time = state.time_s;
+        let (length, forces) = &mut state.force_history[0];
+        *length = dt;
         forces.clone_from(&state.nonlinear_forces);
         state.time_s = time_s;
         state.rotors = rotors;
@@ -906,23 +908,24 @@ impl NewtonMatrix {
     }
 }
 
-/// The forces at `time_s` extrapolated from the state's (Lagrange, through as many of the state's
-/// forces and its history as there are, up to a quadratic), into `out`.
-fn extrapolate_forces(state: &State, time_s: f64, out: &mut [f64]) {
-    let [(t1, f1), (t2, f2)] = &state.force_history;
-    let t0 = state.time_s;
+/// The forces a step of length `dt` ends with, extrapolated from the state's (Lagrange, through as
+/// many of the state's forces and its history as there are, up to a quadratic), into `out`. In time
+/// relative to the state the known forces sit at 0, −h₁ and −h₁ − h₂, the target at dt.
+fn extrapolate_forces(state: &State, dt: f64, out: &mut [f64]) {
+    let [(h1, f1), (h2, f2)] = &state.force_history;
     out.copy_from_slice(&state.nonlinear_forces);
     let known = |f: &Vec<f64>| !f.is_empty() && f.len() == out.len();
     if !known(f1) {
         return;
     }
+    let (t1, t2) = (-h1, -h1 - h2);
     let (w0, w1, w2) = if !known(f2) {
-        ((time_s - t1) / (t0 - t1), (time_s - t0) / (t1 - t0), 0.0)
+        ((dt - t1) / (-t1), dt / t1, 0.0)
     } else {
         (
-            (time_s - t1) * (time_s - t2) / ((t0 - t1) * (t0 - t2)),
-            (time_s - t0) * (time_s - t2) / ((t1 - t0) * (t1 - t2)),
-            (time_s - t0) * (time_s - t1) / ((t2 - t0) * (t2 - t1)),
+            (dt - t1) * (dt - t2) / (t1 * t2),
+            dt * (dt - t2) / (t1 * (t1 - t2)),
+            dt * (dt - t1) / (t2 * (t2 - t1)),
         )
     };
     let f2 = if w2 == 0.0 { f1 } else { f2 };
