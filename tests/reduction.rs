@@ -265,3 +265,28 @@ fn the_band_lu_solves_the_reduced_iteration_matrix_through_its_dense_blocks() {
         );
     }
 }
+
+#[test]
+fn a_state_of_the_other_model_is_refused() {
+    // The full model's state vectors have 148 entries, the reduced model's 33: stepping one with the
+    // other's integrator is an error that names the mismatch, and the state is left as it was.
+    let config = RotorConfig::default_rotor();
+    let model = Model::new(&config).unwrap();
+    let spin = speeds(&config, 5600.0);
+    let mut full = Newmark::new(&model, settings(&config, Reduction::Full)).unwrap();
+    let reduced_settings = settings(&config, Reduction::CraigBampton { cutoff_hz: 2000.0 });
+    let mut reduced = Newmark::new(&model, reduced_settings).unwrap();
+    let mut state = full.state_at_rest(0.0, spin).unwrap();
+    for _ in 0..200 {
+        full.step(&mut state, 1e-5, spin).unwrap();
+    }
+    let kept = state.clone();
+    let error = reduced.step(&mut state, 1e-5, spin).unwrap_err();
+    assert!(error.to_string().contains("does not fit this model"), "{error}");
+    assert_eq!(state, kept);
+    // A carried Newton matrix of the wrong size is refused too, not indexed.
+    let mut broken = kept.clone();
+    broken.newton_jacobian = vec![0.0; 5];
+    assert!(full.check_state(&broken).is_err());
+    assert!(full.check_state(&kept).is_ok());
+}

@@ -501,9 +501,10 @@ impl Slave for RotorSlave {
                     self.runtime = Some(self.build(&saved.parameters, dynamics.state.time_s)?);
                 }
                 let runtime = self.runtime.as_mut().expect("built");
-                if dynamics.state.q.len() != runtime.newmark.coordinate_count() {
-                    return Err("the saved state belongs to a different model".into());
-                }
+                runtime
+                    .newmark
+                    .check_state(&dynamics.state)
+                    .map_err(|reason| format!("the saved state belongs to a different model: {reason}"))?;
                 runtime.dynamics = dynamics.clone();
             }
         }

@@ -312,6 +312,24 @@ impl Newmark {
         self.dofs
     }
 
+    /// Whether `state` fits this integrator (the sizes of all its vectors), for states that come from
+    /// outside (a restored FMU state); the reason if not.
+    pub fn check_state(&self, state: &State) -> Result<(), String> {
+        let (n, s) = (self.dofs, self.forces.dofs().len());
+        let fits = [state.q.len(), state.v.len(), state.a.len()].iter().all(|&len| len == n)
+            && state.nonlinear_forces.len() == s
+            && (state.newton_jacobian.is_empty() || state.newton_jacobian.len() == s * s)
+            && state.force_history.iter().all(|(_, forces)| forces.is_empty() || forces.len() == s);
+        if fits {
+            Ok(())
+        } else {
+            Err(format!(
+                "the state does not fit this model ({n} coordinates, {s} nonlinear DOFs): it belongs to another \
+                 model or integration"
+            ))
+        }
+    }
+
     /// Makes every step take the general Newton path on the full residual instead of the condensed
     /// one (the reference the condensed path is tested against; slower).
     pub fn use_reference_path(&mut self, on: bool) {
@@ -428,6 +446,7 @@ impl Newmark {
                 reason: format!("the speeds must be finite, got {end_speeds_rad_s:?}"),
             });
         }
+        self.check_state(state).map_err(|reason| StepError::InvalidStep { time_s: state.time_s, reason })?;
         let start = state.rotors.speed_rad_s;
         let rotors = RotorMotion {
             angle_rad: [0, 1]
@@ -570,8 +589,8 @@ impl Newmark {
     }
 
     /// The condensed Newton iteration (J exact): the linear part is solved once, then Newton runs on
-    /// the nonlinear forces f of S, starting from `scratch.force`, with the Newton matrix `carried`
-    /// from earlier steps if given (see [`Carry`]). Predictors in `scratch.q_pred`, `scratch.v_pred`;
+    /// the nonlinear forces f of S, starting from `scratch.force`, with the Newton matrix `carry`
+    /// says (see [`Carry`]). Predictors in `scratch.q_pred`, `scratch.v_pred`;
     /// q = q̃ + c_q a and q̇ = ṽ + c_v a. The result is left in `scratch`, the matrix to carry into
     /// the next step in `scratch.newton`.
     fn solve_condensed(
@@ -787,9 +806,10 @@ impl Newmark {
 /// how fast the contact changes against Δt, so it is decided step by step from the state: a step
 /// that needed a third iteration with a carried matrix makes the next [`FRESH_STEPS_AFTER_A_MISS`]
 /// steps form their own at their first iteration (Newton's method proper), then carrying is tried
-/// again. Measured on the default rotor in continuous rub at 5600 rpm: at Δt = 1e-5 s the matrix is
-/// carried (2.00 iterations a step, and it is formed anew at a few per cent of the steps); from
-/// Δt = 1.5e-5 s on a carried matrix misses and the steps form their own.
+/// again. Measured on the default rotor in continuous rub at 5600 rpm over 2e5 steps: at Δt = 1e-5 s
+/// the matrix is carried at nearly every step (2.00 iterations a step; formed anew at 9 % of them,
+/// a miss at 0.08 %); at Δt = 2e-5 s (the FMU's default) about half the steps form their own (2.02
+/// iterations a step).
 #[derive(Debug, Clone, Copy)]
 enum Carry<'a> {
     /// The matrix formed at an earlier step from this D.
