@@ -411,6 +411,22 @@ fn the_reduced_order_model_is_a_parameter() {
     let first = run(reduced, 0.04, h, 10);
     unsafe { assert_eq!(fmi2SetFMUstate(reduced, state), OK) };
     assert_eq!(run(reduced, 0.04, h, 10), first, "replay of the reduced model");
+    // Serialized and restored into the full-model instance: it rebuilds the reduced model (the
+    // parameters come with the state) and its carried Newton matrix, and replays the same.
+    let bytes = unsafe {
+        let mut size = 0usize;
+        assert_eq!(fmi2SerializedFMUstateSize(reduced, state, &mut size), OK);
+        let mut bytes = vec![0 as fmi2Byte; size];
+        assert_eq!(fmi2SerializeFMUstate(reduced, state, bytes.as_mut_ptr(), size), OK);
+        bytes
+    };
+    let mut restored: fmi2FMUstate = null_mut();
+    unsafe {
+        assert_eq!(fmi2DeSerializeFMUstate(full, bytes.as_ptr(), bytes.len(), &mut restored), OK);
+        assert_eq!(fmi2SetFMUstate(full, restored), OK);
+        assert_eq!(fmi2FreeFMUstate(full, &mut restored), OK);
+    }
+    assert_eq!(run(full, 0.04, h, 10), first, "replay in another instance from the serialized state");
     unsafe {
         assert_eq!(fmi2FreeFMUstate(reduced, &mut state), OK);
         fmi2FreeInstance(full);
@@ -438,4 +454,25 @@ fn many_short_do_steps_end_where_one_long_one_does() {
         assert_eq!(fmi2FreeFMUstate(c, &mut state), OK);
         fmi2FreeInstance(c);
     }
+}
+
+#[test]
+fn a_refused_state_restore_leaves_the_instance_as_it_was() {
+    // A state whose carried Newton matrix has the wrong size (a corrupted or foreign state) is
+    // refused, and the instance keeps its own model, state and outputs: it steps on as if the call
+    // had not been made.
+    struct Quiet;
+    impl rubsim::fmi::Log for Quiet {
+        fn log(&mut self, _: rubsim::fmi::LogCategory, _: &str) {}
+    }
+    let mut slave = RotorSlave::instantiate(None).unwrap();
+    slave.initialize(0.0, &mut Quiet).unwrap();
+    slave.do_step(0.0, 0.01, &mut Quiet).unwrap();
+    let before = slave.save();
+    let mut broken = before.clone();
+    broken.dynamics.as_mut().unwrap().state.newton_jacobian = vec![1.0; 7];
+    let error = slave.restore(&broken).unwrap_err();
+    assert!(error.contains("different model"), "{error}");
+    assert!(slave.save() == before, "the instance is unchanged");
+    slave.do_step(0.01, 0.01, &mut Quiet).unwrap();
 }

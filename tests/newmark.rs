@@ -517,3 +517,38 @@ fn a_saved_state_replays_bit_for_bit_at_constant_speed_in_contact() {
     }
     assert_eq!(replay, state);
 }
+
+#[test]
+fn the_small_lu_inverse_is_the_inverse_under_pivoting() {
+    // The condensed Newton carries (I − D Z_S)⁻¹ built by SmallLu::inverse_into. Matrices whose small
+    // diagonal forces row exchanges in cycles (not single swaps, which are their own inverse), of the
+    // Newton matrix's size and beyond the 64 of an earlier fixed-size version: A X = I.
+    use rubsim::solve::small::SmallLu;
+    for n in [18usize, 70] {
+        let entry = |i: usize, j: usize| {
+            let x = ((i * 31 + j * 17 + 7) % 101) as f64 / 101.0 - 0.5;
+            if i == j { 1e-3 * x } else { x }
+        };
+        let mut lu = SmallLu::new(n);
+        for (k, a) in lu.matrix_mut().iter_mut().enumerate() {
+            *a = entry(k / n, k % n);
+        }
+        lu.factor().unwrap();
+        let mut inverse = vec![0.0; n * n];
+        lu.inverse_into(&mut inverse);
+        let mut worst = 0.0f64;
+        for i in 0..n {
+            for j in 0..n {
+                let product: f64 = (0..n).map(|k| entry(i, k) * inverse[k * n + j]).sum();
+                worst = worst.max((product - if i == j { 1.0 } else { 0.0 }).abs());
+            }
+        }
+        assert!(worst < 1e-10, "n = {n}: |A X − I| = {worst:e}");
+        // And each column is what a solve gives.
+        let mut column: Vec<f64> = (0..n).map(|i| if i == 3 { 1.0 } else { 0.0 }).collect();
+        lu.solve_in_place(&mut column);
+        for (i, x) in column.iter().enumerate() {
+            assert!((x - inverse[i * n + 3]).abs() < 1e-12 * x.abs().max(1.0), "n = {n}, row {i}");
+        }
+    }
+}

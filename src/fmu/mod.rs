@@ -489,25 +489,31 @@ impl Slave for RotorSlave {
         }
     }
 
+    /// All or nothing: on an error the instance keeps its parameters, inputs and model.
     fn restore(&mut self, saved: &SlaveState) -> Result<(), String> {
-        self.parameters = saved.parameters.clone();
-        self.inputs = saved.inputs;
-        match &saved.dynamics {
-            None => self.runtime = None,
+        let runtime = match &saved.dynamics {
+            None => None,
             Some(dynamics) => {
                 // Rebuild only if the model came from other parameters.
-                let rebuild = self.runtime.as_ref().is_none_or(|r| r.parameters != saved.parameters);
-                if rebuild {
-                    self.runtime = Some(self.build(&saved.parameters, dynamics.state.time_s)?);
+                let current = self.runtime.take_if(|r| r.parameters == saved.parameters);
+                let reused = current.is_some();
+                let mut runtime = match current {
+                    Some(runtime) => runtime,
+                    None => self.build(&saved.parameters, dynamics.state.time_s)?,
+                };
+                if let Err(reason) = runtime.newmark.check_state(&dynamics.state) {
+                    if reused {
+                        self.runtime = Some(runtime);
+                    }
+                    return Err(format!("the saved state belongs to a different model: {reason}"));
                 }
-                let runtime = self.runtime.as_mut().expect("built");
-                runtime
-                    .newmark
-                    .check_state(&dynamics.state)
-                    .map_err(|reason| format!("the saved state belongs to a different model: {reason}"))?;
                 runtime.dynamics = dynamics.clone();
+                Some(runtime)
             }
-        }
+        };
+        self.parameters = saved.parameters.clone();
+        self.inputs = saved.inputs;
+        self.runtime = runtime;
         Ok(())
     }
 

@@ -1,7 +1,7 @@
 //! The nonlinear forces of the time response, gathered on the few DOFs they act on.
 //!
 //! The rub acts on x, y, θz of the two rub nodes and each unbalance on x, y, θz of its disk: a set S
-//! of at most 18 free DOFs. [`NonlinearForces::evaluate`] gives the forces on S and their derivatives
+//! of 6 + 3 per unbalanced disk free DOFs (18 on the default rotor). [`NonlinearForces::evaluate`] gives the forces on S and their derivatives
 //! with respect to the displacements, rates and accelerations of S, which is all Newton's method needs
 //! (the integrator condenses the linear rest of the system onto S).
 

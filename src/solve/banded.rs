@@ -31,7 +31,7 @@ use faer::Mat;
 /// entries (i, i + d − lower), at d n + i. Each diagonal also knows the rows its nonzeros lie
 /// within, and products sweep only those: a block-diagonal matrix (a reduced model's) has its far
 /// diagonals nonzero only inside its largest block.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, PartialEq)]
 pub struct BandMatrix {
     n: usize,
     lower: usize,
@@ -39,6 +39,26 @@ pub struct BandMatrix {
     data: Vec<f64>,
     /// Per diagonal, the rows first..last that may hold nonzeros (empty when first ≥ last).
     spans: Vec<(usize, usize)>,
+}
+
+impl Clone for BandMatrix {
+    fn clone(&self) -> Self {
+        BandMatrix {
+            n: self.n,
+            lower: self.lower,
+            upper: self.upper,
+            data: self.data.clone(),
+            spans: self.spans.clone(),
+        }
+    }
+
+    /// In place, reusing the storage (the derived one would allocate anew): the integrator copies C
+    /// into its work matrix at every step of a run-up.
+    fn clone_from(&mut self, source: &Self) {
+        (self.n, self.lower, self.upper) = (source.n, source.lower, source.upper);
+        self.data.clone_from(&source.data);
+        self.spans.clone_from(&source.spans);
+    }
 }
 
 /// The smallest row range holding both (empty ranges count for nothing).

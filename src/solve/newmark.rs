@@ -36,7 +36,9 @@
 //! The speeds vary linearly within a step, so the rotor angles Θ = ∫Ω dt are exact (trapezoid) for
 //! the piecewise-linear speed profiles a run-up is made of.
 //!
-//! Stop: ‖Δa‖ ≤ tolerance · (1 + ‖a_n‖), Euclidean norms, a_n the acceleration the step starts from
+//! Stop: ‖Δa‖ ≤ tolerance · (1 + ‖a_n‖), Euclidean norms over the coordinates (on a reduced model
+//! the physical and the mass-normalised modal ones, so the same tolerance is not quite the same test
+//! there), a_n the acceleration the step starts from
 //! (the scale of the step, known before it; with the converging ‖a‖ in its place the condensed path
 //! would need Zᵀa_lin, an n × |S| product a step, for no better test). A step that does not converge
 //! within the iteration limit, or that produces a non-finite number, fails with an error and leaves
@@ -312,14 +314,20 @@ impl Newmark {
         self.dofs
     }
 
-    /// Whether `state` fits this integrator (the sizes of all its vectors), for states that come from
-    /// outside (a restored FMU state); the reason if not.
+    /// Whether `state` fits this integrator, for states that come from outside (a restored FMU
+    /// state): the sizes of all its vectors, and positive step lengths in its force history; the
+    /// reason if not. Sizes cannot tell every two models apart (a reduction that keeps every mode
+    /// has as many coordinates as the full model): a state must come from an integrator of the same
+    /// model and settings, as the FMU ensures by restoring the parameters with it.
     pub fn check_state(&self, state: &State) -> Result<(), String> {
         let (n, s) = (self.dofs, self.forces.dofs().len());
         let fits = [state.q.len(), state.v.len(), state.a.len()].iter().all(|&len| len == n)
             && state.nonlinear_forces.len() == s
             && (state.newton_jacobian.is_empty() || state.newton_jacobian.len() == s * s)
-            && state.force_history.iter().all(|(_, forces)| forces.is_empty() || forces.len() == s);
+            && state
+                .force_history
+                .iter()
+                .all(|(h, forces)| forces.is_empty() || (forces.len() == s && h.is_finite() && *h > 0.0));
         if fits {
             Ok(())
         } else {
@@ -706,7 +714,7 @@ impl Newmark {
             }
         } else if carried {
             // The carried matrix fell short (a third iteration): form it fresh for a while.
-            NextCarry::FreshFor(FRESH_STEPS_AFTER_A_MISS)
+            NextCarry::FreshFor(FRESH_STEPS_AFTER_A_MISS - 1)
         } else {
             match carry {
                 Carry::FreshFor(0) | Carry::Matrix(_) => {
@@ -814,7 +822,7 @@ impl Newmark {
 enum Carry<'a> {
     /// The matrix formed at an earlier step from this D.
     Matrix(&'a [f64]),
-    /// Form it at the first iteration; try carrying again after this many more steps.
+    /// Form it at the first iteration; try carrying again after this step and this many more.
     FreshFor(u32),
 }
 

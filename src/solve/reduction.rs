@@ -13,7 +13,9 @@
 //! plus x, y, θz of every disk and rub node (what the FMU and the recordings report). Statics are
 //! exact (Ψ is the interior's exact static response to the boundary: with no modes the reduction is
 //! Guyan's), and the error of the dynamics falls with the cutoff: keeping every mode is an exact
-//! change of basis. As a Rayleigh–Ritz reduction it can only raise natural frequencies.
+//! change of basis. As a Rayleigh–Ritz reduction it can only raise the natural frequencies of the
+//! undamped, non-rotating system (with gyroscopic terms or damping there is no such bound; the
+//! Campbell and critical-speed analyses use the full model).
 //!
 //! The DOFs fall apart into groups that never meet in M, K, C, G (each rotor's bending and torsion);
 //! each group is reduced on its own and keeps its coordinates together, boundary first, so the reduced

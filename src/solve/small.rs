@@ -78,18 +78,17 @@ impl SmallLu {
     /// vectorise) instead of a chain of dependent scalar updates.
     pub fn inverse_into(&self, inverse: &mut [f64]) {
         let n = self.n;
-        // Rows of P I, then L Y = P I, then U X = Y, each row an axpy of earlier (later) rows.
+        // P I (the pivots' row swaps applied to the identity, as `solve_in_place` applies them to
+        // b), then L Y = P I, then U X = Y, each row an axpy of earlier (later) rows.
         inverse.fill(0.0);
-        let mut order: [usize; 64] = [0; 64];
-        assert!(n <= order.len(), "SmallLu::inverse_into handles up to 64 unknowns");
-        for (k, slot) in order.iter_mut().enumerate().take(n) {
-            *slot = k;
+        for i in 0..n {
+            inverse[i * n + i] = 1.0;
         }
-        for k in 0..n {
-            order.swap(k, self.pivots[k]);
-        }
-        for (i, &column) in order.iter().enumerate().take(n) {
-            inverse[i * n + column] = 1.0;
+        for (k, &p) in self.pivots.iter().enumerate() {
+            if p != k {
+                let (upper, lower) = inverse.split_at_mut(p * n);
+                upper[k * n..(k + 1) * n].swap_with_slice(&mut lower[..n]);
+            }
         }
         for i in 1..n {
             let (done, rest) = inverse.split_at_mut(i * n);
