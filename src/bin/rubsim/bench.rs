@@ -120,6 +120,9 @@ pub fn run_bench(args: &BenchArgs) -> Result<(), Error> {
     if args.dt.is_nan() || args.dt <= 0.0 || args.steps == 0 {
         return Err(Error::Usage("need --dt > 0 and --steps > 0".into()));
     }
+    if let Some(cutoff) = args.reduction_cutoff_hz.filter(|c| c.is_nan() || *c <= 0.0) {
+        return Err(Error::Usage(format!("--reduction-cutoff-hz must be positive, got {cutoff}")));
+    }
 
     let full_settings = NewmarkSettings { reduction: Reduction::Full, ..integrator };
     let full = stepping(&model, full_settings, speeds, args.dt, args.steps)?;
@@ -127,7 +130,7 @@ pub fn run_bench(args: &BenchArgs) -> Result<(), Error> {
     let case = format!("at {} rpm, dt = {:e} s", args.speed_rpm, args.dt);
     print_stepping(&format!("stepping {case}, full model ({} DOFs)", full.coordinates), &full);
 
-    let cutoff_hz = args.reduction_cutoff_hz;
+    let cutoff_hz = args.reduction_cutoff_hz.unwrap_or(rotor.integrator.reduction_cutoff_hz);
     let reduced_settings = NewmarkSettings { reduction: Reduction::CraigBampton { cutoff_hz }, ..integrator };
     let reduced = stepping(&model, reduced_settings, speeds, args.dt, args.steps)?;
     print_stepping(&format!("reduced stepping {case}, {}", reduced.description), &reduced);

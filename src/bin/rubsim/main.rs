@@ -246,9 +246,10 @@ struct BenchArgs {
     /// Timed steps (after as many warm-up steps).
     #[arg(long, default_value_t = 100_000)]
     steps: usize,
-    /// Cutoff of the Craig–Bampton model compared with the full one, Hz.
-    #[arg(long, default_value_t = 2000.0)]
-    reduction_cutoff_hz: f64,
+    /// Cutoff of the Craig–Bampton model compared with the full one, Hz (default: the rotor file's
+    /// integrator.reduction_cutoff_hz).
+    #[arg(long)]
+    reduction_cutoff_hz: Option<f64>,
     /// Also time the bifurcation sweep on the reduced model and compare its rub types with the full
     /// model's.
     #[arg(long)]
