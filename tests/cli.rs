@@ -153,6 +153,38 @@ fn simulate_records_the_nodes_asked_for() {
 }
 
 #[test]
+fn simulate_on_the_reduced_model_reads_interior_nodes_back_through_the_basis() {
+    // --set integrator.reduction=craig_bampton: L10 is interior to the reduction (not a disk or rub
+    // node), so its response comes from T p; it follows the full model's through 40 ms at 5600 rpm.
+    let column = |set: Option<&str>, name: &str| -> Vec<f64> {
+        let out = scratch_dir(&format!("reduced-{}", set.is_some()));
+        let mut command = rubsim();
+        command.args(["simulate", "--speed-rpm", "5600", "--duration-s", "0.04", "--watch", "L10,D4"]);
+        command.args(["--node", "L10"]);
+        if let Some(set) = set {
+            command.args(["--set", set]);
+        }
+        let run = command.arg("--out").arg(&out).output().unwrap();
+        assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+        let table = std::fs::read_to_string(out.join("response.csv")).unwrap();
+        let mut lines = table.lines();
+        let index = lines.next().unwrap().split(',').position(|c| c == name).unwrap();
+        let values = lines.map(|l| l.split(',').nth(index).unwrap().parse().unwrap()).collect();
+        let _ = std::fs::remove_dir_all(&out);
+        values
+    };
+    for name in ["L10_x_m", "L10_y_m"] {
+        let full = column(None, name);
+        let reduced = column(Some("integrator.reduction=craig_bampton"), name);
+        assert_eq!(full.len(), reduced.len());
+        let size = full.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let deviation = full.iter().zip(&reduced).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        // Measured: 4.4e-4 (x) and 5.8e-4 (y) of the 40 µm orbit.
+        assert!(size > 1e-5 && deviation < 3e-3 * size, "{name}: {deviation:e} of {size:e}");
+    }
+}
+
+#[test]
 fn simulate_rejects_bad_options() {
     for args in [
         vec!["simulate", "--dt", "-1e-5"],
