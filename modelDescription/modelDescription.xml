@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="rubsim" guid="{120bb1b7-8e0d-1146-17eb-d88a47e66363}" description="Counter-rotating aero-engine dual rotor with inter-shaft rub-impact: Timoshenko FE, coupled bending-torsion, Liu contact with Coulomb friction, Newmark-beta" author="rubsim" version="0.1.0" generationTool="rubsim 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="rubsim" guid="{c31e094c-9085-c921-6765-33cb1021bf88}" description="Counter-rotating aero-engine dual rotor with inter-shaft rub-impact: Timoshenko FE, coupled bending-torsion, Liu contact with Coulomb friction, Newmark-beta" author="rubsim" version="0.1.0" generationTool="rubsim 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="rubsim" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad/s">
@@ -41,64 +41,64 @@
   <DefaultExperiment startTime="0.0" stopTime="1.0" stepSize="0.0001"/>
   <ModelVariables>
     <ScalarVariable name="lpr_speed" valueReference="0" description="LPR speed Ω_L (signed, +z); held over a communication step" causality="input" variability="continuous">
-      <Real start="586.4306286700946" unit="rad/s" displayUnit="rpm"/>
+      <Real start="586.4306286700946" unit="rad/s" displayUnit="rpm" min="-10000.0" max="10000.0"/>
     </ScalarVariable>
     <ScalarVariable name="hpr_speed" valueReference="1" description="HPR speed Ω_H (signed; negative counter-rotates); used only when hpr_speed_from_ratio is false" causality="input" variability="continuous">
-      <Real start="-703.7167544041135" unit="rad/s" displayUnit="rpm"/>
+      <Real start="-703.7167544041135" unit="rad/s" displayUnit="rpm" min="-10000.0" max="10000.0"/>
     </ScalarVariable>
-    <ScalarVariable name="rotor_file" valueReference="10" description="Rotor configuration (TOML): a file in the FMU&apos;s resources/ or an absolute path" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="rotor_file" valueReference="10" description="Rotor configuration (TOML): a file name in the FMU&apos;s resources/ or an absolute path" causality="parameter" variability="fixed" initial="exact">
       <String start="default.toml"/>
     </ScalarVariable>
-    <ScalarVariable name="speed_ratio" valueReference="11" description="Ω_H / Ω_L when hpr_speed_from_ratio (the rotor file&apos;s value unless set)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="speed_ratio" valueReference="11" description="Ω_H / Ω_L when hpr_speed_from_ratio (rotor file: speed_ratio)" causality="parameter" variability="fixed" initial="exact">
       <Real start="-1.2" min="-10.0" max="10.0"/>
     </ScalarVariable>
     <ScalarVariable name="hpr_speed_from_ratio" valueReference="12" description="true: Ω_H = speed_ratio · Ω_L; false: Ω_H is the hpr_speed input" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="friction_coefficient" valueReference="13" description="Coulomb friction μ of the rub (the rotor file&apos;s unless set)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="friction_coefficient" valueReference="13" description="Coulomb friction μ of the rub (rotor file: rub.friction_coefficient)" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.1" min="0.0" max="2.0"/>
     </ScalarVariable>
-    <ScalarVariable name="coating_modulus" valueReference="14" description="Elastic modulus of the HPR coating (the rotor file&apos;s unless set)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="10000000000.0" unit="Pa" min="1000000.0" max="10000000000000.0"/>
+    <ScalarVariable name="coating_modulus" valueReference="14" description="Elastic modulus of the HPR coating (rotor file: rub.coating_youngs_modulus_pa)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="10000000000.0" unit="Pa" min="1000000.0" max="1200000000000.0"/>
     </ScalarVariable>
-    <ScalarVariable name="clearance" valueReference="15" description="Radial clearance ΔR of the rub section (the rotor file&apos;s unless set)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="clearance" valueReference="15" description="Radial clearance ΔR of the rub section; the seal follows it inside the HPR bore unless the rotor file fixes rub.seal_radius_m (rotor file: rub.clearance_m)" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.00012" unit="m" min="1e-7" max="0.01"/>
     </ScalarVariable>
-    <ScalarVariable name="unbalance_D1" valueReference="16" description="Unbalance m·e of D1 (the rotor file&apos;s unless set)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="unbalance_D1" valueReference="16" description="Unbalance m·e of D1 (rotor file: lpr.disks[D1].unbalance_kg_m)" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.0001" unit="kg.m" min="0.0" max="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="unbalance_D2" valueReference="17" description="Unbalance m·e of D2 (the rotor file&apos;s unless set)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="unbalance_D2" valueReference="17" description="Unbalance m·e of D2 (rotor file: hpr.disks[D2].unbalance_kg_m)" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.00015" unit="kg.m" min="0.0" max="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="unbalance_D3" valueReference="18" description="Unbalance m·e of D3 (the rotor file&apos;s unless set)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="unbalance_D3" valueReference="18" description="Unbalance m·e of D3 (rotor file: hpr.disks[D3].unbalance_kg_m)" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.00015" unit="kg.m" min="0.0" max="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="unbalance_D4" valueReference="19" description="Unbalance m·e of D4 (the rotor file&apos;s unless set)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="unbalance_D4" valueReference="19" description="Unbalance m·e of D4 (rotor file: lpr.disks[D4].unbalance_kg_m)" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.0001" unit="kg.m" min="0.0" max="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="shaft_damping" valueReference="20" description="Stiffness-proportional Rayleigh damping β of the shafts (the rotor file&apos;s unless set)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="shaft_damping" valueReference="20" description="Stiffness-proportional Rayleigh damping β of the shafts (rotor file: damping.stiffness_proportional_s)" causality="parameter" variability="fixed" initial="exact">
       <Real start="9e-5" unit="s" min="0.0" max="0.01"/>
     </ScalarVariable>
-    <ScalarVariable name="time_step" valueReference="21" description="Largest internal Newmark step; DoStep takes equal substeps up to it" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="time_step" valueReference="21" description="Largest internal Newmark step; fmi2DoStep takes equal substeps up to it (and shorter ones where Newton needs them)" causality="parameter" variability="fixed" initial="exact">
       <Real start="2e-5" unit="s" min="1e-7" max="0.001"/>
     </ScalarVariable>
-    <ScalarVariable name="newmark_gamma" valueReference="22" description="Newmark γ (the rotor file&apos;s unless set)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="newmark_gamma" valueReference="22" description="Newmark γ (rotor file: integrator.newmark_gamma)" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.5" min="0.5" max="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="newmark_beta" valueReference="23" description="Newmark β (the rotor file&apos;s unless set)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="newmark_beta" valueReference="23" description="Newmark β (rotor file: integrator.newmark_beta)" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.25" min="1e-6" max="0.5"/>
     </ScalarVariable>
     <ScalarVariable name="rub_window" valueReference="24" description="Window over which rub_state judges the rub type" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.05" unit="s" min="1e-5" max="10.0"/>
     </ScalarVariable>
-    <ScalarVariable name="hysteresis_restitution" valueReference="25" description="Restitution of the Lankarani–Nikravesh contact damping; 0 means purely elastic contact" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.0" min="0.0" max="1.0"/>
+    <ScalarVariable name="hysteresis_restitution" valueReference="25" description="Restitution c_e of the Lankarani–Nikravesh contact damping; 1 is purely elastic contact (rotor file: rub.hysteresis_restitution)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1.0" min="0.0" max="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="reduced_order_model" valueReference="26" description="true: integrate the Craig–Bampton reduction (disk and rub nodes physical); false: the full model (the rotor file&apos;s choice unless set)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="reduced_order_model" valueReference="26" description="true: integrate the Craig–Bampton reduction (disk and rub nodes physical); false: the full model (rotor file: integrator.reduction)" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>
     </ScalarVariable>
-    <ScalarVariable name="reduction_cutoff" valueReference="27" description="Highest fixed-interface mode the reduced-order model keeps (the rotor file&apos;s unless set)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="2000.0" unit="Hz" min="1.0" max="1000000000.0"/>
+    <ScalarVariable name="reduction_cutoff" valueReference="27" description="Highest fixed-interface mode the reduced-order model keeps (rotor file: integrator.reduction_cutoff_hz)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="2000.0" unit="Hz" min="1.0"/>
     </ScalarVariable>
     <ScalarVariable name="D1_x" valueReference="100" description="LP compressor disk D1 (LPR): x" causality="output" variability="continuous" initial="calculated">
       <Real unit="m" displayUnit="um"/>

@@ -74,7 +74,7 @@ fn linear_response_strobes_to_five_poincare_points() {
     // repeats every 5 LPR revolutions: the Poincaré section must show exactly 5 points. More damping
     // than the default makes the start-up transient die out within the run.
     let mut config = RotorConfig::default_rotor();
-    config.rub.seal_radius_m = 0.020;
+    config.rub.seal_radius_m = Some(0.020);
     config.rub.clearance_m = 0.010;
     config.damping.stiffness_proportional_s = 2e-4;
     let model = Model::new(&config).unwrap();

@@ -71,7 +71,10 @@ fn bad_rotor_file_is_reported_with_the_field() {
     let run = rubsim().args(["campbell", "--config"]).arg(&file).arg("--out").arg(&dir).output().unwrap();
     assert!(!run.status.success());
     let stderr = String::from_utf8_lossy(&run.stderr);
-    assert!(stderr.contains("lpr.sections[0].outer_diameter_m: must be positive"), "{stderr}");
+    assert!(
+        stderr.contains("lpr.sections[0].outer_diameter_m: must lie in [1e-4, 10], got -0.04"),
+        "{stderr}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 

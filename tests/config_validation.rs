@@ -37,13 +37,13 @@ fn negative_and_non_finite_numbers_are_rejected() {
     assert_rejected(
         &edited("length_m = 1.0", "length_m = -1.0"),
         "lpr.sections[0].length_m",
-        "must be positive",
+        "must lie in [1e-6, 100], got -1",
     );
     assert_rejected(&edited("clearance_m = 1.2e-4", "clearance_m = nan"), "rub.clearance_m", "finite");
     assert_rejected(
         &edited("mass_kg = 8.0", "mass_kg = -8.0"),
         "hpr.disks[0].mass_kg",
-        "must not be negative",
+        "must lie in [0, 1e5], got -8",
     );
     assert_rejected(
         &edited("friction_coefficient = 0.1", "friction_coefficient = inf"),
@@ -59,7 +59,7 @@ fn negative_and_non_finite_numbers_are_rejected() {
     assert_rejected(
         &edited("stiffness_xx_n_m = 1.6e7", "stiffness_xx_n_m = -1.6e7"),
         "hpr.bearings[0].stiffness_xx_n_m",
-        "must not be negative",
+        "must lie in [0, 1e15], got -16000000",
     );
 }
 
@@ -112,16 +112,106 @@ fn drive_and_rub_geometry_are_checked() {
         "lpr.drive.stiffness_n_m_rad",
         "only allowed",
     );
+    let with_seal = |radius: &str| {
+        edited("clearance_m = 1.2e-4", &format!("clearance_m = 1.2e-4\nseal_radius_m = {radius}"))
+    };
+    assert_rejected(&with_seal("0.0299"), "rub.clearance_m", "must fit inside the HPR");
+    assert_rejected(&with_seal("0.015"), "rub.seal_radius_m", "LPR shaft radius");
+    // Without seal_radius_m the seal follows the clearance inside the 30 mm bore, down to the 20 mm
+    // LPR shaft: any clearance up to 10 mm fits.
+    for clearance in ["1e-7", "5e-4", "2e-3", "9.9e-3"] {
+        let rotor = RotorConfig::from_toml_str(&edited(
+            "clearance_m = 1.2e-4",
+            &format!("clearance_m = {clearance}"),
+        ))
+        .unwrap_or_else(|e| panic!("clearance {clearance}: {e}"));
+        let clearance: f64 = clearance.parse().unwrap();
+        assert_eq!(rotor.seal_radius_m(), 0.03 - clearance);
+    }
     assert_rejected(
-        &edited("seal_radius_m = 0.02988", "seal_radius_m = 0.0299"),
+        &edited("clearance_m = 1.2e-4", "clearance_m = 1.2e-2"),
         "rub.clearance_m",
-        "must fit inside the HPR",
+        "must lie in",
+    );
+}
+
+#[test]
+fn implausible_magnitudes_name_the_field_and_the_accepted_range() {
+    // Values whose arithmetic would overflow further down, or mislead ("mass matrix not positive
+    // definite" for a 1e308 Pa coating).
+    assert_rejected(
+        &edited("mass_kg = 10.0", "mass_kg = 1e308"),
+        "lpr.disks[0].mass_kg",
+        "must lie in [0, 1e5]",
     );
     assert_rejected(
-        &edited("seal_radius_m = 0.02988", "seal_radius_m = 0.015"),
-        "rub.seal_radius_m",
-        "LPR shaft radius",
+        &edited("coating_youngs_modulus_pa = 1.0e10", "coating_youngs_modulus_pa = 1e308"),
+        "rub.coating_youngs_modulus_pa",
+        "must lie in",
     );
+    assert_rejected(
+        &edited("friction_coefficient = 0.1", "friction_coefficient = 50"),
+        "rub.friction_coefficient",
+        "must lie in",
+    );
+    assert_rejected(
+        &edited("youngs_modulus_pa = 2.1e11", "youngs_modulus_pa = 1e300"),
+        "materials.steel.youngs_modulus_pa",
+        "must lie in",
+    );
+}
+
+#[test]
+fn duplicate_names_and_shared_nodes_are_refused() {
+    assert_rejected(
+        &edited("name = \"D4\"", "name = \"D1\""),
+        "lpr.disks[1].name",
+        "also the name of lpr.disks[0]",
+    );
+    assert_rejected(
+        &edited("name = \"D3\"", "name = \"D1\""),
+        "hpr.disks[1].name",
+        "also the name of lpr.disks[0]",
+    );
+    // D4 moved onto D1's node (z = 0.15 m).
+    assert_rejected(&edited("z_m = 0.85", "z_m = 0.15"), "lpr.disks[1]", "already carries lpr.disks[0]");
+    // B4 moved onto B1's node.
+    assert_rejected(
+        &edited("z_m = 1.0\nstiffness_xx_n_m", "z_m = 0.0\nstiffness_xx_n_m"),
+        "lpr.bearings[1]",
+        "already carries lpr.bearings[0]",
+    );
+}
+
+#[test]
+fn a_rotor_without_bearings_is_legal_but_warned_about() {
+    let mut rotor = RotorConfig::default_rotor();
+    assert!(rotor.warnings().is_empty());
+    rotor.hpr.bearings.clear();
+    rotor.validate().unwrap();
+    let warnings = rotor.warnings();
+    assert_eq!(warnings.len(), 1);
+    assert_eq!(warnings[0].field, "hpr.bearings");
+    assert!(warnings[0].reason.contains("rigid-body"), "{}", warnings[0]);
+}
+
+#[test]
+fn rotor_files_that_are_not_regular_files_or_too_large_are_refused() {
+    // A FIFO would block the read forever, /dev/zero never ends.
+    let dir = std::env::temp_dir().join(format!("rubsim-config-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let fifo = dir.join("rotor.fifo");
+    let _ = std::fs::remove_file(&fifo);
+    assert!(std::process::Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+    for path in [fifo.as_path(), std::path::Path::new("/dev/zero"), dir.as_path()] {
+        let message = RotorConfig::from_file(path).unwrap_err().to_string();
+        assert!(message.contains("not a regular file"), "{}: {message}", path.display());
+    }
+    let large = dir.join("large.toml");
+    std::fs::write(&large, vec![b'#'; (rubsim::config::MAX_ROTOR_FILE_BYTES + 1) as usize]).unwrap();
+    let message = RotorConfig::from_file(&large).unwrap_err().to_string();
+    assert!(message.contains("larger than"), "{message}");
+    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]

@@ -3,6 +3,9 @@
 //! description against the checked-in file. Messages to the master's logger are checked by the
 //! Python harness (tests/fmu), which has a real C logger.
 
+mod c_abi;
+
+use c_abi::*;
 use rubsim::fmi::Slave;
 use rubsim::fmi::model_description::{guid, model_description};
 use rubsim::fmi::types::*;
@@ -11,80 +14,6 @@ use rubsim::fmu::RotorSlave;
 use rubsim::fmu::variables::*;
 use std::ffi::{CStr, CString};
 use std::ptr::{null, null_mut};
-
-const OK: fmi2Status = 0;
-const ERROR: fmi2Status = 3;
-
-fn callbacks() -> fmi2CallbackFunctions {
-    fmi2CallbackFunctions {
-        logger: None,
-        allocate_memory: None,
-        free_memory: None,
-        step_finished: None,
-        component_environment: null_mut(),
-    }
-}
-
-fn instantiate_with(guid_text: &str) -> fmi2Component {
-    let name = CString::new("test").unwrap();
-    let guid_c = CString::new(guid_text).unwrap();
-    let functions = callbacks();
-    unsafe {
-        fmi2Instantiate(
-            name.as_ptr(),
-            FMI2_COSIMULATION,
-            guid_c.as_ptr(),
-            null(),
-            &functions,
-            FMI2_FALSE,
-            FMI2_FALSE,
-        )
-    }
-}
-
-fn instantiate() -> fmi2Component {
-    let c = instantiate_with(&guid::<RotorSlave>());
-    assert!(!c.is_null());
-    c
-}
-
-fn set_real(c: fmi2Component, vr: fmi2ValueReference, value: f64) -> fmi2Status {
-    unsafe { fmi2SetReal(c, &vr, 1, &value) }
-}
-
-fn get_real(c: fmi2Component, vr: fmi2ValueReference) -> f64 {
-    let mut value = f64::NAN;
-    assert_eq!(unsafe { fmi2GetReal(c, &vr, 1, &mut value) }, OK, "get {vr}");
-    value
-}
-
-fn get_integer(c: fmi2Component, vr: fmi2ValueReference) -> i32 {
-    let mut value = -1;
-    assert_eq!(unsafe { fmi2GetInteger(c, &vr, 1, &mut value) }, OK);
-    value
-}
-
-fn start(c: fmi2Component, stop: Option<f64>) {
-    unsafe {
-        assert_eq!(
-            fmi2SetupExperiment(c, FMI2_FALSE, 0.0, 0.0, stop.is_some() as fmi2Boolean, stop.unwrap_or(0.0)),
-            OK
-        );
-        assert_eq!(fmi2EnterInitializationMode(c), OK);
-        assert_eq!(fmi2ExitInitializationMode(c), OK);
-    }
-}
-
-fn outputs(c: fmi2Component) -> Vec<f64> {
-    let refs: Vec<fmi2ValueReference> = VARIABLES
-        .iter()
-        .filter(|v| v.causality == rubsim::fmi::variables::Causality::Output && v.kind.type_name() == "Real")
-        .map(|v| v.value_reference)
-        .collect();
-    let mut values = vec![0.0; refs.len()];
-    assert_eq!(unsafe { fmi2GetReal(c, refs.as_ptr(), refs.len(), values.as_mut_ptr()) }, OK);
-    values
-}
 
 #[test]
 fn checked_in_model_description_is_the_generated_one() {
@@ -103,7 +32,7 @@ fn checked_in_model_description_is_the_generated_one() {
     refs.sort();
     refs.dedup();
     assert_eq!(refs.len(), VARIABLES.len());
-    for v in &VARIABLES {
+    for v in VARIABLES.iter() {
         let needs_start = v.causality != rubsim::fmi::variables::Causality::Output;
         assert_eq!(v.kind.has_start(), needs_start, "{}", v.name);
     }
@@ -187,28 +116,36 @@ fn illegal_calls_invalid_values_and_bad_steps_are_errors() {
     let c = instantiate();
     unsafe {
         // Stepping before initialization is an illegal call sequence.
-        assert_eq!(fmi2DoStep(c, 0.0, 1e-3, 0), ERROR);
-        assert_eq!(fmi2ExitInitializationMode(c), ERROR);
+        expect_error_and_reset(c, fmi2DoStep(c, 0.0, 1e-3, 0), "DoStep before initialization");
+        expect_error_and_reset(c, fmi2ExitInitializationMode(c), "ExitInitializationMode first");
         // Values: NaN, out of range, wrong type, unknown reference, outputs.
-        assert_eq!(set_real(c, LPR_SPEED, f64::NAN), ERROR);
-        assert_eq!(set_real(c, FRICTION, -0.5), ERROR);
-        assert_eq!(set_real(c, CLEARANCE, 1.0), ERROR);
-        assert_eq!(set_real(c, 9999, 1.0), ERROR);
-        assert_eq!(set_real(c, RUB_NORMAL_FORCE, 1.0), ERROR);
-        assert_eq!(set_real(c, HPR_SPEED_FROM_RATIO, 1.0), ERROR, "a Boolean through SetReal");
-        // The instance is still usable after rejected values.
+        for (vr, value, what) in [
+            (LPR_SPEED, f64::NAN, "NaN input"),
+            (LPR_SPEED, 1e6, "an input beyond its range"),
+            (FRICTION, -0.5, "negative friction"),
+            (CLEARANCE, 1.0, "a 1 m clearance"),
+            (9999, 1.0, "an unknown reference"),
+            (RUB_NORMAL_FORCE, 1.0, "an output"),
+            (HPR_SPEED_FROM_RATIO, 1.0, "a Boolean through SetReal"),
+        ] {
+            expect_error_and_reset(c, set_real(c, vr, value), what);
+        }
         start(c, None);
         // Parameters are fixed once initialized; inputs may change.
-        assert_eq!(set_real(c, FRICTION, 0.2), ERROR);
         assert_eq!(set_real(c, LPR_SPEED, 500.0), OK);
-        assert_eq!(set_real(c, LPR_SPEED, f64::INFINITY), ERROR);
-        // Steps: h ≤ 0, NaN, wrong communication point.
-        assert_eq!(fmi2DoStep(c, 0.0, 0.0, 0), ERROR);
-        assert_eq!(fmi2DoStep(c, 0.0, -1e-3, 0), ERROR);
-        assert_eq!(fmi2DoStep(c, 0.0, f64::NAN, 0), ERROR);
-        assert_eq!(fmi2DoStep(c, 0.5, 1e-3, 0), ERROR);
-        assert_eq!(fmi2DoStep(c, 0.0, 1e-3, 0), OK, "still usable");
-        assert_eq!(fmi2EnterInitializationMode(c), ERROR);
+        expect_error_and_reset(c, set_real(c, FRICTION, 0.2), "a fixed parameter while stepping");
+        for (current, step, what) in [
+            (0.0, 0.0, "h = 0"),
+            (0.0, -1e-3, "h < 0"),
+            (0.0, f64::NAN, "h NaN"),
+            (0.5, 1e-3, "wrong communication point"),
+        ] {
+            start(c, None);
+            expect_error_and_reset(c, fmi2DoStep(c, current, step, 0), what);
+        }
+        start(c, None);
+        assert_eq!(fmi2DoStep(c, 0.0, 1e-3, 0), OK, "usable after the reset");
+        expect_error_and_reset(c, fmi2EnterInitializationMode(c), "EnterInitializationMode while stepping");
         fmi2FreeInstance(c);
     }
 }
@@ -242,16 +179,6 @@ fn parameters_override_the_rotor_file_and_reset_restores_the_defaults() {
         assert_eq!(fmi2Reset(c), OK, "reset recovers from the error state");
         fmi2FreeInstance(c);
     }
-}
-
-/// Runs `steps` steps of `h` from the instance's current time and returns the outputs after each.
-fn run(c: fmi2Component, from: f64, h: f64, steps: usize) -> Vec<Vec<f64>> {
-    (0..steps)
-        .map(|k| {
-            assert_eq!(unsafe { fmi2DoStep(c, from + k as f64 * h, h, 0) }, OK);
-            outputs(c)
-        })
-        .collect()
 }
 
 #[test]
@@ -361,12 +288,14 @@ fn every_variable_can_be_read_with_its_type() {
                 }
             };
             assert_eq!(status, OK, "{}", v.name);
-            // The wrong type is refused.
-            let mut x = 0.0;
-            if v.kind.type_name() != "Real" {
-                assert_eq!(fmi2GetReal(c, &vr, 1, &mut x), ERROR, "{} as Real", v.name);
-            }
         }
+    }
+    // The wrong type is refused.
+    for v in RotorSlave::variables().iter().filter(|v| v.kind.type_name() != "Real") {
+        let mut x = 0.0;
+        let vr = v.value_reference;
+        expect_error_and_reset(c, unsafe { fmi2GetReal(c, &vr, 1, &mut x) }, v.name);
+        start(c, None);
     }
     unsafe { fmi2FreeInstance(c) };
 }
@@ -380,8 +309,8 @@ fn the_reduced_order_model_is_a_parameter() {
     let reduced = instantiate();
     let on: fmi2Boolean = FMI2_TRUE;
     unsafe {
+        expect_error_and_reset(reduced, set_real(reduced, REDUCTION_CUTOFF, 0.5), "below the 1 Hz minimum");
         assert_eq!(fmi2SetBoolean(reduced, &REDUCED_ORDER_MODEL, 1, &on), OK);
-        assert_eq!(set_real(reduced, REDUCTION_CUTOFF, 0.5), ERROR, "below the 1 Hz minimum");
         assert_eq!(set_real(reduced, REDUCTION_CUTOFF, 2000.0), OK);
     }
     start(full, None);
@@ -465,14 +394,20 @@ fn a_refused_state_restore_leaves_the_instance_as_it_was() {
     impl rubsim::fmi::Log for Quiet {
         fn log(&mut self, _: rubsim::fmi::LogCategory, _: &str) {}
     }
-    let mut slave = RotorSlave::instantiate(None).unwrap();
-    slave.initialize(0.0, &mut Quiet).unwrap();
-    slave.do_step(0.0, 0.01, &mut Quiet).unwrap();
+    let values = rubsim::fmi::values::Values::new(RotorSlave::variables());
+    let mut slave = RotorSlave::instantiate(None);
+    slave.initialize(&values, 0.0, &mut Quiet).unwrap();
+    slave.do_step(&values, 0.0, 0.01, &mut Quiet).unwrap();
     let before = slave.save();
     let mut broken = before.clone();
-    broken.dynamics.as_mut().unwrap().state.newton_jacobian = vec![1.0; 7];
-    let error = slave.restore(&broken).unwrap_err();
-    assert!(error.contains("different model"), "{error}");
+    broken.as_mut().unwrap().state.newton_jacobian = vec![1.0; 7];
+    let error = slave.restore(&values, 0.01, &broken, &mut Quiet).unwrap_err();
+    assert!(error.contains("does not fit"), "{error}");
     assert!(slave.save() == before, "the instance is unchanged");
-    slave.do_step(0.01, 0.01, &mut Quiet).unwrap();
+    let mut non_finite = before.clone();
+    non_finite.as_mut().unwrap().state.v[3] = f64::NAN;
+    let error = slave.restore(&values, 0.01, &non_finite, &mut Quiet).unwrap_err();
+    assert!(error.contains("non-finite"), "{error}");
+    assert!(slave.save() == before, "the instance is unchanged");
+    slave.do_step(&values, 0.01, 0.01, &mut Quiet).unwrap();
 }

@@ -20,6 +20,7 @@ fn law(friction: f64, hysteresis: Option<Hysteresis>) -> RubLaw {
         friction_coefficient: friction,
         slip_regularisation_m_s: 1e-3,
         hysteresis,
+        penetration_limit_m: 1e-3,
     }
 }
 

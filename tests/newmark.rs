@@ -15,7 +15,7 @@ use std::f64::consts::PI;
 /// The default rotor with the seal far from the bore (10 mm clearance): a linear system.
 fn without_contact() -> RotorConfig {
     let mut config = RotorConfig::default_rotor();
-    config.rub.seal_radius_m = 0.020;
+    config.rub.seal_radius_m = Some(0.020);
     config.rub.clearance_m = 0.010;
     config
 }

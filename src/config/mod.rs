@@ -19,6 +19,7 @@
 //! assert!(err.to_string().contains("rub.clearance_m"));
 //! ```
 
+pub mod limits;
 mod mesh;
 mod overrides;
 mod validate;
@@ -197,8 +198,10 @@ pub struct RubConfig {
     pub hpr_z_m: Option<f64>,
     /// Radial clearance ΔR = R_H − R_L, m.
     pub clearance_m: f64,
-    /// Outer radius R_L of the seal on the LPR, m.
-    pub seal_radius_m: f64,
+    /// Outer radius R_L of the seal on the LPR, m. Absent: the HPR bore radius less the clearance,
+    /// so that a change of `clearance_m` keeps the bore and moves the seal.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seal_radius_m: Option<f64>,
     /// Axial length L of the seal land, m.
     pub seal_length_m: f64,
     pub seal_youngs_modulus_pa: f64,
@@ -214,13 +217,27 @@ pub struct RubConfig {
     /// (co-rotation); counter-rotating rotors slip at several m/s.
     #[serde(default = "default_slip_regularisation")]
     pub friction_regularisation_m_s: f64,
-    /// Coefficient of restitution of the optional Lankarani–Nikravesh hysteresis damping of the normal
-    /// force; absent means purely elastic contact, as in the paper.
-    #[serde(default)]
-    pub hysteresis_restitution: Option<f64>,
+    /// Coefficient of restitution c_e of the Lankarani–Nikravesh hysteresis damping of the normal
+    /// force, in [0, 1]: 1 (the default) is purely elastic contact, as in the paper.
+    #[serde(default = "elastic")]
+    pub hysteresis_restitution: f64,
+    /// Largest penetration the contact law is trusted at, m. A step that penetrates deeper has left
+    /// the model (the seal would have cut through the coating) and fails with a message instead of
+    /// reporting the forces of an imagined contact. PROPOSAL: 1 mm, a typical abradable coating's
+    /// thickness (0.5 to 2 mm).
+    #[serde(default = "default_penetration_limit")]
+    pub penetration_limit_m: f64,
 }
 
 fn default_slip_regularisation() -> f64 {
+    1e-3
+}
+
+fn elastic() -> f64 {
+    1.0
+}
+
+fn default_penetration_limit() -> f64 {
     1e-3
 }
 
@@ -402,6 +419,28 @@ impl fmt::Display for ConfigError {
 
 impl std::error::Error for ConfigError {}
 
+/// The largest rotor file read, bytes: far more than any mesh needs (a rotor file lists sections,
+/// not elements).
+pub const MAX_ROTOR_FILE_BYTES: u64 = 4 << 20;
+
+/// The text of a rotor file, refusing what is not a regular file or is too large.
+fn read_rotor_file(path: &Path) -> Result<String, ConfigError> {
+    use std::io::Read;
+    let fail = |reason: String| ConfigError::Io { path: path.display().to_string(), reason };
+    // Ask before opening: opening a FIFO blocks until a writer comes.
+    let metadata = std::fs::metadata(path).map_err(|e| fail(e.to_string()))?;
+    if !metadata.is_file() {
+        return Err(fail("not a regular file".into()));
+    }
+    let file = std::fs::File::open(path).map_err(|e| fail(e.to_string()))?;
+    let mut bytes = Vec::new();
+    file.take(MAX_ROTOR_FILE_BYTES + 1).read_to_end(&mut bytes).map_err(|e| fail(e.to_string()))?;
+    if bytes.len() as u64 > MAX_ROTOR_FILE_BYTES {
+        return Err(fail(format!("larger than {MAX_ROTOR_FILE_BYTES} bytes: not a rotor file")));
+    }
+    String::from_utf8(bytes).map_err(|_| fail("not UTF-8 text".into()))
+}
+
 impl RotorConfig {
     /// The embedded default rotor (design/model.md section 7).
     pub fn default_rotor() -> RotorConfig {
@@ -415,11 +454,10 @@ impl RotorConfig {
         Ok(config)
     }
 
-    /// Reads, parses and validates a rotor file.
+    /// Reads, parses and validates a rotor file: a regular file (not a FIFO or a device, which
+    /// could block or never end) of at most [`MAX_ROTOR_FILE_BYTES`].
     pub fn from_file(path: &Path) -> Result<RotorConfig, ConfigError> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| ConfigError::Io { path: path.display().to_string(), reason: e.to_string() })?;
-        Self::from_toml_str(&text)
+        Self::from_toml_str(&read_rotor_file(path)?)
     }
 
     /// The configuration as TOML text (round-trips through [`RotorConfig::from_toml_str`]).
@@ -433,12 +471,39 @@ impl RotorConfig {
         if errors.is_empty() { Ok(()) } else { Err(ConfigError::Invalid(errors)) }
     }
 
+    /// What is legal but likely a mistake (a rotor without bearings), each naming its field: the
+    /// command line prints them, the FMU logs them as warnings.
+    pub fn warnings(&self) -> Vec<FieldError> {
+        validate::warnings(self)
+    }
+
+    /// The name of disk `index` of `rotor`: as given, or "<rotor>-disk<i>" (1-based).
+    pub fn disk_name(&self, rotor: RotorId, index: usize) -> String {
+        let name = &self.shaft(rotor).disks[index].name;
+        if name.is_empty() { format!("{}-disk{}", rotor.key(), index + 1) } else { name.clone() }
+    }
+
     /// The configuration of one rotor.
     pub fn shaft(&self, rotor: RotorId) -> &ShaftConfig {
         match rotor {
             RotorId::Lpr => &self.lpr,
             RotorId::Hpr => &self.hpr,
         }
+    }
+
+    /// Radius R_H of the HPR bore at the rub section, m: the smallest inner radius of the HPR
+    /// sections at the rub node (valid after validation).
+    pub fn bore_radius_m(&self) -> f64 {
+        self.hpr
+            .sections_at_node(self.rub_node(RotorId::Hpr))
+            .iter()
+            .map(|s| s.inner_diameter_m / 2.0)
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// Outer radius R_L of the LPR seal, m: as given, or the bore radius less the clearance.
+    pub fn seal_radius_m(&self) -> f64 {
+        self.rub.seal_radius_m.unwrap_or_else(|| self.bore_radius_m() - self.rub.clearance_m)
     }
 
     /// 0-based node index of the rub section on `rotor` (valid after validation).

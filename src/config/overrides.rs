@@ -1,30 +1,45 @@
-//! Changing single values of a rotor configuration by their dotted path, as `--set key=value` on the
-//! command line does: `rub.friction_coefficient=0.2`, `lpr.disks[1].unbalance_kg_m=2e-4`,
-//! `rub.hysteresis_restitution=0.8`. The value is read as TOML (a number, a boolean, a quoted string)
-//! and the result is validated like a file.
+//! Changing single values of a rotor configuration by their dotted path: `--set key=value` on the
+//! command line and the FMU's parameters both come here, so both are applied and validated alike.
+//!
+//! A path is a chain of keys, each optionally indexed: `rub.friction_coefficient`,
+//! `lpr.disks[1].unbalance_kg_m` (by position, 0-based) or `lpr.disks[D1].unbalance_kg_m` (the entry
+//! whose `name` is D1). On the command line the value is read as TOML (a number, a boolean, a quoted
+//! string; a bare word is taken as a string). The result is validated like a file.
 //!
 //! ```
 //! use rubsim::config::RotorConfig;
-//! let rotor = RotorConfig::default_rotor().with_overrides(&["rub.friction_coefficient=0.2", "lpr.disks[1].unbalance_kg_m=2e-4"]).unwrap();
+//! let rotor = RotorConfig::default_rotor()
+//!     .with_overrides(&["rub.friction_coefficient=0.2", "lpr.disks[D4].unbalance_kg_m=2e-4"])
+//!     .unwrap();
 //! assert_eq!(rotor.rub.friction_coefficient, 0.2);
 //! assert_eq!(rotor.lpr.disks[1].unbalance_kg_m, 2e-4);
-//! assert!(RotorConfig::default_rotor().with_overrides(&["rub.clearance_m=-1"]).unwrap_err().to_string().contains("rub.clearance_m"));
+//! assert_eq!(rotor.value_at("lpr.disks[D4].unbalance_kg_m").unwrap().as_float(), Some(2e-4));
+//! let error = RotorConfig::default_rotor().with_overrides(&["rub.clearance_m=-1"]).unwrap_err();
+//! assert!(error.to_string().contains("rub.clearance_m"));
 //! ```
 
-use super::{ConfigError, RotorConfig};
+use super::{ConfigError, FieldError, RotorConfig};
 use toml::Value;
 
-fn invalid(text: &str, reason: impl Into<String>) -> ConfigError {
-    ConfigError::Invalid(vec![super::FieldError { field: text.to_string(), reason: reason.into() }])
+fn invalid(field: &str, reason: impl Into<String>) -> ConfigError {
+    ConfigError::Invalid(vec![FieldError { field: field.to_string(), reason: reason.into() }])
 }
 
-/// One path segment: a key, optionally indexed (`disks[1]`).
-fn segments(path: &str) -> Result<Vec<(String, Option<usize>)>, String> {
+/// How a path segment picks an entry of a list.
+enum Index {
+    Position(usize),
+    Name(String),
+}
+
+/// The segments of a dotted path: a key, optionally indexed (`disks[1]`, `disks[D1]`).
+fn segments(path: &str) -> Result<Vec<(String, Option<Index>)>, String> {
     path.split('.')
         .map(|part| match part.split_once('[') {
             None if !part.is_empty() => Ok((part.to_string(), None)),
             Some((key, rest)) if !key.is_empty() => {
-                let index = rest.strip_suffix(']').and_then(|i| i.parse().ok());
+                let inner = rest.strip_suffix(']').filter(|i| !i.is_empty() && !i.contains(['[', ']']));
+                let index =
+                    inner.map(|i| i.parse().map_or_else(|_| Index::Name(i.to_string()), Index::Position));
                 index.map(|i| (key.to_string(), Some(i))).ok_or_else(|| format!("bad index in `{part}`"))
             }
             _ => Err(format!("empty key in `{path}`")),
@@ -32,55 +47,91 @@ fn segments(path: &str) -> Result<Vec<(String, Option<usize>)>, String> {
         .collect()
 }
 
+/// The entry of `list` that `index` picks.
+fn entry<'a>(list: &'a mut [Value], key: &str, index: &Index) -> Result<&'a mut Value, String> {
+    let length = list.len();
+    match index {
+        Index::Position(k) => {
+            list.get_mut(*k).ok_or_else(|| format!("`{key}` has {length} entries, no [{k}]"))
+        }
+        Index::Name(name) => list
+            .iter_mut()
+            .find(|item| item.get("name").and_then(Value::as_str) == Some(name.as_str()))
+            .ok_or_else(|| format!("`{key}` has no entry named \"{name}\"")),
+    }
+}
+
+/// The value at `path` in a configuration tree, created (with `value`) when `value` is given and the
+/// last key is absent.
+fn walk<'a>(root: &'a mut Value, path: &str, value: Option<&Value>) -> Result<&'a mut Value, ConfigError> {
+    let parts = segments(path).map_err(|reason| invalid(path, reason))?;
+    let mut node = root;
+    for (i, (key, index)) in parts.iter().enumerate() {
+        let last = i + 1 == parts.len();
+        let table =
+            node.as_table_mut().ok_or_else(|| invalid(path, format!("`{key}` is not inside a table")))?;
+        if last
+            && index.is_none()
+            && let Some(value) = value
+        {
+            table.insert(key.clone(), value.clone());
+        }
+        let child = table.get_mut(key).ok_or_else(|| invalid(path, format!("no key `{key}` here")))?;
+        node = match index {
+            None => child,
+            Some(index) => {
+                let list =
+                    child.as_array_mut().ok_or_else(|| invalid(path, format!("`{key}` is not a list")))?;
+                let item = entry(list, key, index).map_err(|reason| invalid(path, reason))?;
+                if last && let Some(value) = value {
+                    *item = value.clone();
+                }
+                item
+            }
+        };
+    }
+    Ok(node)
+}
+
+/// `key=value` read as a path and a TOML value.
+fn parse_override(text: &str) -> Result<(String, Value), ConfigError> {
+    let (path, raw) = text
+        .split_once('=')
+        .ok_or_else(|| invalid(text, "an override is key=value, e.g. rub.friction_coefficient=0.2"))?;
+    let (path, raw) = (path.trim(), raw.trim());
+    let value = toml::from_str::<toml::Table>(&format!("v = {raw}"))
+        .ok()
+        .and_then(|mut t| t.remove("v"))
+        .or_else(|| Some(Value::String(raw.to_string())).filter(|_| !raw.is_empty()))
+        .ok_or_else(|| invalid(path, "missing value"))?;
+    Ok((path.to_string(), value))
+}
+
 impl RotorConfig {
     /// A copy with `key=value` overrides applied, then validated.
     pub fn with_overrides(&self, overrides: &[&str]) -> Result<RotorConfig, ConfigError> {
+        let values = overrides.iter().map(|text| parse_override(text)).collect::<Result<Vec<_>, _>>()?;
+        self.with_values(values.iter().map(|(path, value)| (path.as_str(), value.clone())))
+    }
+
+    /// A copy with the value at each dotted path replaced, then validated.
+    pub fn with_values<'a>(
+        &self,
+        values: impl IntoIterator<Item = (&'a str, Value)>,
+    ) -> Result<RotorConfig, ConfigError> {
         let mut root = Value::try_from(self).expect("a configuration serializes");
-        for text in overrides {
-            let (path, raw) = text.split_once('=').ok_or_else(|| {
-                invalid(text, "an override is key=value, e.g. rub.friction_coefficient=0.2")
-            })?;
-            let (path, raw) = (path.trim(), raw.trim());
-            let value: Value = toml::from_str::<toml::Table>(&format!("v = {raw}"))
-                .ok()
-                .and_then(|mut t| t.remove("v"))
-                .or_else(|| Some(Value::String(raw.to_string())).filter(|_| !raw.is_empty()))
-                .ok_or_else(|| invalid(path, "missing value"))?;
-            let parts = segments(path).map_err(|reason| invalid(path, reason))?;
-            let mut node = &mut root;
-            for (i, (key, index)) in parts.iter().enumerate() {
-                let last = i + 1 == parts.len();
-                let table = node
-                    .as_table_mut()
-                    .ok_or_else(|| invalid(path, format!("`{key}` is not inside a table")))?;
-                if last && index.is_none() {
-                    table.insert(key.clone(), value.clone());
-                    break;
-                }
-                let child =
-                    table.get_mut(key).ok_or_else(|| invalid(path, format!("no key `{key}` here")))?;
-                node = match index {
-                    None => child,
-                    Some(k) => {
-                        let array = child
-                            .as_array_mut()
-                            .ok_or_else(|| invalid(path, format!("`{key}` is not a list")))?;
-                        let length = array.len();
-                        let item = array.get_mut(*k).ok_or_else(|| {
-                            invalid(path, format!("`{key}` has {length} entries, no [{k}]"))
-                        })?;
-                        if last {
-                            *item = value.clone();
-                            break;
-                        }
-                        item
-                    }
-                };
-            }
+        for (path, value) in values {
+            walk(&mut root, path, Some(&value))?;
         }
         let config: RotorConfig =
             root.try_into().map_err(|e: toml::de::Error| ConfigError::Parse(e.to_string()))?;
         config.validate()?;
         Ok(config)
+    }
+
+    /// The value at a dotted path, as the rotor file would hold it.
+    pub fn value_at(&self, path: &str) -> Result<Value, ConfigError> {
+        let mut root = Value::try_from(self).expect("a configuration serializes");
+        walk(&mut root, path, None).cloned()
     }
 }

@@ -1,7 +1,9 @@
 //! Validation of a parsed rotor configuration: every value and every position, all problems at once.
 
+use super::limits;
 use super::mesh::NODE_TOLERANCE_M;
 use super::{DriveKind, FieldError, RotorConfig, RotorId, ShaftConfig};
+use std::collections::BTreeMap;
 
 /// Collects field errors with their dotted paths.
 struct Checker {
@@ -23,15 +25,15 @@ impl Checker {
         }
     }
 
-    fn positive(&mut self, field: &str, value: f64) {
-        if self.finite(field, value) && value <= 0.0 {
-            self.fail(field, format!("must be positive, got {value}"));
-        }
-    }
-
-    fn non_negative(&mut self, field: &str, value: f64) {
-        if self.finite(field, value) && value < 0.0 {
-            self.fail(field, format!("must not be negative, got {value}"));
+    /// Finite and within the accepted range of its key ([`limits::range_of`]).
+    fn bounded(&mut self, field: &str, value: f64) {
+        let range = limits::range_of(field);
+        debug_assert!(range.is_some(), "no range declared for {field}");
+        if self.finite(field, value)
+            && let Some(range) = range
+            && !range.contains(value)
+        {
+            self.fail(field, format!("must lie in {range}, got {value}"));
         }
     }
 
@@ -63,29 +65,96 @@ impl Checker {
 pub(super) fn check(config: &RotorConfig) -> Vec<FieldError> {
     let mut c = Checker { errors: Vec::new() };
 
-    c.finite("speed_ratio", config.speed_ratio);
+    c.bounded("speed_ratio", config.speed_ratio);
 
     if config.materials.is_empty() {
         c.fail("materials", "at least one material is required");
     }
     for (name, material) in &config.materials {
         let path = format!("materials.{name}");
-        c.positive(&format!("{path}.youngs_modulus_pa"), material.youngs_modulus_pa);
-        c.positive(&format!("{path}.density_kg_m3"), material.density_kg_m3);
+        c.bounded(&format!("{path}.youngs_modulus_pa"), material.youngs_modulus_pa);
+        c.bounded(&format!("{path}.density_kg_m3"), material.density_kg_m3);
         c.poisson(&format!("{path}.poisson_ratio"), material.poisson_ratio);
     }
 
-    c.non_negative("damping.mass_proportional_1_s", config.damping.mass_proportional_1_s);
-    c.non_negative("damping.stiffness_proportional_s", config.damping.stiffness_proportional_s);
+    c.bounded("damping.mass_proportional_1_s", config.damping.mass_proportional_1_s);
+    c.bounded("damping.stiffness_proportional_s", config.damping.stiffness_proportional_s);
 
     let mut meshes_valid = true;
     for rotor in RotorId::BOTH {
         meshes_valid &= check_shaft(&mut c, config, rotor);
     }
 
+    if meshes_valid {
+        check_unique_sites(&mut c, config);
+    }
     check_rub(&mut c, config, meshes_valid);
     check_integrator(&mut c, config);
     c.errors
+}
+
+/// What is legal but likely a mistake: one line each, naming the field.
+pub(super) fn warnings(config: &RotorConfig) -> Vec<FieldError> {
+    let mut warnings = Vec::new();
+    for rotor in RotorId::BOTH {
+        if config.shaft(rotor).bearings.is_empty() {
+            warnings.push(FieldError {
+                field: format!("{}.bearings", rotor.key()),
+                reason: format!(
+                    "none: the {rotor} is free-free laterally; its rigid-body motions (0 Hz) are left out of \
+                     the modes, and its unbalance response has no support to bear on"
+                ),
+            });
+        }
+    }
+    warnings
+}
+
+/// Disk names are unique over both rotors (they name CSV columns and FMU outputs), and no node
+/// carries two disks or two bearings (combine them into one).
+fn check_unique_sites(c: &mut Checker, config: &RotorConfig) {
+    let mut names: BTreeMap<String, String> = BTreeMap::new();
+    for rotor in RotorId::BOTH {
+        let key = rotor.key();
+        let shaft = config.shaft(rotor);
+        let mut disk_nodes: BTreeMap<usize, usize> = BTreeMap::new();
+        for (i, disk) in shaft.disks.iter().enumerate() {
+            let path = format!("{key}.disks[{i}]");
+            let name = config.disk_name(rotor, i);
+            if let Some(other) = names.insert(name.clone(), path.clone()) {
+                c.fail(
+                    format!("{path}.name"),
+                    format!("\"{name}\" is also the name of {other}: disk names must be unique"),
+                );
+            }
+            if let Ok(node) = shaft.locate(disk.node, disk.z_m)
+                && let Some(other) = disk_nodes.insert(node, i)
+            {
+                c.fail(
+                    path,
+                    format!(
+                        "node {} already carries {key}.disks[{other}]: combine them into one disk",
+                        node + 1
+                    ),
+                );
+            }
+        }
+        let mut bearing_nodes: BTreeMap<usize, usize> = BTreeMap::new();
+        for (i, bearing) in shaft.bearings.iter().enumerate() {
+            if let Ok(node) = shaft.locate(bearing.node, bearing.z_m)
+                && let Some(other) = bearing_nodes.insert(node, i)
+            {
+                c.fail(
+                    format!("{key}.bearings[{i}]"),
+                    format!(
+                        "node {} already carries {key}.bearings[{other}]: combine them into one bearing (the \
+                         stiffnesses and dampings add)",
+                        node + 1
+                    ),
+                );
+            }
+        }
+    }
 }
 
 /// Checks one rotor; returns whether its mesh is sound enough to locate positions on it.
@@ -94,15 +163,15 @@ fn check_shaft(c: &mut Checker, config: &RotorConfig, rotor: RotorId) -> bool {
     let shaft = config.shaft(rotor);
     let before = c.errors.len();
 
-    c.finite(&format!("{key}.start_z_m"), shaft.start_z_m);
+    c.bounded(&format!("{key}.start_z_m"), shaft.start_z_m);
     if shaft.sections.is_empty() {
         c.fail(format!("{key}.sections"), "at least one shaft section is required");
     }
     for (i, section) in shaft.sections.iter().enumerate() {
         let path = format!("{key}.sections[{i}]");
-        c.positive(&format!("{path}.length_m"), section.length_m);
-        c.positive(&format!("{path}.outer_diameter_m"), section.outer_diameter_m);
-        c.non_negative(&format!("{path}.inner_diameter_m"), section.inner_diameter_m);
+        c.bounded(&format!("{path}.length_m"), section.length_m);
+        c.bounded(&format!("{path}.outer_diameter_m"), section.outer_diameter_m);
+        c.bounded(&format!("{path}.inner_diameter_m"), section.inner_diameter_m);
         if section.inner_diameter_m >= section.outer_diameter_m {
             c.fail(
                 format!("{path}.inner_diameter_m"),
@@ -130,19 +199,19 @@ fn check_shaft(c: &mut Checker, config: &RotorConfig, rotor: RotorId) -> bool {
     for (i, disk) in shaft.disks.iter().enumerate() {
         let path = format!("{key}.disks[{i}]");
         c.locate(&path, shaft, disk.node, disk.z_m);
-        c.non_negative(&format!("{path}.mass_kg"), disk.mass_kg);
-        c.non_negative(&format!("{path}.polar_inertia_kg_m2"), disk.polar_inertia_kg_m2);
-        c.non_negative(&format!("{path}.diametral_inertia_kg_m2"), disk.diametral_inertia_kg_m2);
-        c.non_negative(&format!("{path}.unbalance_kg_m"), disk.unbalance_kg_m);
+        c.bounded(&format!("{path}.mass_kg"), disk.mass_kg);
+        c.bounded(&format!("{path}.polar_inertia_kg_m2"), disk.polar_inertia_kg_m2);
+        c.bounded(&format!("{path}.diametral_inertia_kg_m2"), disk.diametral_inertia_kg_m2);
+        c.bounded(&format!("{path}.unbalance_kg_m"), disk.unbalance_kg_m);
         c.finite(&format!("{path}.unbalance_phase_deg"), disk.unbalance_phase_deg);
     }
     for (i, bearing) in shaft.bearings.iter().enumerate() {
         let path = format!("{key}.bearings[{i}]");
         c.locate(&path, shaft, bearing.node, bearing.z_m);
-        c.non_negative(&format!("{path}.stiffness_xx_n_m"), bearing.stiffness_xx_n_m);
-        c.non_negative(&format!("{path}.stiffness_yy_n_m"), bearing.stiffness_yy_n_m);
-        c.non_negative(&format!("{path}.damping_xx_n_s_m"), bearing.damping_xx_n_s_m);
-        c.non_negative(&format!("{path}.damping_yy_n_s_m"), bearing.damping_yy_n_s_m);
+        c.bounded(&format!("{path}.stiffness_xx_n_m"), bearing.stiffness_xx_n_m);
+        c.bounded(&format!("{path}.stiffness_yy_n_m"), bearing.stiffness_yy_n_m);
+        c.bounded(&format!("{path}.damping_xx_n_s_m"), bearing.damping_xx_n_s_m);
+        c.bounded(&format!("{path}.damping_yy_n_s_m"), bearing.damping_yy_n_s_m);
     }
 
     let drive = &shaft.drive;
@@ -151,11 +220,11 @@ fn check_shaft(c: &mut Checker, config: &RotorConfig, rotor: RotorId) -> bool {
     match drive.kind {
         DriveKind::Spring => {
             match drive.stiffness_n_m_rad {
-                Some(k) => c.positive(&format!("{path}.stiffness_n_m_rad"), k),
+                Some(k) => c.bounded(&format!("{path}.stiffness_n_m_rad"), k),
                 None => c.fail(format!("{path}.stiffness_n_m_rad"), "required when kind = \"spring\""),
             }
             if let Some(d) = drive.damping_n_m_s_rad {
-                c.non_negative(&format!("{path}.damping_n_m_s_rad"), d);
+                c.bounded(&format!("{path}.damping_n_m_s_rad"), d);
             }
         }
         DriveKind::Fixed | DriveKind::Free => {
@@ -174,22 +243,20 @@ fn check_shaft(c: &mut Checker, config: &RotorConfig, rotor: RotorId) -> bool {
 
 fn check_rub(c: &mut Checker, config: &RotorConfig, meshes_valid: bool) {
     let rub = &config.rub;
-    c.positive("rub.clearance_m", rub.clearance_m);
-    c.positive("rub.seal_radius_m", rub.seal_radius_m);
-    c.positive("rub.seal_length_m", rub.seal_length_m);
-    c.positive("rub.seal_youngs_modulus_pa", rub.seal_youngs_modulus_pa);
-    c.poisson("rub.seal_poisson_ratio", rub.seal_poisson_ratio);
-    c.positive("rub.coating_youngs_modulus_pa", rub.coating_youngs_modulus_pa);
-    c.poisson("rub.coating_poisson_ratio", rub.coating_poisson_ratio);
-    c.non_negative("rub.friction_coefficient", rub.friction_coefficient);
-    c.non_negative("rub.modal_penetration_m", rub.modal_penetration_m);
-    c.positive("rub.friction_regularisation_m_s", rub.friction_regularisation_m_s);
-    if let Some(restitution) = rub.hysteresis_restitution
-        && c.finite("rub.hysteresis_restitution", restitution)
-        && !(restitution > 0.0 && restitution <= 1.0)
-    {
-        c.fail("rub.hysteresis_restitution", format!("must lie in (0, 1], got {restitution}"));
+    c.bounded("rub.clearance_m", rub.clearance_m);
+    if let Some(radius) = rub.seal_radius_m {
+        c.bounded("rub.seal_radius_m", radius);
     }
+    c.bounded("rub.seal_length_m", rub.seal_length_m);
+    c.bounded("rub.seal_youngs_modulus_pa", rub.seal_youngs_modulus_pa);
+    c.poisson("rub.seal_poisson_ratio", rub.seal_poisson_ratio);
+    c.bounded("rub.coating_youngs_modulus_pa", rub.coating_youngs_modulus_pa);
+    c.poisson("rub.coating_poisson_ratio", rub.coating_poisson_ratio);
+    c.bounded("rub.friction_coefficient", rub.friction_coefficient);
+    c.bounded("rub.modal_penetration_m", rub.modal_penetration_m);
+    c.bounded("rub.friction_regularisation_m_s", rub.friction_regularisation_m_s);
+    c.bounded("rub.hysteresis_restitution", rub.hysteresis_restitution);
+    c.bounded("rub.penetration_limit_m", rub.penetration_limit_m);
     if !meshes_valid {
         return;
     }
@@ -208,68 +275,69 @@ fn check_rub(c: &mut Checker, config: &RotorConfig, meshes_valid: bool) {
             ),
         );
     }
+    if !rub.clearance_m.is_finite() || rub.seal_radius_m.is_some_and(|r| !r.is_finite()) {
+        return;
+    }
 
-    // The seal sits on the LPR shaft, and the coated contact surface R_H = R_L + ΔR inside the HPR bore.
-    if rub.seal_radius_m.is_finite() && rub.clearance_m.is_finite() {
-        let lpr_outer_radius = config
-            .lpr
-            .sections_at_node(lpr_node)
-            .iter()
-            .map(|s| s.outer_diameter_m / 2.0)
-            .fold(0.0, f64::max);
-        if rub.seal_radius_m < lpr_outer_radius - NODE_TOLERANCE_M {
-            c.fail(
-                "rub.seal_radius_m",
-                format!(
-                    "the seal ({} m) must not be smaller than the LPR shaft radius there ({lpr_outer_radius} m)",
-                    rub.seal_radius_m
-                ),
-            );
+    // The seal sits on the LPR shaft, and its surface R_L = R_H − ΔR inside the coated HPR bore R_H.
+    let lpr_outer_radius =
+        config.lpr.sections_at_node(lpr_node).iter().map(|s| s.outer_diameter_m / 2.0).fold(0.0, f64::max);
+    let bore_radius = config.bore_radius_m();
+    match rub.seal_radius_m {
+        Some(seal_radius) => {
+            if seal_radius < lpr_outer_radius - NODE_TOLERANCE_M {
+                c.fail(
+                    "rub.seal_radius_m",
+                    format!(
+                        "the seal ({seal_radius} m) must not be smaller than the LPR shaft radius there \
+                         ({lpr_outer_radius} m)"
+                    ),
+                );
+            }
+            let contact_radius = seal_radius + rub.clearance_m;
+            if contact_radius > bore_radius + NODE_TOLERANCE_M {
+                c.fail(
+                    "rub.clearance_m",
+                    format!(
+                        "seal radius + clearance = {contact_radius} m exceeds the HPR bore radius there \
+                         ({bore_radius} m): the LPR seal must fit inside the HPR (leave out seal_radius_m to \
+                         have it follow the clearance)"
+                    ),
+                );
+            }
         }
-        let hpr_bore_radius = config
-            .hpr
-            .sections_at_node(hpr_node)
-            .iter()
-            .map(|s| s.inner_diameter_m / 2.0)
-            .fold(f64::INFINITY, f64::min);
-        let contact_radius = rub.seal_radius_m + rub.clearance_m;
-        if contact_radius > hpr_bore_radius + NODE_TOLERANCE_M {
-            c.fail(
-                "rub.clearance_m",
-                format!(
-                    "seal radius + clearance = {contact_radius} m exceeds the HPR bore radius there \
-                     ({hpr_bore_radius} m): the LPR seal must fit inside the HPR"
-                ),
-            );
+        None => {
+            let seal_radius = bore_radius - rub.clearance_m;
+            if seal_radius < lpr_outer_radius - NODE_TOLERANCE_M {
+                c.fail(
+                    "rub.clearance_m",
+                    format!(
+                        "the HPR bore radius there ({bore_radius} m) less the clearance ({} m) leaves a seal \
+                         radius of {seal_radius} m, smaller than the LPR shaft radius ({lpr_outer_radius} m): \
+                         the clearance can be at most {} m",
+                        rub.clearance_m,
+                        bore_radius - lpr_outer_radius
+                    ),
+                );
+            }
         }
     }
 }
 
 fn check_integrator(c: &mut Checker, config: &RotorConfig) {
     let integrator = &config.integrator;
-    let gamma = integrator.newmark_gamma;
-    if c.finite("integrator.newmark_gamma", gamma) && !(0.5..=1.0).contains(&gamma) {
-        c.fail(
-            "integrator.newmark_gamma",
-            format!("must lie in [0.5, 1] (below 1/2 the scheme is unstable), got {gamma}"),
-        );
-    }
-    let beta = integrator.newmark_beta;
-    if c.finite("integrator.newmark_beta", beta) && !(beta > 0.0 && beta <= 0.5) {
-        c.fail("integrator.newmark_beta", format!("must lie in (0, 0.5] (an implicit scheme), got {beta}"));
-    }
-    let tolerance = integrator.newton_tolerance;
-    if c.finite("integrator.newton_tolerance", tolerance) && !(tolerance > 0.0 && tolerance < 1.0) {
-        c.fail("integrator.newton_tolerance", format!("must lie in (0, 1), got {tolerance}"));
-    }
-    if integrator.newton_max_iterations == 0 {
-        c.fail("integrator.newton_max_iterations", "must be at least 1");
-    }
+    c.bounded("integrator.newmark_gamma", integrator.newmark_gamma);
+    c.bounded("integrator.newmark_beta", integrator.newmark_beta);
+    c.bounded("integrator.newton_tolerance", integrator.newton_tolerance);
+    c.bounded("integrator.newton_max_iterations", integrator.newton_max_iterations as f64);
     let cutoff = integrator.reduction_cutoff_hz;
-    if cutoff.is_nan() || cutoff <= 0.0 {
+    // inf is allowed: it keeps every mode.
+    if cutoff.is_nan()
+        || !limits::range_of("integrator.reduction_cutoff_hz").is_some_and(|r| r.contains(cutoff))
+    {
         c.fail(
             "integrator.reduction_cutoff_hz",
-            format!("must be positive (inf keeps every mode), got {cutoff}"),
+            format!("must be at least 1 Hz (inf keeps every mode), got {cutoff}"),
         );
     }
 }

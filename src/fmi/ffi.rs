@@ -1,20 +1,20 @@
 //! The FMI 2.0 C functions, generic over a [`Slave`]; [`export_fmi2!`](crate::export_fmi2) exports them
 //! under their C names for one concrete model.
 //!
-//! Every function checks its pointers, checks the instance's state against its mask, logs what went
-//! wrong through the master's logger, and runs inside `catch_unwind`: a panic never crosses the C ABI
-//! (it would abort the host); it turns the instance to fmi2Fatal instead.
+//! Each function turns its C arguments into Rust ones (checking every pointer) and calls one method
+//! of the [`Instance`] through [`Instance::call`], which checks the state, catches panics (a panic
+//! never crosses the C ABI: it would abort the host) and applies the error policy.
 
-use super::instance::{Instance, Logger, Mask, Outcome, SavedState, State, masks};
+use super::instance::{Instance, Mask, Outcome, error, masks};
+use super::logger::{Logger, capture_panics};
 use super::model_description::guid;
 use super::types::*;
+use super::values::Value;
 use super::{LogCategory, Slave};
-use std::ffi::{CStr, CString, c_char, c_int};
-use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::ffi::{CStr, CString, c_char, c_int, c_void};
 use std::path::PathBuf;
 
-/// Runs `body` on the instance behind `c` if `function` is allowed now, turning errors into a status
-/// and a message, and panics into fmi2Fatal.
+/// Runs `body` on the instance behind `c` as `function`, allowed in the states of `mask`.
 ///
 /// # Safety
 /// `c` must be null or a pointer returned by [`instantiate`] for the same `S` and not yet freed.
@@ -27,43 +27,10 @@ unsafe fn call<S: Slave>(
     if c.is_null() {
         return Status::Error.code();
     }
-    // SAFETY: per this function's contract, c is a live Box<Instance<S>> handed out by instantiate.
+    // SAFETY: per this function's contract, c is a live Box<Instance<S>> handed out by instantiate,
+    // and the master does not call into one instance from two threads at once (FMI 2.0, 2.1.4).
     let instance = unsafe { &mut *(c as *mut Instance<S>) };
-    if instance.state == State::Fatal {
-        return Status::Fatal.code();
-    }
-    instance.logger.send(Status::Ok, LogCategory::Calls, function);
-    if let Err((status, message)) = instance.allowed(function, mask) {
-        instance.logger.send(status, LogCategory::Error, &message);
-        return status.code();
-    }
-    match catch_unwind(AssertUnwindSafe(|| body(&mut *instance))) {
-        Ok(Ok(())) => Status::Ok.code(),
-        Ok(Err((status, message))) => {
-            let category = if status >= Status::Error { LogCategory::Error } else { LogCategory::Warning };
-            instance.logger.send(status, category, &message);
-            status.code()
-        }
-        Err(panic) => {
-            instance.state = State::Fatal;
-            let reason = panic
-                .downcast_ref::<&str>()
-                .map(|s| s.to_string())
-                .or_else(|| panic.downcast_ref::<String>().cloned())
-                .unwrap_or_else(|| "unknown panic".into());
-            instance.logger.send(
-                Status::Fatal,
-                LogCategory::Error,
-                &format!("{function}: internal error: {reason}"),
-            );
-            Status::Fatal.code()
-        }
-    }
-}
-
-/// Runs code that has no instance to blame, catching panics.
-fn guarded<T>(fallback: T, body: impl FnOnce() -> T) -> T {
-    catch_unwind(AssertUnwindSafe(body)).unwrap_or(fallback)
+    instance.call(function, mask, body).code()
 }
 
 /// A C string as UTF-8 (None for null or invalid UTF-8).
@@ -71,6 +38,7 @@ fn guarded<T>(fallback: T, body: impl FnOnce() -> T) -> T {
 /// # Safety
 /// `s` must be null or a NUL-terminated string.
 unsafe fn text<'a>(s: fmi2String) -> Option<&'a str> {
+    // SAFETY: non-null and NUL-terminated per the contract.
     if s.is_null() { None } else { unsafe { CStr::from_ptr(s) }.to_str().ok() }
 }
 
@@ -125,53 +93,60 @@ pub unsafe fn instantiate<S: Slave>(
     _visible: fmi2Boolean,
     logging_on: fmi2Boolean,
 ) -> fmi2Component {
-    guarded(std::ptr::null_mut(), || {
-        if functions.is_null() {
-            return std::ptr::null_mut();
-        }
-        // Copy the callbacks by value: the master's struct may not outlive this call.
-        // SAFETY: non-null, and the master passes an fmi2CallbackFunctions.
-        let callbacks = unsafe { *functions };
-        let name = unsafe { text(instance_name) }.unwrap_or("");
-        let logger = Logger {
-            instance_name: CString::new(name).unwrap_or_default(),
-            callbacks,
-            logging_on: logging_on != FMI2_FALSE,
-            enabled: None,
-        };
-        let fail = |message: String| {
-            logger.send(Status::Error, LogCategory::Error, &message);
-            std::ptr::null_mut()
-        };
-        if instance_name.is_null() {
-            return fail("fmi2Instantiate: instanceName is NULL".into());
+    if functions.is_null() {
+        return std::ptr::null_mut();
+    }
+    // Copy the callbacks by value: the master's struct may not outlive this call.
+    // SAFETY: non-null, and the master passes an fmi2CallbackFunctions.
+    let callbacks = unsafe { *functions };
+    // SAFETY: the strings are null or NUL-terminated, as the standard requires.
+    let (name, given_guid, location) =
+        unsafe { (text(instance_name), text(fmu_guid), text(resource_location)) };
+    let logger = Logger::new(name.unwrap_or(""), callbacks, logging_on != FMI2_FALSE);
+    let made = capture_panics(|| {
+        if name.is_none() {
+            return Err("instanceName is NULL".to_string());
         }
         if fmu_type != FMI2_COSIMULATION {
-            return fail(format!(
-                "fmi2Instantiate: this FMU supports co-simulation only (fmuType {fmu_type})"
-            ));
+            return Err(format!("this FMU supports co-simulation only (fmuType {fmu_type})"));
         }
         let expected = guid::<S>();
-        match unsafe { text(fmu_guid) } {
-            Some(g) if g == expected => {}
-            other => return fail(format!("fmi2Instantiate: wrong GUID {other:?}, expected {expected}")),
+        if given_guid != Some(expected.as_str()) {
+            return Err(format!("wrong GUID {given_guid:?}, expected {expected}"));
         }
-        let resources = unsafe { text(resource_location) }.and_then(resource_directory);
-        match Instance::<S>::new(logger, resources) {
-            Ok(instance) => Box::into_raw(Box::new(instance)) as fmi2Component,
-            Err(message) => {
-                // The logger moved into the failed instance; report through a copy.
-                let logger = Logger {
-                    instance_name: CString::new(name).unwrap_or_default(),
-                    callbacks,
-                    logging_on: true,
-                    enabled: None,
-                };
-                logger.send(Status::Error, LogCategory::Error, &format!("fmi2Instantiate: {message}"));
-                std::ptr::null_mut()
+        let resources = location.and_then(resource_directory);
+        if resources.is_none() {
+            logger.send(
+                Status::Warning,
+                LogCategory::Warning,
+                &format!(
+                    "fmi2Instantiate: the resource location {location:?} is not a file: URI of this machine; \
+                     rotor files must be given as absolute paths"
+                ),
+            );
+        }
+        Ok(resources)
+    });
+    match made {
+        Ok(Ok(resources)) => {
+            match capture_panics(|| Box::into_raw(Box::new(Instance::<S>::new(logger, resources)))) {
+                Ok(instance) => instance as fmi2Component,
+                Err(_) => std::ptr::null_mut(),
             }
         }
-    })
+        Ok(Err(message)) => {
+            logger.send(Status::Error, LogCategory::Error, &format!("fmi2Instantiate: {message}"));
+            std::ptr::null_mut()
+        }
+        Err(panic) => {
+            logger.send(
+                Status::Fatal,
+                LogCategory::Error,
+                &format!("fmi2Instantiate: internal error: {panic}"),
+            );
+            std::ptr::null_mut()
+        }
+    }
 }
 
 /// fmi2FreeInstance.
@@ -179,17 +154,13 @@ pub unsafe fn instantiate<S: Slave>(
 /// # Safety
 /// `c` must be null or an instance of `S` not yet freed.
 pub unsafe fn free_instance<S: Slave>(c: fmi2Component) {
-    guarded((), || {
-        if c.is_null() {
-            return;
-        }
-        // SAFETY: c came from Box::into_raw in instantiate.
-        let instance = unsafe { Box::from_raw(c as *mut Instance<S>) };
-        for state in &instance.issued_states {
-            // SAFETY: every issued pointer is a live Box<SavedState<S>>.
-            drop(unsafe { Box::from_raw(*state as *mut SavedState<S>) });
-        }
-    })
+    if c.is_null() {
+        return;
+    }
+    // SAFETY: c came from Box::into_raw in instantiate and is freed once (the master's contract).
+    let instance = unsafe { Box::from_raw(c as *mut Instance<S>) };
+    // A panic in a destructor must not cross the C ABI either; there is no one left to tell.
+    let _ = capture_panics(move || drop(instance));
 }
 
 /// fmi2SetDebugLogging.
@@ -204,20 +175,12 @@ pub unsafe fn set_debug_logging<S: Slave>(
 ) -> fmi2Status {
     unsafe {
         call::<S>(c, "fmi2SetDebugLogging", masks::SET_DEBUG_LOGGING, |instance| {
-            let mut enabled = std::collections::HashSet::new();
-            for k in 0..count {
-                if categories.is_null() {
-                    return Err((Status::Error, "fmi2SetDebugLogging: categories is NULL".into()));
-                }
-                let name = text(*categories.add(k)).unwrap_or("");
-                let category = LogCategory::ALL.into_iter().find(|c| c.name() == name).ok_or_else(|| {
-                    (Status::Error, format!("fmi2SetDebugLogging: unknown log category \"{name}\""))
-                })?;
-                enabled.insert(category.name());
+            if count > 0 && categories.is_null() {
+                return Err(error("fmi2SetDebugLogging: categories is NULL"));
             }
-            instance.logger.logging_on = logging_on != FMI2_FALSE;
-            instance.logger.enabled = if count == 0 { None } else { Some(enabled) };
-            Ok(())
+            // SAFETY: `count` category strings, per the standard.
+            let names: Vec<&str> = (0..count).map(|k| text(*categories.add(k)).unwrap_or("")).collect();
+            instance.set_debug_logging(logging_on != FMI2_FALSE, &names)
         })
     }
 }
@@ -246,8 +209,7 @@ pub unsafe fn setup_experiment<S: Slave>(
 pub unsafe fn enter_initialization_mode<S: Slave>(c: fmi2Component) -> fmi2Status {
     unsafe {
         call::<S>(c, "fmi2EnterInitializationMode", masks::ENTER_INITIALIZATION_MODE, |instance| {
-            instance.state = State::InitializationMode;
-            Ok(())
+            instance.enter_initialization_mode()
         })
     }
 }
@@ -256,78 +218,54 @@ pub unsafe fn enter_initialization_mode<S: Slave>(c: fmi2Component) -> fmi2Statu
 /// `c` as in [`call`].
 pub unsafe fn exit_initialization_mode<S: Slave>(c: fmi2Component) -> fmi2Status {
     unsafe {
-        call::<S>(c, "fmi2ExitInitializationMode", masks::EXIT_INITIALIZATION_MODE, |instance| match instance
-            .exit_initialization_mode()
-        {
-            Ok(()) => {
-                instance.state = State::StepComplete;
-                Ok(())
-            }
-            Err(e) => {
-                instance.state = State::Error;
-                Err(e)
-            }
+        call::<S>(c, "fmi2ExitInitializationMode", masks::EXIT_INITIALIZATION_MODE, |instance| {
+            instance.exit_initialization_mode()
         })
     }
 }
 
-/// fmi2Terminate; lenient after an error (masters such as FMIL call it then), which returns fmi2Error
-/// quietly.
+/// fmi2Terminate; lenient after an error (masters such as FMIL call it then): fmi2Error, quietly.
 ///
 /// # Safety
 /// `c` as in [`call`].
 pub unsafe fn terminate<S: Slave>(c: fmi2Component) -> fmi2Status {
-    if !c.is_null() && unsafe { &*(c as *const Instance<S>) }.state == State::Error {
+    // SAFETY: as in `call`.
+    if !c.is_null() && unsafe { &*(c as *const Instance<S>) }.state() == super::instance::State::Error {
         return Status::Error.code();
     }
-    unsafe {
-        call::<S>(c, "fmi2Terminate", masks::TERMINATE, |instance| {
-            instance.state = State::Terminated;
-            instance.terminated = true;
-            Ok(())
-        })
-    }
+    unsafe { call::<S>(c, "fmi2Terminate", masks::TERMINATE, |instance| instance.terminate()) }
 }
 
-/// fmi2Reset: back to the state right after fmi2Instantiate, parameters at their defaults.
+/// fmi2Reset.
 ///
 /// # Safety
 /// `c` as in [`call`].
 pub unsafe fn reset<S: Slave>(c: fmi2Component) -> fmi2Status {
-    unsafe {
-        call::<S>(c, "fmi2Reset", masks::RESET, |instance| {
-            instance.slave = S::instantiate(instance.resources.clone())
-                .map_err(|m| (Status::Error, format!("fmi2Reset: {m}")))?;
-            instance.state = State::Instantiated;
-            instance.time = 0.0;
-            instance.start_time = 0.0;
-            instance.stop_time = None;
-            instance.terminated = false;
-            Ok(())
-        })
-    }
+    unsafe { call::<S>(c, "fmi2Reset", masks::RESET, |instance| instance.reset()) }
 }
 
-/// Pairs of (value reference, value) from C arrays; both may be null when `n` is 0.
+/// (value reference, value) pairs from C arrays; both may be null when `n` is 0.
 ///
 /// # Safety
 /// Non-null pointers must point to `n` elements.
 unsafe fn arrays<'a, T>(
+    function: &str,
     vr: *const fmi2ValueReference,
     n: usize,
     values: *const T,
-) -> Option<(&'a [fmi2ValueReference], &'a [T])> {
+) -> Outcome<(&'a [fmi2ValueReference], &'a [T])> {
     if n == 0 {
-        return Some((&[], &[]));
+        return Ok((&[], &[]));
     }
     if vr.is_null() || values.is_null() {
-        return None;
+        return Err(error(format!("{function}: NULL array")));
     }
-    Some(unsafe { (std::slice::from_raw_parts(vr, n), std::slice::from_raw_parts(values, n)) })
+    // SAFETY: non-null, `n` elements each per the contract.
+    Ok(unsafe { (std::slice::from_raw_parts(vr, n), std::slice::from_raw_parts(values, n)) })
 }
 
 macro_rules! setter {
-    ($name:ident, $c_name:literal, $c_type:ty, $convert:expr, $method:ident) => {
+    ($name:ident, $c_name:literal, $c_type:ty, $convert:expr) => {
         /// # Safety
         /// Pointers as the FMI standard requires (`n` elements each).
         pub unsafe fn $name<S: Slave>(
@@ -338,10 +276,9 @@ macro_rules! setter {
         ) -> fmi2Status {
             unsafe {
                 call::<S>(c, $c_name, masks::SET, |instance| {
-                    let (refs, values) = arrays(vr, n, value)
-                        .ok_or((Status::Error, concat!($c_name, ": NULL array").to_string()))?;
+                    let (refs, values) = arrays($c_name, vr, n, value)?;
                     for (r, v) in refs.iter().zip(values) {
-                        instance.$method(*r, $convert(v)?)?;
+                        instance.set(*r, $convert(v)?)?;
                     }
                     Ok(())
                 })
@@ -350,33 +287,17 @@ macro_rules! setter {
     };
 }
 
-setter!(set_real, "fmi2SetReal", fmi2Real, |v: &f64| Ok::<f64, (Status, String)>(*v), set_real);
-setter!(set_integer, "fmi2SetInteger", fmi2Integer, |v: &i32| Ok::<i32, (Status, String)>(*v), set_integer);
-setter!(
-    set_boolean,
-    "fmi2SetBoolean",
-    fmi2Boolean,
-    |v: &c_int| Ok::<bool, (Status, String)>(*v != FMI2_FALSE),
-    set_boolean
-);
-setter!(
-    set_string,
-    "fmi2SetString",
-    fmi2String,
-    |v: &fmi2String| text(*v)
-        .map(str::to_owned)
-        .ok_or((Status::Error, "fmi2SetString: NULL or non-UTF-8 string".to_string())),
-    set_string_owned
-);
-
-impl<S: Slave> Instance<S> {
-    fn set_string_owned(&mut self, vr: fmi2ValueReference, value: String) -> Outcome {
-        self.set_string(vr, &value)
-    }
-}
+setter!(set_real, "fmi2SetReal", fmi2Real, |v: &f64| Outcome::Ok(Value::Real(*v)));
+setter!(set_integer, "fmi2SetInteger", fmi2Integer, |v: &i32| Outcome::Ok(Value::Integer(*v)));
+setter!(set_boolean, "fmi2SetBoolean", fmi2Boolean, |v: &c_int| Outcome::Ok(Value::Boolean(
+    *v != FMI2_FALSE
+)));
+setter!(set_string, "fmi2SetString", fmi2String, |v: &fmi2String| text(*v)
+    .map(|s| Value::String(s.to_owned()))
+    .ok_or_else(|| error("fmi2SetString: NULL or non-UTF-8 string")));
 
 macro_rules! getter {
-    ($name:ident, $c_name:literal, $c_type:ty, $type_name:literal, $get:expr) => {
+    ($name:ident, $c_name:literal, $c_type:ty, $type_name:literal, $convert:expr) => {
         /// # Safety
         /// Pointers as the FMI standard requires (`n` elements each).
         pub unsafe fn $name<S: Slave>(
@@ -387,17 +308,11 @@ macro_rules! getter {
         ) -> fmi2Status {
             unsafe {
                 call::<S>(c, $c_name, masks::GET, |instance| {
-                    if n == 0 {
-                        return Ok(());
-                    }
-                    if vr.is_null() || value.is_null() {
-                        return Err((Status::Error, concat!($c_name, ": NULL array").to_string()));
-                    }
-                    let refs = std::slice::from_raw_parts(vr, n);
-                    let out = std::slice::from_raw_parts_mut(value, n);
-                    for (r, o) in refs.iter().zip(out.iter_mut()) {
-                        instance.checked(*r, $type_name, false)?;
-                        *o = $get(instance, *r);
+                    let (refs, _) = arrays($c_name, vr, n, value as *const $c_type)?;
+                    for (k, r) in refs.iter().enumerate() {
+                        let got = instance.get(*r, $type_name)?;
+                        // SAFETY: `value` holds `n` elements (checked non-null by `arrays`).
+                        *value.add(k) = $convert(got);
                     }
                     Ok(())
                 })
@@ -406,17 +321,10 @@ macro_rules! getter {
     };
 }
 
-getter!(get_real, "fmi2GetReal", fmi2Real, "Real", |i: &mut Instance<S>, r| i.slave.get_real(r));
-getter!(get_integer, "fmi2GetInteger", fmi2Integer, "Integer", |i: &mut Instance<S>, r| i
-    .slave
-    .get_integer(r));
-getter!(get_boolean, "fmi2GetBoolean", fmi2Boolean, "Boolean", |i: &mut Instance<S>, r| if i
-    .slave
-    .get_boolean(r)
-{
-    FMI2_TRUE
-} else {
-    FMI2_FALSE
+getter!(get_real, "fmi2GetReal", fmi2Real, "Real", |v: Value| v.as_real().unwrap_or(f64::NAN));
+getter!(get_integer, "fmi2GetInteger", fmi2Integer, "Integer", |v: Value| v.as_integer().unwrap_or(0));
+getter!(get_boolean, "fmi2GetBoolean", fmi2Boolean, "Boolean", |v: Value| {
+    if v.as_boolean().unwrap_or(false) { FMI2_TRUE } else { FMI2_FALSE }
 });
 
 /// fmi2GetString: the strings stay valid until the next call.
@@ -431,24 +339,17 @@ pub unsafe fn get_string<S: Slave>(
 ) -> fmi2Status {
     unsafe {
         call::<S>(c, "fmi2GetString", masks::GET, |instance| {
-            if n == 0 {
-                return Ok(());
-            }
-            if vr.is_null() || value.is_null() {
-                return Err((Status::Error, "fmi2GetString: NULL array".into()));
-            }
-            let refs = std::slice::from_raw_parts(vr, n);
+            let (refs, _) = arrays("fmi2GetString", vr, n, value as *const fmi2String)?;
             let mut strings = Vec::with_capacity(n);
             for r in refs {
-                instance.checked(*r, "String", false)?;
-                strings
-                    .push(CString::new(instance.slave.get_string(*r).replace('\0', " ")).unwrap_or_default());
+                let got = instance.get(*r, "String")?;
+                strings.push(CString::new(got.as_str().unwrap_or("").replace('\0', " ")).unwrap_or_default());
             }
-            let out = std::slice::from_raw_parts_mut(value, n);
-            for (o, s) in out.iter_mut().zip(&strings) {
-                *o = s.as_ptr();
+            for (k, s) in instance.hand_out_strings(strings).iter().enumerate() {
+                // SAFETY: `value` holds `n` elements; the strings live in the instance until the next
+                // fmi2GetString.
+                *value.add(k) = s.as_ptr();
             }
-            instance.strings = strings;
             Ok(())
         })
     }
@@ -472,7 +373,7 @@ pub unsafe fn cancel_step<S: Slave>(c: fmi2Component) -> fmi2Status {
 }
 
 fn unsupported(function: &str) -> Outcome {
-    Err((Status::Error, format!("{function} is not supported by this FMU")))
+    Err(error(format!("{function} is not supported by this FMU")))
 }
 
 /// # Safety
@@ -491,7 +392,8 @@ pub unsafe fn get_real_status<S: Slave>(c: fmi2Component, kind: c_int, value: *m
             if kind != FMI2_LAST_SUCCESSFUL_TIME || value.is_null() {
                 return unsupported("fmi2GetRealStatus with this status kind");
             }
-            *value = instance.time;
+            // SAFETY: non-null and writable per the contract.
+            *value = instance.last_successful_time();
             Ok(())
         })
     }
@@ -519,7 +421,8 @@ pub unsafe fn get_boolean_status<S: Slave>(
             if kind != FMI2_TERMINATED || value.is_null() {
                 return unsupported("fmi2GetBooleanStatus with this status kind");
             }
-            *value = if instance.terminated { FMI2_TRUE } else { FMI2_FALSE };
+            // SAFETY: non-null and writable per the contract.
+            *value = if instance.terminated() { FMI2_TRUE } else { FMI2_FALSE };
             Ok(())
         })
     }
@@ -565,12 +468,7 @@ pub unsafe fn get_directional_derivative<S: Slave>(c: fmi2Component) -> fmi2Stat
     }
 }
 
-/// Whether `state` is an FMU state this instance handed out and has not freed.
-fn issued<S: Slave>(instance: &Instance<S>, state: fmi2FMUstate) -> bool {
-    !state.is_null() && instance.issued_states.contains(&(state as usize))
-}
-
-/// fmi2GetFMUstate: reuses `*state` when it is one of ours (as the standard asks).
+/// fmi2GetFMUstate: reuses `*state` when it is a live state of this instance (as the standard asks).
 ///
 /// # Safety
 /// `state` must be null or point to an fmi2FMUstate.
@@ -578,62 +476,46 @@ pub unsafe fn get_fmu_state<S: Slave>(c: fmi2Component, state: *mut fmi2FMUstate
     unsafe {
         call::<S>(c, "fmi2GetFMUstate", masks::FMU_STATE, |instance| {
             if state.is_null() {
-                return Err((Status::Error, "fmi2GetFMUstate: FMUstate is NULL".into()));
+                return Err(error("fmi2GetFMUstate: FMUstate is NULL"));
             }
-            let saved = instance.save();
-            if issued(instance, *state) {
-                *(*state as *mut SavedState<S>) = saved;
-            } else {
-                let pointer = Box::into_raw(Box::new(saved)) as fmi2FMUstate;
-                instance.issued_states.insert(pointer as usize);
-                *state = pointer;
-            }
+            // SAFETY: non-null, points to the master's fmi2FMUstate; its value is only compared.
+            *state = instance.get_fmu_state(*state);
             Ok(())
         })
     }
 }
 
-/// # Safety
-/// `state` is checked against the states handed out before it is used.
-pub unsafe fn set_fmu_state<S: Slave>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
-    unsafe {
-        call::<S>(c, "fmi2SetFMUstate", masks::FMU_STATE, |instance| {
-            if !issued(instance, state) {
-                return Err((Status::Error, "fmi2SetFMUstate: not an FMU state of this instance".into()));
-            }
-            let saved = &*(state as *const SavedState<S>);
-            // restore() borrows the instance mutably and the saved state immutably: clone the latter.
-            let copy = SavedState::<S> { state: saved.state, time: saved.time, model: saved.model.clone() };
-            instance.restore(&copy)
-        })
-    }
-}
-
-/// fmi2FreeFMUstate. Some masters pass the state itself instead of its address; that is accepted
-/// too (the pointer is recognised among the issued ones, never dereferenced blindly).
+/// fmi2SetFMUstate: the handle is looked up among this instance's states before it is used.
 ///
 /// # Safety
-/// `state` must be null or point to readable memory of pointer size.
+/// `c` as in [`call`]; `state` is only compared as an address.
+pub unsafe fn set_fmu_state<S: Slave>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
+    unsafe { call::<S>(c, "fmi2SetFMUstate", masks::FMU_STATE, |instance| instance.set_fmu_state(state)) }
+}
+
+/// fmi2FreeFMUstate. Some masters pass the state itself instead of its address: a pointer that is the
+/// address of one of this instance's states (live or freed) is taken as the state, and only other
+/// pointers are read as the master's fmi2FMUstate variable.
+///
+/// # Safety
+/// `state` must be null, a state of this instance, or point to readable memory of pointer size.
 pub unsafe fn free_fmu_state<S: Slave>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
     unsafe {
         call::<S>(c, "fmi2FreeFMUstate", masks::FMU_STATE, |instance| {
             if state.is_null() {
                 return Ok(());
             }
-            let direct = state as fmi2FMUstate;
-            let pointer = if issued(instance, direct) {
-                direct
-            } else if (*state).is_null() {
+            if instance.is_fmu_state(state as *const c_void) {
+                return instance.free_fmu_state(state as *const c_void);
+            }
+            // SAFETY: not one of ours, so per the contract the master's fmi2FMUstate variable.
+            let handle = *state;
+            if handle.is_null() {
                 return Ok(());
-            } else if issued(instance, *state) {
-                let p = *state;
-                *state = std::ptr::null_mut();
-                p
-            } else {
-                return Err((Status::Error, "fmi2FreeFMUstate: not an FMU state of this instance".into()));
-            };
-            instance.issued_states.remove(&(pointer as usize));
-            drop(Box::from_raw(pointer as *mut SavedState<S>));
+            }
+            instance.free_fmu_state(handle)?;
+            // SAFETY: as above, writable.
+            *state = std::ptr::null_mut();
             Ok(())
         })
     }
@@ -648,10 +530,14 @@ pub unsafe fn serialized_fmu_state_size<S: Slave>(
 ) -> fmi2Status {
     unsafe {
         call::<S>(c, "fmi2SerializedFMUstateSize", masks::FMU_STATE, |instance| {
-            if !issued(instance, state) || size.is_null() {
-                return Err((Status::Error, "fmi2SerializedFMUstateSize: unknown state or NULL size".into()));
+            if size.is_null() {
+                return Err(error("fmi2SerializedFMUstateSize: size is NULL"));
             }
-            *size = Instance::<S>::serialize(&*(state as *const SavedState<S>)).len();
+            let bytes = instance
+                .serialize_fmu_state(state)
+                .map_err(|p| error(format!("fmi2SerializedFMUstateSize: {}", p.message)))?;
+            // SAFETY: non-null and writable per the contract.
+            *size = bytes.len();
             Ok(())
         })
     }
@@ -667,16 +553,19 @@ pub unsafe fn serialize_fmu_state<S: Slave>(
 ) -> fmi2Status {
     unsafe {
         call::<S>(c, "fmi2SerializeFMUstate", masks::FMU_STATE, |instance| {
-            if !issued(instance, state) || bytes.is_null() {
-                return Err((Status::Error, "fmi2SerializeFMUstate: unknown state or NULL buffer".into()));
+            if bytes.is_null() {
+                return Err(error("fmi2SerializeFMUstate: NULL buffer"));
             }
-            let data = Instance::<S>::serialize(&*(state as *const SavedState<S>));
+            let data = instance
+                .serialize_fmu_state(state)
+                .map_err(|p| error(format!("fmi2SerializeFMUstate: {}", p.message)))?;
             if data.len() != size {
-                return Err((
-                    Status::Error,
-                    format!("fmi2SerializeFMUstate: buffer of {size} bytes, the state has {}", data.len()),
-                ));
+                return Err(error(format!(
+                    "fmi2SerializeFMUstate: buffer of {size} bytes, the state has {}",
+                    data.len()
+                )));
             }
+            // SAFETY: `bytes` is writable for `size` = data.len() bytes, and does not overlap our Vec.
             std::ptr::copy_nonoverlapping(data.as_ptr() as *const c_char, bytes, size);
             Ok(())
         })
@@ -694,18 +583,12 @@ pub unsafe fn deserialize_fmu_state<S: Slave>(
     unsafe {
         call::<S>(c, "fmi2DeSerializeFMUstate", masks::FMU_STATE, |instance| {
             if bytes.is_null() || state.is_null() {
-                return Err((Status::Error, "fmi2DeSerializeFMUstate: NULL argument".into()));
+                return Err(error("fmi2DeSerializeFMUstate: NULL argument"));
             }
+            // SAFETY: readable for `size` bytes per the contract.
             let data = std::slice::from_raw_parts(bytes as *const u8, size);
-            let saved = Instance::<S>::deserialize(data)
-                .map_err(|m| (Status::Error, format!("fmi2DeSerializeFMUstate: {m}")))?;
-            if issued(instance, *state) {
-                *(*state as *mut SavedState<S>) = saved;
-            } else {
-                let pointer = Box::into_raw(Box::new(saved)) as fmi2FMUstate;
-                instance.issued_states.insert(pointer as usize);
-                *state = pointer;
-            }
+            // SAFETY: `state` points to the master's fmi2FMUstate; its value is only compared.
+            *state = instance.deserialize_fmu_state(data, *state)?;
             Ok(())
         })
     }

@@ -1,29 +1,42 @@
-//! One FMU instance: the co-simulation state machine, the master's callbacks and logging, value access
-//! checked against the variable table, stepping and FMU states.
+//! One FMU instance: the co-simulation state machine, the values the master set, stepping and FMU
+//! states.
 //!
-//! The state machine is the one of the FMI 2.0.5 standard for co-simulation (section 4.2.4): every
-//! function has a mask of the states it may be called in, and a call outside it returns fmi2Error
-//! with "illegal call sequence". fmi2Error moves the instance to the Error state (from which only
-//! fmi2Reset, fmi2SetFMUstate, fmi2Terminate, fmi2FreeInstance and the getters help), a panic to Fatal.
+//! The state machine is the one of the FMI 2.0.5 standard for co-simulation (section 4.2.4). Every
+//! FMI function is one method here, run through [`Instance::call`] with the mask of the states it
+//! may be called in; `call` is the one error policy:
+//!
+//! - a call outside its mask is an "illegal call sequence": fmi2Error;
+//! - fmi2Error (from any function) moves the instance to the Error state, from which only
+//!   fmi2Reset, fmi2SetFMUstate, fmi2FreeInstance and the getters help (fmi2Terminate there returns
+//!   fmi2Error quietly, for the masters that call it anyway);
+//! - fmi2Discard comes only from fmi2DoStep, when the model cannot go on: the instance is then in
+//!   StepFailed with fmi2Terminated true and fmi2LastSuccessfulTime where the model stopped;
+//! - a panic is caught and moves the instance to Fatal (only fmi2FreeInstance is left).
+//!
+//! Every problem's message goes to the master's logger. The asynchronous states of the standard
+//! (StepInProgress, StepCanceled) do not exist here: fmi2DoStep returns when the step is done.
 
-use super::types::{Status, fmi2CallbackFunctions};
-use super::variables::{Kind, ValueRef, Variable};
-use super::{Log, LogCategory, Slave};
-use std::collections::HashSet;
-use std::ffi::CString;
+use super::fmu_states::{self, FmuStates, Freed};
+use super::logger::{Logger, capture_panics};
+use super::types::Status;
+use super::values::{Value, Values};
+use super::variables::{ValueRef, Variable};
+use super::{LogCategory, Slave, StepFailure};
+use serde::{Deserialize, Serialize};
+use std::collections::{BTreeMap, HashSet};
+use std::ffi::{CString, c_void};
 use std::path::PathBuf;
 
 /// Co-simulation states (as bits, so that masks can be made of them).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum State {
     Instantiated = 1 << 0,
     InitializationMode = 1 << 1,
     StepComplete = 1 << 2,
     StepFailed = 1 << 3,
-    StepCanceled = 1 << 4,
-    Terminated = 1 << 5,
-    Error = 1 << 6,
-    Fatal = 1 << 7,
+    Terminated = 1 << 4,
+    Error = 1 << 5,
+    Fatal = 1 << 6,
 }
 
 /// A set of states.
@@ -39,240 +52,142 @@ const fn mask(states: &[State]) -> Mask {
     m
 }
 
-use State::{
-    Error as ErrorState, InitializationMode, Instantiated, StepCanceled, StepComplete, StepFailed, Terminated,
-};
+use State::{Error as ErrorState, InitializationMode, Instantiated, StepComplete, StepFailed, Terminated};
 
-/// The allowed states of each function (FMI 2.0.5, table of section 4.2.4).
+/// The allowed states of each function (FMI 2.0.5, the table of section 4.2.4, without the
+/// asynchronous states).
 pub mod masks {
     use super::*;
-    pub const SET_DEBUG_LOGGING: Mask = mask(&[
-        Instantiated,
-        InitializationMode,
-        StepComplete,
-        StepFailed,
-        StepCanceled,
-        Terminated,
-        ErrorState,
-    ]);
+    pub const SET_DEBUG_LOGGING: Mask =
+        mask(&[Instantiated, InitializationMode, StepComplete, StepFailed, Terminated, ErrorState]);
     pub const SETUP_EXPERIMENT: Mask = mask(&[Instantiated]);
     pub const ENTER_INITIALIZATION_MODE: Mask = mask(&[Instantiated]);
     pub const EXIT_INITIALIZATION_MODE: Mask = mask(&[InitializationMode]);
-    pub const TERMINATE: Mask = mask(&[StepComplete, StepFailed, StepCanceled]);
-    pub const RESET: Mask = mask(&[
-        Instantiated,
-        InitializationMode,
-        StepComplete,
-        StepFailed,
-        StepCanceled,
-        Terminated,
-        ErrorState,
-    ]);
-    pub const GET: Mask =
-        mask(&[InitializationMode, StepComplete, StepFailed, StepCanceled, Terminated, ErrorState]);
+    pub const TERMINATE: Mask = mask(&[StepComplete, StepFailed]);
+    pub const RESET: Mask = SET_DEBUG_LOGGING;
+    pub const GET: Mask = mask(&[InitializationMode, StepComplete, StepFailed, Terminated, ErrorState]);
     pub const SET: Mask = mask(&[Instantiated, InitializationMode, StepComplete]);
-    pub const FMU_STATE: Mask = mask(&[
-        Instantiated,
-        InitializationMode,
-        StepComplete,
-        StepFailed,
-        StepCanceled,
-        Terminated,
-        ErrorState,
-    ]);
-    pub const DIRECTIONAL_DERIVATIVE: Mask =
-        mask(&[InitializationMode, StepComplete, StepFailed, StepCanceled, Terminated, ErrorState]);
-    pub const SET_INPUT_DERIVATIVES: Mask = mask(&[Instantiated, InitializationMode, StepComplete]);
-    pub const GET_OUTPUT_DERIVATIVES: Mask =
-        mask(&[StepComplete, StepFailed, StepCanceled, Terminated, ErrorState]);
+    pub const FMU_STATE: Mask = SET_DEBUG_LOGGING;
+    pub const DIRECTIONAL_DERIVATIVE: Mask = GET;
+    pub const SET_INPUT_DERIVATIVES: Mask = SET;
+    pub const GET_OUTPUT_DERIVATIVES: Mask = mask(&[StepComplete, StepFailed, Terminated, ErrorState]);
     pub const DO_STEP: Mask = mask(&[StepComplete]);
-    pub const CANCEL_STEP: Mask = 0; // never: steps are synchronous
-    pub const GET_STATUS: Mask = mask(&[StepComplete, StepFailed, StepCanceled, Terminated]);
+    /// Only in StepInProgress, which a synchronous step never leaves the instance in.
+    pub const CANCEL_STEP: Mask = 0;
+    pub const GET_STATUS: Mask = mask(&[StepComplete, StepFailed, Terminated]);
 }
 
-/// A saved FMU state: the instance's clock and the model's own state.
-pub struct SavedState<S: Slave> {
-    pub state: State,
-    pub time: f64,
-    pub model: S::State,
+/// Why a call did not return fmi2OK: its status and the message for the master's logger.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Problem {
+    pub status: Status,
+    pub message: String,
 }
 
-/// The master's logger, behind [`Log`].
-pub struct Logger {
-    pub instance_name: CString,
-    pub callbacks: fmi2CallbackFunctions,
-    pub logging_on: bool,
-    /// Categories enabled by fmi2SetDebugLogging (all when logging is on and none were named).
-    pub enabled: Option<HashSet<&'static str>>,
+/// The result of a call.
+pub type Outcome<T = ()> = Result<T, Problem>;
+
+/// An fmi2Error with its message.
+pub fn error(message: impl Into<String>) -> Problem {
+    Problem { status: Status::Error, message: message.into() }
 }
 
-impl Logger {
-    fn category_enabled(&self, category: LogCategory) -> bool {
-        // Errors and warnings always reach the master; the rest only with debug logging.
-        if matches!(category, LogCategory::Error | LogCategory::Warning) {
-            return true;
-        }
-        self.logging_on && self.enabled.as_ref().is_none_or(|set| set.contains(category.name()))
-    }
-
-    /// Sends `message` to the master's logger through a "%s" format, `#` escaped as `##`.
-    pub fn send(&self, status: Status, category: LogCategory, message: &str) {
-        if !self.category_enabled(category) {
-            return;
-        }
-        let Some(logger) = self.callbacks.logger else { return };
-        let escaped = message.replace('#', "##").replace('\0', " ");
-        let (Ok(text), Ok(name)) = (CString::new(escaped), CString::new(category.name())) else { return };
-        // SAFETY: the master's logger takes (environment, instance name, status, category, format, ...);
-        // every string is NUL-terminated and lives through the call; "%s" consumes exactly one argument.
-        unsafe {
-            logger(
-                self.callbacks.component_environment,
-                self.instance_name.as_ptr(),
-                status.code(),
-                name.as_ptr(),
-                c"%s".as_ptr(),
-                text.as_ptr(),
-            );
-        }
-    }
-}
-
-impl Log for Logger {
-    fn log(&mut self, category: LogCategory, message: &str) {
-        let status = match category {
-            LogCategory::Error => Status::Error,
-            LogCategory::Warning => Status::Warning,
-            _ => Status::Ok,
-        };
-        self.send(status, category, message);
-    }
+/// Everything fmi2GetFMUstate saves: the instance's clock and state, the values set, the model's
+/// state.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct SavedState<M> {
+    state: State,
+    time: f64,
+    start_time: f64,
+    stop_time: Option<f64>,
+    terminated: bool,
+    last_successful_time: f64,
+    values: BTreeMap<ValueRef, Value>,
+    model: M,
 }
 
 /// One instance of the FMU.
 pub struct Instance<S: Slave> {
-    pub logger: Logger,
-    pub state: State,
-    pub resources: Option<PathBuf>,
-    pub slave: S,
-    pub time: f64,
-    pub start_time: f64,
-    pub stop_time: Option<f64>,
+    logger: Logger,
+    state: State,
+    resources: Option<PathBuf>,
+    slave: S,
+    values: Values,
+    time: f64,
+    start_time: f64,
+    stop_time: Option<f64>,
+    /// fmi2Terminated: the model cannot go on (after a Discard, or fmi2Terminate).
+    terminated: bool,
+    /// fmi2LastSuccessfulTime.
+    last_successful_time: f64,
     /// The strings handed out by the last fmi2GetString (valid until the next call).
-    pub strings: Vec<CString>,
-    /// FMU state pointers issued by fmi2GetFMUstate and not yet freed.
-    pub issued_states: HashSet<usize>,
-    pub terminated: bool,
-}
-
-/// The result of a call: a status, and a message for the logger when it is not OK.
-pub type Outcome = Result<(), (Status, String)>;
-
-fn error(message: impl Into<String>) -> (Status, String) {
-    (Status::Error, message.into())
+    strings: Vec<CString>,
+    fmu_states: FmuStates<SavedState<S::State>>,
 }
 
 impl<S: Slave> Instance<S> {
-    pub fn new(logger: Logger, resources: Option<PathBuf>) -> Result<Instance<S>, String> {
-        let slave = S::instantiate(resources.clone())?;
-        Ok(Instance {
+    pub fn new(logger: Logger, resources: Option<PathBuf>) -> Instance<S> {
+        Instance {
             logger,
             state: State::Instantiated,
+            slave: S::instantiate(resources.clone()),
             resources,
-            slave,
+            values: Values::new(S::variables()),
             time: 0.0,
             start_time: 0.0,
             stop_time: None,
-            strings: Vec::new(),
-            issued_states: HashSet::new(),
             terminated: false,
-        })
+            last_successful_time: 0.0,
+            strings: Vec::new(),
+            fmu_states: FmuStates::default(),
+        }
     }
 
-    /// Checks that `function` may be called now.
-    pub fn allowed(&self, function: &str, mask: Mask) -> Outcome {
-        if mask & self.state as u32 != 0 {
-            Ok(())
-        } else {
+    pub fn state(&self) -> State {
+        self.state
+    }
+
+    /// Runs one FMI function: checks that it may be called in the current state, runs `body` with
+    /// panics caught, logs what went wrong and applies the error policy of the module doc.
+    pub fn call(&mut self, function: &str, mask: Mask, body: impl FnOnce(&mut Self) -> Outcome) -> Status {
+        if self.state == State::Fatal {
+            return Status::Fatal;
+        }
+        self.logger.send(Status::Ok, LogCategory::Calls, function);
+        let outcome = if mask & self.state as u32 == 0 {
             Err(error(format!("{function}: illegal call sequence (called in state {:?})", self.state)))
-        }
-    }
-
-    fn variable(vr: ValueRef) -> Option<&'static Variable> {
-        S::variables().iter().find(|v| v.value_reference == vr)
-    }
-
-    /// The variable behind `vr`, checked for its type and, when `setting`, for the current state.
-    pub fn checked(
-        &self,
-        vr: ValueRef,
-        type_name: &str,
-        setting: bool,
-    ) -> Result<&'static Variable, (Status, String)> {
-        let variable = Self::variable(vr)
-            .ok_or_else(|| error(format!("no {type_name} variable with value reference {vr}")))?;
-        if variable.kind.type_name() != type_name {
-            return Err(error(format!(
-                "{} (value reference {vr}) is a {}, not a {type_name}",
-                variable.name,
-                variable.kind.type_name()
-            )));
-        }
-        if setting {
-            let ok = match self.state {
-                State::Instantiated | State::InitializationMode => variable.settable_before_start(),
-                State::StepComplete => variable.settable_while_stepping(),
-                _ => false,
-            };
-            if !ok {
-                return Err(error(format!(
-                    "{} ({} {}) cannot be set in state {:?}",
-                    variable.name,
-                    variable.variability.name(),
-                    variable.causality.name(),
-                    self.state
-                )));
+        } else {
+            match capture_panics(|| body(&mut *self)) {
+                Ok(outcome) => outcome,
+                Err(panic) => Err(Problem {
+                    status: Status::Fatal,
+                    message: format!("{function}: internal error (a bug; please report it): {panic}"),
+                }),
             }
+        };
+        let Err(problem) = outcome else { return Status::Ok };
+        let category =
+            if problem.status >= Status::Error { LogCategory::Error } else { LogCategory::Warning };
+        self.logger.send(problem.status, category, &problem.message);
+        match problem.status {
+            Status::Error => self.state = State::Error,
+            Status::Fatal => self.state = State::Fatal,
+            _ => {}
         }
-        Ok(variable)
+        problem.status
     }
 
-    pub fn set_real(&mut self, vr: ValueRef, value: f64) -> Outcome {
-        let variable = self.checked(vr, "Real", true)?;
-        if !value.is_finite() {
-            return Err(error(format!("{} must be finite, got {value}", variable.name)));
+    pub fn set_debug_logging(&mut self, logging_on: bool, categories: &[&str]) -> Outcome {
+        let mut enabled = HashSet::new();
+        for name in categories {
+            let category = LogCategory::ALL
+                .into_iter()
+                .find(|c| c.name() == *name)
+                .ok_or_else(|| error(format!("fmi2SetDebugLogging: unknown log category \"{name}\"")))?;
+            enabled.insert(category.name());
         }
-        if let Kind::Real { min, max, .. } = variable.kind
-            && (min.is_some_and(|m| value < m) || max.is_some_and(|m| value > m))
-        {
-            return Err(error(format!(
-                "{} = {value} is out of its range [{}, {}]",
-                variable.name,
-                min.map_or("-inf".into(), |m| m.to_string()),
-                max.map_or("inf".into(), |m| m.to_string())
-            )));
-        }
-        self.slave.set_real(vr, value).map_err(|m| error(format!("{}: {m}", variable.name)))
-    }
-
-    pub fn set_integer(&mut self, vr: ValueRef, value: i32) -> Outcome {
-        let variable = self.checked(vr, "Integer", true)?;
-        if let Kind::Integer { min, max, .. } = variable.kind
-            && (min.is_some_and(|m| value < m) || max.is_some_and(|m| value > m))
-        {
-            return Err(error(format!("{} = {value} is out of its range", variable.name)));
-        }
-        self.slave.set_integer(vr, value).map_err(|m| error(format!("{}: {m}", variable.name)))
-    }
-
-    pub fn set_boolean(&mut self, vr: ValueRef, value: bool) -> Outcome {
-        let variable = self.checked(vr, "Boolean", true)?;
-        self.slave.set_boolean(vr, value).map_err(|m| error(format!("{}: {m}", variable.name)))
-    }
-
-    pub fn set_string(&mut self, vr: ValueRef, value: &str) -> Outcome {
-        let variable = self.checked(vr, "String", true)?;
-        self.slave.set_string(vr, value).map_err(|m| error(format!("{}: {m}", variable.name)))
+        self.logger.set_debug_logging(logging_on, enabled);
+        Ok(())
     }
 
     pub fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> Outcome {
@@ -283,16 +198,96 @@ impl<S: Slave> Instance<S> {
         }
         self.start_time = start_time;
         self.time = start_time;
+        self.last_successful_time = start_time;
         self.stop_time = stop_time;
+        Ok(())
+    }
+
+    pub fn enter_initialization_mode(&mut self) -> Outcome {
+        self.state = State::InitializationMode;
         Ok(())
     }
 
     pub fn exit_initialization_mode(&mut self) -> Outcome {
         self.slave
-            .initialize(self.start_time, &mut self.logger)
-            .map_err(|m| error(format!("initialization failed: {m}")))?;
+            .initialize(&self.values, self.start_time, &mut self.logger)
+            .map_err(|m| error(format!("fmi2ExitInitializationMode: {m}")))?;
         self.time = self.start_time;
+        self.last_successful_time = self.start_time;
+        self.state = State::StepComplete;
         Ok(())
+    }
+
+    pub fn terminate(&mut self) -> Outcome {
+        self.state = State::Terminated;
+        self.terminated = true;
+        Ok(())
+    }
+
+    /// fmi2Reset: back to the state right after fmi2Instantiate, every value at its start. FMU states
+    /// handed out stay valid.
+    pub fn reset(&mut self) -> Outcome {
+        self.slave = S::instantiate(self.resources.clone());
+        self.values = Values::new(S::variables());
+        self.state = State::Instantiated;
+        self.time = 0.0;
+        self.start_time = 0.0;
+        self.stop_time = None;
+        self.terminated = false;
+        self.last_successful_time = 0.0;
+        Ok(())
+    }
+
+    fn variable(vr: ValueRef, type_name: &str) -> Outcome<&'static Variable> {
+        let variable = S::variables()
+            .iter()
+            .find(|v| v.value_reference == vr)
+            .ok_or_else(|| error(format!("no {type_name} variable with value reference {vr}")))?;
+        if variable.kind.type_name() != type_name {
+            return Err(error(format!(
+                "{} (value reference {vr}) is a {}, not a {type_name}",
+                variable.name,
+                variable.kind.type_name()
+            )));
+        }
+        Ok(variable)
+    }
+
+    /// fmi2Set*: one value, checked for the state it may be set in and by [`Values::check`].
+    pub fn set(&mut self, vr: ValueRef, value: Value) -> Outcome {
+        let variable = Self::variable(vr, value.type_name())?;
+        let settable = match self.state {
+            State::Instantiated | State::InitializationMode => variable.settable_before_start(),
+            State::StepComplete => variable.settable_while_stepping(),
+            _ => false,
+        };
+        if !settable {
+            return Err(error(format!(
+                "{} ({} {}) cannot be set in state {:?}",
+                variable.name,
+                variable.variability.name(),
+                variable.causality.name(),
+                self.state
+            )));
+        }
+        Values::check(variable, &value, S::check).map_err(error)?;
+        self.values.set(vr, value);
+        Ok(())
+    }
+
+    /// fmi2Get*: the model's value, or the value set, or the start value.
+    pub fn get(&self, vr: ValueRef, type_name: &str) -> Outcome<Value> {
+        Self::variable(vr, type_name)?;
+        self.slave
+            .get(&self.values, vr)
+            .or_else(|| self.values.value(vr))
+            .ok_or_else(|| error(format!("value reference {vr} has no value yet")))
+    }
+
+    /// Keeps the strings of one fmi2GetString until the next; returns pointers to them.
+    pub fn hand_out_strings(&mut self, strings: Vec<CString>) -> &[CString] {
+        self.strings = strings;
+        &self.strings
     }
 
     pub fn do_step(&mut self, current: f64, step: f64) -> Outcome {
@@ -314,80 +309,136 @@ impl<S: Slave> Instance<S> {
                 current + step
             )));
         }
-        match self.slave.do_step(self.time, step, &mut self.logger) {
+        match self.slave.do_step(&self.values, self.time, step, &mut self.logger) {
             Ok(()) => {
                 // t = tc + h, not an accumulated sum.
                 self.time = current + step;
+                self.last_successful_time = self.time;
                 Ok(())
             }
-            Err(failure) => Err(error(format!("fmi2DoStep failed at t = {}: {}", self.time, failure.0))),
+            Err(StepFailure::Refused(reason)) => {
+                Err(error(format!("fmi2DoStep from t = {} s refused: {reason}", self.time)))
+            }
+            Err(StepFailure::Ended { reached_s, reason }) => {
+                self.time = reached_s;
+                self.last_successful_time = reached_s;
+                self.terminated = true;
+                self.state = State::StepFailed;
+                Err(Problem {
+                    status: Status::Discard,
+                    message: format!(
+                        "fmi2DoStep: the simulation ends at t = {reached_s} s (the outputs there are valid): {reason}"
+                    ),
+                })
+            }
         }
     }
 
-    pub fn save(&self) -> SavedState<S> {
-        SavedState { state: self.state, time: self.time, model: self.slave.save() }
+    /// fmi2GetRealStatus(fmi2LastSuccessfulTime).
+    pub fn last_successful_time(&self) -> f64 {
+        self.last_successful_time
     }
 
-    pub fn restore(&mut self, saved: &SavedState<S>) -> Outcome {
-        self.slave.restore(&saved.model).map_err(|m| error(format!("fmi2SetFMUstate: {m}")))?;
-        self.time = saved.time;
+    /// fmi2GetBooleanStatus(fmi2Terminated).
+    pub fn terminated(&self) -> bool {
+        self.terminated
+    }
+
+    fn save(&self) -> SavedState<S::State> {
+        SavedState {
+            state: self.state,
+            time: self.time,
+            start_time: self.start_time,
+            stop_time: self.stop_time,
+            terminated: self.terminated,
+            last_successful_time: self.last_successful_time,
+            values: self.values.set_values().clone(),
+            model: self.slave.save(),
+        }
+    }
+
+    /// The clock and values of a saved state, checked by the rules that setting them obeys.
+    fn checked_values(saved: &SavedState<S::State>) -> Result<Values, String> {
+        let times = [saved.time, saved.start_time, saved.last_successful_time];
+        if times.iter().any(|t| !t.is_finite())
+            || saved.stop_time.is_some_and(|stop| !stop.is_finite() || stop < saved.start_time)
+            || saved.time < saved.start_time
+        {
+            return Err(format!(
+                "the saved clock is not valid (time {}, start {}, stop {:?}, last successful {})",
+                saved.time, saved.start_time, saved.stop_time, saved.last_successful_time
+            ));
+        }
+        if saved.state == State::Fatal {
+            return Err("the saved instance state is Fatal".into());
+        }
+        Values::restored(S::variables(), saved.values.clone(), S::check)
+    }
+
+    /// fmi2GetFMUstate: saves into `reuse` when it is a live state of this instance (as the standard
+    /// asks), else into a new one; returns its handle.
+    pub fn get_fmu_state(&mut self, reuse: *const c_void) -> *mut c_void {
+        let saved = self.save();
+        self.fmu_states.store(reuse, saved)
+    }
+
+    /// fmi2SetFMUstate. All or nothing: a state that does not pass its checks leaves the instance as
+    /// it was.
+    pub fn set_fmu_state(&mut self, handle: *const c_void) -> Outcome {
+        let saved = self
+            .fmu_states
+            .get(handle)
+            .ok_or_else(|| error("fmi2SetFMUstate: not an FMU state of this instance"))?
+            .clone();
+        let values = Self::checked_values(&saved).map_err(|m| error(format!("fmi2SetFMUstate: {m}")))?;
+        self.slave
+            .restore(&values, saved.time, &saved.model, &mut self.logger)
+            .map_err(|m| error(format!("fmi2SetFMUstate: {m}")))?;
+        self.values = values;
         self.state = saved.state;
+        self.time = saved.time;
+        self.start_time = saved.start_time;
+        self.stop_time = saved.stop_time;
+        self.terminated = saved.terminated;
+        self.last_successful_time = saved.last_successful_time;
         Ok(())
     }
 
-    /// Bytes of a saved state: magic, format version, time, state, length, the model's bytes.
-    pub fn serialize(saved: &SavedState<S>) -> Vec<u8> {
-        let model = S::serialize(&saved.model);
-        let mut bytes = Vec::with_capacity(model.len() + 32);
-        bytes.extend_from_slice(MAGIC);
-        bytes.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
-        bytes.extend_from_slice(&saved.time.to_le_bytes());
-        bytes.extend_from_slice(&(saved.state as u32).to_le_bytes());
-        bytes.extend_from_slice(&(model.len() as u64).to_le_bytes());
-        bytes.extend_from_slice(&model);
-        bytes
+    /// Whether `pointer` is the address of one of this instance's FMU states, live or freed
+    /// (compared as an address, never read).
+    pub fn is_fmu_state(&self, pointer: *const c_void) -> bool {
+        self.fmu_states.is_ours(pointer)
     }
 
-    pub fn deserialize(bytes: &[u8]) -> Result<SavedState<S>, String> {
-        let header = MAGIC.len() + 4 + 8 + 4 + 8;
-        if bytes.len() < header || &bytes[..MAGIC.len()] != MAGIC {
-            return Err("not a serialized rubsim FMU state".into());
+    /// fmi2FreeFMUstate of a handle.
+    pub fn free_fmu_state(&mut self, handle: *const c_void) -> Outcome {
+        match self.fmu_states.free(handle) {
+            Freed::Live => Ok(()),
+            Freed::Already => {
+                self.logger.send(
+                    Status::Ok,
+                    LogCategory::Events,
+                    "fmi2FreeFMUstate: that state was freed before",
+                );
+                Ok(())
+            }
+            Freed::Unknown => Err(error("fmi2FreeFMUstate: not an FMU state of this instance")),
         }
-        let mut at = MAGIC.len();
-        let mut take = |n: usize| {
-            let slice = &bytes[at..at + n];
-            at += n;
-            slice
-        };
-        let version = u32::from_le_bytes(take(4).try_into().expect("4 bytes"));
-        if version != FORMAT_VERSION {
-            return Err(format!("serialized state format {version}, this FMU reads {FORMAT_VERSION}"));
-        }
-        let time = f64::from_le_bytes(take(8).try_into().expect("8 bytes"));
-        let state_bits = u32::from_le_bytes(take(4).try_into().expect("4 bytes"));
-        let length = u64::from_le_bytes(take(8).try_into().expect("8 bytes")) as usize;
-        if bytes.len() != header + length {
-            return Err(format!(
-                "serialized state has {} bytes, its header says {}",
-                bytes.len(),
-                header + length
-            ));
-        }
-        let state = [
-            Instantiated,
-            InitializationMode,
-            StepComplete,
-            StepFailed,
-            StepCanceled,
-            Terminated,
-            ErrorState,
-        ]
-        .into_iter()
-        .find(|s| *s as u32 == state_bits)
-        .ok_or("serialized state has an unknown instance state")?;
-        Ok(SavedState { state, time, model: S::deserialize(&bytes[header..])? })
+    }
+
+    /// fmi2SerializeFMUstate's bytes.
+    pub fn serialize_fmu_state(&self, handle: *const c_void) -> Outcome<Vec<u8>> {
+        let saved = self.fmu_states.get(handle).ok_or_else(|| error("not an FMU state of this instance"))?;
+        Ok(fmu_states::serialize(saved))
+    }
+
+    /// fmi2DeSerializeFMUstate: into `reuse` when it is a live state of this instance, else a new
+    /// one; returns its handle. The clock and values are checked here already; the model's state
+    /// when it is restored.
+    pub fn deserialize_fmu_state(&mut self, bytes: &[u8], reuse: *const c_void) -> Outcome<*mut c_void> {
+        let fail = |m: String| error(format!("fmi2DeSerializeFMUstate: {m}"));
+        let saved: SavedState<S::State> = fmu_states::deserialize(bytes).map_err(fail)?;
+        Self::checked_values(&saved).map_err(fail)?;
+        Ok(self.fmu_states.store(reuse, saved))
     }
 }
-
-const MAGIC: &[u8] = b"RUBSIM-FMU-STATE";
-const FORMAT_VERSION: u32 = 1;

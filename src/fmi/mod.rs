@@ -1,26 +1,36 @@
 //! An FMI 2.0 Co-Simulation layer that knows nothing of rotors.
 //!
-//! A model plugs in through the [`Slave`] trait: its variable table ([`variables`]), how to set and
-//! get values, how to start, step and reset, and how to save and restore its state. This module does
-//! the rest, after the FMI 2.0.5 standard and the way the Reference FMUs (modelica/Reference-FMUs) do
-//! it:
+//! A model plugs in through the [`Slave`] trait: its variable table ([`variables`]), how to start,
+//! step and read it, and how to save and restore its state. This module does the rest, after the
+//! FMI 2.0.5 standard and the way the Reference FMUs (modelica/Reference-FMUs) do it:
 //!
-//! - [`instance`]: one FMU instance — the state machine of the co-simulation interface with a mask of
-//!   allowed states per function ("illegal call sequence" otherwise), the master's callbacks, logging
-//!   by category, the FMU states handed out, the strings returned by fmi2GetString;
-//! - [`ffi`]: the 34 C functions, each checking its pointers and catching panics so that none crosses
-//!   the C ABI (a panic turns the instance to fmi2Fatal), generated for a concrete model by
-//!   [`export_fmi2!`](crate::export_fmi2);
+//! - [`instance`]: one FMU instance — the co-simulation state machine, each transition a method
+//!   with the states it may be called in, and the one error policy ([`instance::Instance::call`]);
+//! - [`values`]: the values the master set, checked against the variable table by one rule, on
+//!   fmi2Set* and when a saved state is restored;
+//! - [`fmu_states`]: the FMU states handed to the master, recognised by address without ever
+//!   dereferencing a pointer that is not a live one, and their serialized form (serde, versioned,
+//!   checksummed);
+//! - [`logger`]: the master's logger, and the panic hook that sends a panic's message there instead
+//!   of to stderr;
+//! - [`ffi`]: the 34 C functions, each checking its pointers and calling one instance method inside
+//!   `catch_unwind`, generated for a concrete model by [`export_fmi2!`](crate::export_fmi2);
 //! - [`model_description`]: `modelDescription.xml` written from the same variable table, so the two
 //!   can never drift;
 //! - [`types`]: the C types of fmi2TypesPlatform.h and fmi2FunctionTypes.h.
 
 pub mod ffi;
+pub mod fmu_states;
 pub mod instance;
+pub mod logger;
 pub mod model_description;
 pub mod types;
+pub mod values;
 pub mod variables;
 
+use serde::Serialize;
+use serde::de::DeserializeOwned;
+use values::{Value, Values};
 use variables::{Unit, ValueRef, Variable};
 
 /// Categories of log messages, declared in the model description.
@@ -28,7 +38,7 @@ use variables::{Unit, ValueRef, Variable};
 pub enum LogCategory {
     /// Illegal call sequences, invalid arguments, failed steps (always logged).
     Error,
-    /// Warnings.
+    /// Warnings (always logged).
     Warning,
     /// Calls and their arguments (only with debug logging on).
     Calls,
@@ -79,41 +89,65 @@ pub struct ModelInfo {
     pub step_size: f64,
 }
 
-/// A step that did not complete.
+/// A communication step that did not complete.
 #[derive(Debug, Clone, PartialEq)]
-pub struct StepFailure(pub String);
+pub enum StepFailure {
+    /// Nothing was done and the model is as it was (the request cannot be carried out): fmi2Error.
+    Refused(String),
+    /// The model got as far as `reached_s` and cannot go on; its state there is sound (the outputs
+    /// read there are valid): fmi2Discard, with fmi2Terminated reported true and
+    /// fmi2LastSuccessfulTime = `reached_s`, so that masters end the simulation there.
+    Ended { reached_s: f64, reason: String },
+}
 
 /// A model served as an FMI 2.0 co-simulation slave.
 ///
-/// Values are exchanged by value reference; the instance has already checked that the reference
-/// exists, has the right type, and may be set in the current state (causality and variability).
+/// The instance keeps the values the master set ([`Values`]) and checks each one (its type,
+/// range, the state it may be set in, and [`Slave::check`]) before the model sees it; the model
+/// reads them when it starts and steps.
 pub trait Slave: Sized + Send {
-    /// Saved state for fmi2GetFMUstate.
-    type State: Clone + Send;
+    /// What fmi2GetFMUstate saves besides the instance's clock and the values: the model's
+    /// evolving state. Serialized through serde.
+    type State: Clone + Send + Serialize + DeserializeOwned;
 
     fn info() -> &'static ModelInfo;
     fn variables() -> &'static [Variable];
     fn units() -> &'static [Unit];
 
     /// A fresh model; `resources` is the FMU's resources directory, if the master gave one.
-    fn instantiate(resources: Option<std::path::PathBuf>) -> Result<Self, String>;
+    fn instantiate(resources: Option<std::path::PathBuf>) -> Self;
 
-    fn set_real(&mut self, vr: ValueRef, value: f64) -> Result<(), String>;
-    fn set_integer(&mut self, vr: ValueRef, value: i32) -> Result<(), String>;
-    fn set_boolean(&mut self, vr: ValueRef, value: bool) -> Result<(), String>;
-    fn set_string(&mut self, vr: ValueRef, value: &str) -> Result<(), String>;
-    fn get_real(&self, vr: ValueRef) -> f64;
-    fn get_integer(&self, vr: ValueRef) -> i32;
-    fn get_boolean(&self, vr: ValueRef) -> bool;
-    fn get_string(&self, vr: ValueRef) -> String;
+    /// The model's own rule for a value, beyond the type and range the table gives (on set and on
+    /// restore alike).
+    fn check(_vr: ValueRef, _value: &Value) -> Result<(), String> {
+        Ok(())
+    }
 
-    /// Leaves initialization mode at `start_time`: build what the parameters describe.
-    fn initialize(&mut self, start_time: f64, log: &mut dyn Log) -> Result<(), String>;
+    /// Leaves initialization mode at `start_time`: build what the values describe.
+    fn initialize(&mut self, values: &Values, start_time: f64, log: &mut dyn Log) -> Result<(), String>;
+
     /// Advances from `time` to `time + step` (the instance checked both).
-    fn do_step(&mut self, time: f64, step: f64, log: &mut dyn Log) -> Result<(), StepFailure>;
+    fn do_step(
+        &mut self,
+        values: &Values,
+        time: f64,
+        step: f64,
+        log: &mut dyn Log,
+    ) -> Result<(), StepFailure>;
+
+    /// The value of an output, or of a parameter as the built model uses it; `None` leaves it to the
+    /// instance (the value set, or the start value).
+    fn get(&self, values: &Values, vr: ValueRef) -> Option<Value>;
 
     fn save(&self) -> Self::State;
-    fn restore(&mut self, state: &Self::State) -> Result<(), String>;
-    fn serialize(state: &Self::State) -> Vec<u8>;
-    fn deserialize(bytes: &[u8]) -> Result<Self::State, String>;
+
+    /// Restores a saved state that came with `values` at `time` (both already checked). All or
+    /// nothing: on an error the model is as it was.
+    fn restore(
+        &mut self,
+        values: &Values,
+        time: f64,
+        state: &Self::State,
+        log: &mut dyn Log,
+    ) -> Result<(), String>;
 }

@@ -1,8 +1,15 @@
-//! The FMU's variables: the one table from which `modelDescription.xml` is written and against which
-//! every get and set is checked. Value references are the constants below; [`super::RotorSlave`]
-//! matches on the same constants.
+//! The FMU's variables: the one table from which `modelDescription.xml` is written, against which
+//! every get and set is checked, and which says what each parameter is in the rotor file.
+//!
+//! A parameter bound to a rotor-file key ([`Binding::Key`]) takes its start value from the default
+//! rotor and its range from [`crate::config::limits`]; when the master sets it, the value is applied
+//! to the rotor file by the same path as `--set key=value` and validated by the same rules, and it
+//! reads back from the configuration in use. So the FMU has no validity rule and no default of its
+//! own for them.
 
+use crate::config::{RotorConfig, limits};
 use crate::fmi::variables::{Causality, Kind, Unit, ValueRef, Variability, Variable};
+use std::sync::LazyLock;
 
 // Inputs.
 pub const LPR_SPEED: ValueRef = 0;
@@ -44,293 +51,419 @@ pub const WATCHED: [&str; 6] = ["D1", "D2", "D3", "D4", "rub_lpr", "rub_hpr"];
 /// The default LPR speed: 5600 rpm (continuous rub on the default rotor), rad/s.
 pub const DEFAULT_LPR_SPEED: f64 = 5600.0 * std::f64::consts::PI / 30.0;
 
-const fn real(start: f64, unit: &'static str, display: Option<&'static str>) -> Kind {
-    Kind::Real { start: Some(start), unit: Some(unit), display_unit: display, min: None, max: None }
+/// The largest internal step, s: its default, and its range (below 1e-7 s a DoStep of the default
+/// 1e-4 s would take a thousand substeps; above 1e-3 s a step no longer resolves the contact).
+pub const TIME_STEP_START_S: f64 = 2e-5;
+
+/// Steps a single fmi2DoStep may take: at most 10 million internal steps (over a minute of work on
+/// the default rotor); a longer communication step is refused, with a message.
+pub const MAX_SUBSTEPS: f64 = 1e7;
+
+/// What a parameter stands for.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Binding {
+    /// Kept by the FMU itself: inputs, outputs, and the parameters of the FMU alone.
+    Own,
+    /// A rotor-file key (`rub.friction_coefficient`): applied like `--set key=value` when set, read
+    /// back from the configuration in use.
+    Key(&'static str),
+    /// A Boolean standing for the two values of a rotor-file key.
+    Choice { key: &'static str, when_true: &'static str, when_false: &'static str },
 }
 
-const fn bounded(start: f64, unit: Option<&'static str>, min: f64, max: f64) -> Kind {
-    Kind::Real { start: Some(start), unit, display_unit: None, min: Some(min), max: Some(max) }
+/// One variable and what it stands for.
+#[derive(Debug, Clone, Copy)]
+pub struct Entry {
+    pub variable: Variable,
+    pub binding: Binding,
 }
 
-const fn output(unit: &'static str, display: Option<&'static str>) -> Kind {
-    Kind::Real { start: None, unit: Some(unit), display_unit: display, min: None, max: None }
+static DEFAULT_ROTOR: LazyLock<RotorConfig> = LazyLock::new(RotorConfig::default_rotor);
+
+/// A Real parameter bound to a rotor-file key: start from the default rotor, range from the limits.
+fn key_parameter(
+    name: &'static str,
+    value_reference: ValueRef,
+    description: &'static str,
+    key: &'static str,
+    unit: Option<&'static str>,
+) -> Entry {
+    let value = DEFAULT_ROTOR.value_at(key).expect("every FMU key is in the default rotor");
+    let start = value.as_float().or_else(|| value.as_integer().map(|i| i as f64)).expect("a number");
+    let range = limits::range_of(key).expect("every FMU key has a range");
+    Entry {
+        variable: Variable {
+            name,
+            value_reference,
+            description,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            kind: Kind::Real {
+                start: Some(start),
+                unit,
+                display_unit: None,
+                min: Some(range.min),
+                max: range.max.is_finite().then_some(range.max),
+            },
+        },
+        binding: Binding::Key(key),
+    }
 }
 
-const fn parameter(
+/// A Boolean parameter standing for a rotor-file key's two values: start from the default rotor.
+fn choice_parameter(
+    name: &'static str,
+    value_reference: ValueRef,
+    description: &'static str,
+    binding: Binding,
+) -> Entry {
+    let Binding::Choice { key, when_true, .. } = binding else { unreachable!("a choice") };
+    let value = DEFAULT_ROTOR.value_at(key).expect("every FMU key is in the default rotor");
+    Entry {
+        variable: Variable {
+            name,
+            value_reference,
+            description,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            kind: Kind::Boolean { start: Some(value.as_str() == Some(when_true)) },
+        },
+        binding,
+    }
+}
+
+/// A parameter kept by the FMU.
+fn own_parameter(
     name: &'static str,
     value_reference: ValueRef,
     description: &'static str,
     kind: Kind,
-) -> Variable {
-    Variable {
-        name,
-        value_reference,
-        description,
-        causality: Causality::Parameter,
-        variability: Variability::Fixed,
-        kind,
+) -> Entry {
+    Entry {
+        variable: Variable {
+            name,
+            value_reference,
+            description,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            kind,
+        },
+        binding: Binding::Own,
     }
 }
 
-const fn continuous_output(
+fn input(name: &'static str, value_reference: ValueRef, description: &'static str, start: f64) -> Entry {
+    Entry {
+        variable: Variable {
+            name,
+            value_reference,
+            description,
+            causality: Causality::Input,
+            variability: Variability::Continuous,
+            kind: Kind::Real {
+                start: Some(start),
+                unit: Some("rad/s"),
+                display_unit: Some("rpm"),
+                min: Some(-limits::MAX_SPEED_RAD_S),
+                max: Some(limits::MAX_SPEED_RAD_S),
+            },
+        },
+        binding: Binding::Own,
+    }
+}
+
+fn output(
     name: &'static str,
     value_reference: ValueRef,
     description: &'static str,
+    variability: Variability,
     kind: Kind,
-) -> Variable {
-    Variable {
-        name,
-        value_reference,
-        description,
-        causality: Causality::Output,
-        variability: Variability::Continuous,
-        kind,
+) -> Entry {
+    Entry {
+        variable: Variable {
+            name,
+            value_reference,
+            description,
+            causality: Causality::Output,
+            variability,
+            kind,
+        },
+        binding: Binding::Own,
     }
 }
 
-/// x, y, θz outputs of one watched node.
-const fn node(names: [&'static str; 3], k: u32, descriptions: [&'static str; 3]) -> [Variable; 3] {
+fn real_output(
+    name: &'static str,
+    value_reference: ValueRef,
+    description: &'static str,
+    unit: &'static str,
+) -> Entry {
+    let display_unit = (unit == "m").then_some("um");
+    let kind = Kind::Real { start: None, unit: Some(unit), display_unit, min: None, max: None };
+    output(name, value_reference, description, Variability::Continuous, kind)
+}
+
+/// x, y, θz of the watched node `k`.
+fn node_outputs(k: u32, names: [&'static str; 3], descriptions: [&'static str; 3]) -> [Entry; 3] {
+    let vr = NODE_OUTPUTS + 3 * k;
     [
-        continuous_output(names[0], NODE_OUTPUTS + 3 * k, descriptions[0], output("m", Some("um"))),
-        continuous_output(names[1], NODE_OUTPUTS + 3 * k + 1, descriptions[1], output("m", Some("um"))),
-        continuous_output(names[2], NODE_OUTPUTS + 3 * k + 2, descriptions[2], output("rad", None)),
+        real_output(names[0], vr, descriptions[0], "m"),
+        real_output(names[1], vr + 1, descriptions[1], "m"),
+        real_output(names[2], vr + 2, descriptions[2], "rad"),
     ]
 }
 
-const D1: [Variable; 3] = node(
-    ["D1_x", "D1_y", "D1_theta_z"],
-    0,
-    ["LP compressor disk D1 (LPR): x", "D1: y", "D1: twist θz relative to the LPR drive"],
-);
-const D2: [Variable; 3] = node(
-    ["D2_x", "D2_y", "D2_theta_z"],
-    1,
-    ["HP compressor disk D2 (HPR): x", "D2: y", "D2: twist θz relative to the HPR drive"],
-);
-const D3: [Variable; 3] = node(
-    ["D3_x", "D3_y", "D3_theta_z"],
-    2,
-    ["HP turbine disk D3 (HPR): x", "D3: y", "D3: twist θz relative to the HPR drive"],
-);
-const D4: [Variable; 3] = node(
-    ["D4_x", "D4_y", "D4_theta_z"],
-    3,
-    ["LP turbine disk D4 (LPR): x", "D4: y", "D4: twist θz (LPR torsion)"],
-);
-const RUB_LPR: [Variable; 3] = node(
-    ["rub_lpr_x", "rub_lpr_y", "rub_lpr_theta_z"],
-    4,
-    ["LPR rub node (seal): x", "LPR rub node: y", "LPR rub node: twist θz"],
-);
-const RUB_HPR: [Variable; 3] = node(
-    ["rub_hpr_x", "rub_hpr_y", "rub_hpr_theta_z"],
-    5,
-    ["HPR rub node (coated bore): x", "HPR rub node: y", "HPR rub node: twist θz"],
-);
+fn unbalance(k: u32, name: &'static str, key: &'static str, description: &'static str) -> Entry {
+    key_parameter(name, UNBALANCE + k, description, key, Some("kg.m"))
+}
 
-/// The variable table.
-pub static VARIABLES: [Variable; 49] = [
-    Variable {
-        name: "lpr_speed",
-        value_reference: LPR_SPEED,
-        description: "LPR speed Ω_L (signed, +z); held over a communication step",
-        causality: Causality::Input,
-        variability: Variability::Continuous,
-        kind: real(DEFAULT_LPR_SPEED, "rad/s", Some("rpm")),
-    },
-    Variable {
-        name: "hpr_speed",
-        value_reference: HPR_SPEED,
-        description: "HPR speed Ω_H (signed; negative counter-rotates); used only when hpr_speed_from_ratio is false",
-        causality: Causality::Input,
-        variability: Variability::Continuous,
-        kind: real(-1.2 * DEFAULT_LPR_SPEED, "rad/s", Some("rpm")),
-    },
-    parameter(
-        "rotor_file",
-        ROTOR_FILE,
-        "Rotor configuration (TOML): a file in the FMU's resources/ or an absolute path",
-        Kind::String { start: Some("default.toml") },
-    ),
-    parameter(
-        "speed_ratio",
-        SPEED_RATIO,
-        "Ω_H / Ω_L when hpr_speed_from_ratio (the rotor file's value unless set)",
-        bounded(-1.2, None, -10.0, 10.0),
-    ),
-    parameter(
-        "hpr_speed_from_ratio",
-        HPR_SPEED_FROM_RATIO,
-        "true: Ω_H = speed_ratio · Ω_L; false: Ω_H is the hpr_speed input",
-        Kind::Boolean { start: Some(true) },
-    ),
-    parameter(
-        "friction_coefficient",
-        FRICTION,
-        "Coulomb friction μ of the rub (the rotor file's unless set)",
-        bounded(0.1, None, 0.0, 2.0),
-    ),
-    parameter(
-        "coating_modulus",
-        COATING_MODULUS,
-        "Elastic modulus of the HPR coating (the rotor file's unless set)",
-        bounded(1e10, Some("Pa"), 1e6, 1e13),
-    ),
-    parameter(
-        "clearance",
-        CLEARANCE,
-        "Radial clearance ΔR of the rub section (the rotor file's unless set)",
-        bounded(1.2e-4, Some("m"), 1e-7, 1e-2),
-    ),
-    parameter(
-        "unbalance_D1",
-        UNBALANCE,
-        "Unbalance m·e of D1 (the rotor file's unless set)",
-        bounded(1e-4, Some("kg.m"), 0.0, 1.0),
-    ),
-    parameter(
-        "unbalance_D2",
-        UNBALANCE + 1,
-        "Unbalance m·e of D2 (the rotor file's unless set)",
-        bounded(1.5e-4, Some("kg.m"), 0.0, 1.0),
-    ),
-    parameter(
-        "unbalance_D3",
-        UNBALANCE + 2,
-        "Unbalance m·e of D3 (the rotor file's unless set)",
-        bounded(1.5e-4, Some("kg.m"), 0.0, 1.0),
-    ),
-    parameter(
-        "unbalance_D4",
-        UNBALANCE + 3,
-        "Unbalance m·e of D4 (the rotor file's unless set)",
-        bounded(1e-4, Some("kg.m"), 0.0, 1.0),
-    ),
-    parameter(
-        "shaft_damping",
-        SHAFT_DAMPING,
-        "Stiffness-proportional Rayleigh damping β of the shafts (the rotor file's unless set)",
-        bounded(9e-5, Some("s"), 0.0, 1e-2),
-    ),
-    parameter(
-        "time_step",
-        TIME_STEP,
-        "Largest internal Newmark step; DoStep takes equal substeps up to it",
-        bounded(2e-5, Some("s"), 1e-7, 1e-3),
-    ),
-    parameter(
-        "newmark_gamma",
-        NEWMARK_GAMMA,
-        "Newmark γ (the rotor file's unless set)",
-        bounded(0.5, None, 0.5, 1.0),
-    ),
-    parameter(
-        "newmark_beta",
-        NEWMARK_BETA,
-        "Newmark β (the rotor file's unless set)",
-        bounded(0.25, None, 1e-6, 0.5),
-    ),
-    parameter(
-        "rub_window",
-        RUB_WINDOW,
-        "Window over which rub_state judges the rub type",
-        bounded(0.05, Some("s"), 1e-5, 10.0),
-    ),
-    parameter(
-        "hysteresis_restitution",
-        HYSTERESIS_RESTITUTION,
-        "Restitution of the Lankarani–Nikravesh contact damping; 0 means purely elastic contact",
-        bounded(0.0, None, 0.0, 1.0),
-    ),
-    parameter(
-        "reduced_order_model",
-        REDUCED_ORDER_MODEL,
-        "true: integrate the Craig–Bampton reduction (disk and rub nodes physical); false: the full model \
-         (the rotor file's choice unless set)",
-        Kind::Boolean { start: Some(false) },
-    ),
-    parameter(
-        "reduction_cutoff",
-        REDUCTION_CUTOFF,
-        "Highest fixed-interface mode the reduced-order model keeps (the rotor file's unless set)",
-        bounded(2000.0, Some("Hz"), 1.0, 1e9),
-    ),
-    D1[0],
-    D1[1],
-    D1[2],
-    D2[0],
-    D2[1],
-    D2[2],
-    D3[0],
-    D3[1],
-    D3[2],
-    D4[0],
-    D4[1],
-    D4[2],
-    RUB_LPR[0],
-    RUB_LPR[1],
-    RUB_LPR[2],
-    RUB_HPR[0],
-    RUB_HPR[1],
-    RUB_HPR[2],
-    continuous_output("rub_normal_force", RUB_NORMAL_FORCE, "Rub normal force F_n", output("N", None)),
-    continuous_output(
-        "rub_friction_force",
-        RUB_FRICTION_FORCE,
-        "Rub friction force μ F_n (signed along the slip)",
-        output("N", None),
-    ),
-    continuous_output(
-        "rub_lpr_torque",
-        RUB_LPR_TORQUE,
-        "Friction torque on the LPR about +z (negative brakes it)",
-        output("N.m", None),
-    ),
-    continuous_output(
-        "rub_hpr_torque",
-        RUB_HPR_TORQUE,
-        "Friction torque on the HPR about +z (positive brakes a counter-rotating HPR)",
-        output("N.m", None),
-    ),
-    continuous_output(
-        "rub_penetration",
-        RUB_PENETRATION,
-        "Penetration δ = r − ΔR (negative: open clearance)",
-        output("m", Some("um")),
-    ),
-    continuous_output(
-        "rub_radial_displacement",
-        RUB_RADIAL_DISPLACEMENT,
-        "Relative radial displacement r of the rub nodes",
-        output("m", Some("um")),
-    ),
-    continuous_output("lpr_angle", LPR_ANGLE, "LPR rotation angle Θ_L = ∫Ω_L dt", output("rad", None)),
-    continuous_output("hpr_angle", HPR_ANGLE, "HPR rotation angle Θ_H = ∫Ω_H dt", output("rad", None)),
-    Variable {
-        name: "rub_state",
-        value_reference: RUB_STATE,
-        description: "Rub type over the last rub_window: 0 none, 1 intermittent, 2 continuous",
-        causality: Causality::Output,
-        variability: Variability::Discrete,
-        kind: Kind::Integer { start: None, min: Some(0), max: Some(2) },
-    },
-    Variable {
-        name: "rub_contact",
-        value_reference: RUB_CONTACT,
-        description: "The rub nodes are in contact now",
-        causality: Causality::Output,
-        variability: Variability::Discrete,
-        kind: Kind::Boolean { start: None },
-    },
-    Variable {
-        name: "newton_iterations",
-        value_reference: NEWTON_ITERATIONS,
-        description: "Newton iterations of the last internal step (a diagnostic)",
-        causality: Causality::Output,
-        variability: Variability::Discrete,
-        kind: Kind::Integer { start: None, min: None, max: None },
-    },
-];
+/// The table, in the order of the model description.
+pub static ENTRIES: LazyLock<Vec<Entry>> = LazyLock::new(|| {
+    let speed_ratio = DEFAULT_ROTOR.speed_ratio;
+    let mut entries = vec![
+        input(
+            "lpr_speed",
+            LPR_SPEED,
+            "LPR speed Ω_L (signed, +z); held over a communication step",
+            DEFAULT_LPR_SPEED,
+        ),
+        input(
+            "hpr_speed",
+            HPR_SPEED,
+            "HPR speed Ω_H (signed; negative counter-rotates); used only when hpr_speed_from_ratio is false",
+            speed_ratio * DEFAULT_LPR_SPEED,
+        ),
+        own_parameter(
+            "rotor_file",
+            ROTOR_FILE,
+            "Rotor configuration (TOML): a file name in the FMU's resources/ or an absolute path",
+            Kind::String { start: Some("default.toml") },
+        ),
+        key_parameter(
+            "speed_ratio",
+            SPEED_RATIO,
+            "Ω_H / Ω_L when hpr_speed_from_ratio (rotor file: speed_ratio)",
+            "speed_ratio",
+            None,
+        ),
+        own_parameter(
+            "hpr_speed_from_ratio",
+            HPR_SPEED_FROM_RATIO,
+            "true: Ω_H = speed_ratio · Ω_L; false: Ω_H is the hpr_speed input",
+            Kind::Boolean { start: Some(true) },
+        ),
+        key_parameter(
+            "friction_coefficient",
+            FRICTION,
+            "Coulomb friction μ of the rub (rotor file: rub.friction_coefficient)",
+            "rub.friction_coefficient",
+            None,
+        ),
+        key_parameter(
+            "coating_modulus",
+            COATING_MODULUS,
+            "Elastic modulus of the HPR coating (rotor file: rub.coating_youngs_modulus_pa)",
+            "rub.coating_youngs_modulus_pa",
+            Some("Pa"),
+        ),
+        key_parameter(
+            "clearance",
+            CLEARANCE,
+            "Radial clearance ΔR of the rub section; the seal follows it inside the HPR bore unless the \
+             rotor file fixes rub.seal_radius_m (rotor file: rub.clearance_m)",
+            "rub.clearance_m",
+            Some("m"),
+        ),
+        unbalance(
+            0,
+            "unbalance_D1",
+            "lpr.disks[D1].unbalance_kg_m",
+            "Unbalance m·e of D1 (rotor file: lpr.disks[D1].unbalance_kg_m)",
+        ),
+        unbalance(
+            1,
+            "unbalance_D2",
+            "hpr.disks[D2].unbalance_kg_m",
+            "Unbalance m·e of D2 (rotor file: hpr.disks[D2].unbalance_kg_m)",
+        ),
+        unbalance(
+            2,
+            "unbalance_D3",
+            "hpr.disks[D3].unbalance_kg_m",
+            "Unbalance m·e of D3 (rotor file: hpr.disks[D3].unbalance_kg_m)",
+        ),
+        unbalance(
+            3,
+            "unbalance_D4",
+            "lpr.disks[D4].unbalance_kg_m",
+            "Unbalance m·e of D4 (rotor file: lpr.disks[D4].unbalance_kg_m)",
+        ),
+        key_parameter(
+            "shaft_damping",
+            SHAFT_DAMPING,
+            "Stiffness-proportional Rayleigh damping β of the shafts (rotor file: damping.stiffness_proportional_s)",
+            "damping.stiffness_proportional_s",
+            Some("s"),
+        ),
+        own_parameter(
+            "time_step",
+            TIME_STEP,
+            "Largest internal Newmark step; fmi2DoStep takes equal substeps up to it (and shorter ones \
+             where Newton needs them)",
+            Kind::Real {
+                start: Some(TIME_STEP_START_S),
+                unit: Some("s"),
+                display_unit: None,
+                min: Some(1e-7),
+                max: Some(1e-3),
+            },
+        ),
+        key_parameter(
+            "newmark_gamma",
+            NEWMARK_GAMMA,
+            "Newmark γ (rotor file: integrator.newmark_gamma)",
+            "integrator.newmark_gamma",
+            None,
+        ),
+        key_parameter(
+            "newmark_beta",
+            NEWMARK_BETA,
+            "Newmark β (rotor file: integrator.newmark_beta)",
+            "integrator.newmark_beta",
+            None,
+        ),
+        own_parameter(
+            "rub_window",
+            RUB_WINDOW,
+            "Window over which rub_state judges the rub type",
+            Kind::Real {
+                start: Some(0.05),
+                unit: Some("s"),
+                display_unit: None,
+                min: Some(1e-5),
+                max: Some(10.0),
+            },
+        ),
+        key_parameter(
+            "hysteresis_restitution",
+            HYSTERESIS_RESTITUTION,
+            "Restitution c_e of the Lankarani–Nikravesh contact damping; 1 is purely elastic contact \
+             (rotor file: rub.hysteresis_restitution)",
+            "rub.hysteresis_restitution",
+            None,
+        ),
+        choice_parameter(
+            "reduced_order_model",
+            REDUCED_ORDER_MODEL,
+            "true: integrate the Craig–Bampton reduction (disk and rub nodes physical); false: the full model \
+             (rotor file: integrator.reduction)",
+            Binding::Choice { key: "integrator.reduction", when_true: "craig_bampton", when_false: "full" },
+        ),
+        key_parameter(
+            "reduction_cutoff",
+            REDUCTION_CUTOFF,
+            "Highest fixed-interface mode the reduced-order model keeps (rotor file: integrator.reduction_cutoff_hz)",
+            "integrator.reduction_cutoff_hz",
+            Some("Hz"),
+        ),
+    ];
+    entries.extend(node_outputs(
+        0,
+        ["D1_x", "D1_y", "D1_theta_z"],
+        ["LP compressor disk D1 (LPR): x", "D1: y", "D1: twist θz relative to the LPR drive"],
+    ));
+    entries.extend(node_outputs(
+        1,
+        ["D2_x", "D2_y", "D2_theta_z"],
+        ["HP compressor disk D2 (HPR): x", "D2: y", "D2: twist θz relative to the HPR drive"],
+    ));
+    entries.extend(node_outputs(
+        2,
+        ["D3_x", "D3_y", "D3_theta_z"],
+        ["HP turbine disk D3 (HPR): x", "D3: y", "D3: twist θz relative to the HPR drive"],
+    ));
+    entries.extend(node_outputs(
+        3,
+        ["D4_x", "D4_y", "D4_theta_z"],
+        ["LP turbine disk D4 (LPR): x", "D4: y", "D4: twist θz (LPR torsion)"],
+    ));
+    entries.extend(node_outputs(
+        4,
+        ["rub_lpr_x", "rub_lpr_y", "rub_lpr_theta_z"],
+        ["LPR rub node (seal): x", "LPR rub node: y", "LPR rub node: twist θz"],
+    ));
+    entries.extend(node_outputs(
+        5,
+        ["rub_hpr_x", "rub_hpr_y", "rub_hpr_theta_z"],
+        ["HPR rub node (coated bore): x", "HPR rub node: y", "HPR rub node: twist θz"],
+    ));
+    entries.extend([
+        real_output("rub_normal_force", RUB_NORMAL_FORCE, "Rub normal force F_n", "N"),
+        real_output(
+            "rub_friction_force",
+            RUB_FRICTION_FORCE,
+            "Rub friction force μ F_n (signed along the slip)",
+            "N",
+        ),
+        real_output(
+            "rub_lpr_torque",
+            RUB_LPR_TORQUE,
+            "Friction torque on the LPR about +z (negative brakes it)",
+            "N.m",
+        ),
+        real_output(
+            "rub_hpr_torque",
+            RUB_HPR_TORQUE,
+            "Friction torque on the HPR about +z (positive brakes a counter-rotating HPR)",
+            "N.m",
+        ),
+        real_output(
+            "rub_penetration",
+            RUB_PENETRATION,
+            "Penetration δ = r − ΔR (negative: open clearance)",
+            "m",
+        ),
+        real_output(
+            "rub_radial_displacement",
+            RUB_RADIAL_DISPLACEMENT,
+            "Relative radial displacement r of the rub nodes",
+            "m",
+        ),
+        real_output("lpr_angle", LPR_ANGLE, "LPR rotation angle Θ_L = ∫Ω_L dt", "rad"),
+        real_output("hpr_angle", HPR_ANGLE, "HPR rotation angle Θ_H = ∫Ω_H dt", "rad"),
+        output(
+            "rub_state",
+            RUB_STATE,
+            "Rub type over the last rub_window: 0 none, 1 intermittent, 2 continuous",
+            Variability::Discrete,
+            Kind::Integer { start: None, min: Some(0), max: Some(2) },
+        ),
+        output(
+            "rub_contact",
+            RUB_CONTACT,
+            "The rub nodes are in contact now",
+            Variability::Discrete,
+            Kind::Boolean { start: None },
+        ),
+        output(
+            "newton_iterations",
+            NEWTON_ITERATIONS,
+            "Newton iterations of the last internal step (a diagnostic)",
+            Variability::Discrete,
+            Kind::Integer { start: None, min: None, max: None },
+        ),
+    ]);
+    entries
+});
+
+/// The variables of [`ENTRIES`], as the FMI layer takes them.
+pub static VARIABLES: LazyLock<Vec<Variable>> =
+    LazyLock::new(|| ENTRIES.iter().map(|e| e.variable).collect());
+
+/// What the parameter `vr` stands for.
+pub fn binding(vr: ValueRef) -> Binding {
+    ENTRIES.iter().find(|e| e.variable.value_reference == vr).map_or(Binding::Own, |e| e.binding)
+}
 
 pub static UNITS: [Unit; 9] = [
     Unit { name: "rad/s", base: &[("s", -1), ("rad", 1)], display: &[("rpm", 30.0 / std::f64::consts::PI)] },

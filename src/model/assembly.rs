@@ -123,11 +123,7 @@ pub(super) fn assemble(config: &RotorConfig, rotors: &[RotorId]) -> Result<Model
             };
             scatter(&mut global.mass, &[node], &disk.mass_matrix());
             scatter(&mut global.gyroscopic[gyro], &[node], &disk.gyroscopic_matrix());
-            let name = if disk_config.name.is_empty() {
-                format!("{}-disk{}", info.id.key(), i + 1)
-            } else {
-                disk_config.name.clone()
-            };
+            let name = config.disk_name(info.id, i);
             disks.push(DiskSite {
                 name,
                 rotor: info.id,
@@ -182,10 +178,13 @@ pub(super) fn assemble(config: &RotorConfig, rotors: &[RotorId]) -> Result<Model
                     r.seal_length_m,
                     r.clearance_m,
                 ),
-                seal_radius_m: r.seal_radius_m,
+                seal_radius_m: config.seal_radius_m(),
                 friction_coefficient: r.friction_coefficient,
                 slip_regularisation_m_s: r.friction_regularisation_m_s,
-                hysteresis: r.hysteresis_restitution.map(|restitution| Hysteresis { restitution }),
+                // c_e = 1 dissipates nothing: the elastic law, without the contact memory.
+                hysteresis: (r.hysteresis_restitution < 1.0)
+                    .then_some(Hysteresis { restitution: r.hysteresis_restitution }),
+                penetration_limit_m: r.penetration_limit_m,
             },
             modal_penetration_m: r.modal_penetration_m,
         })

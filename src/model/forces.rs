@@ -15,7 +15,7 @@ const SITE_DOFS: [Dof; 3] = [Dof::X, Dof::Y, Dof::ThetaZ];
 
 /// The rigid motion of both rotors at one instant: angle Θ = ∫Ω dt, speed Ω, acceleration Ω̇ (signed,
 /// indexed LPR, HPR).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct RotorMotion {
     pub angle_rad: [f64; 2],
     pub speed_rad_s: [f64; 2],
@@ -108,6 +108,11 @@ impl NonlinearForces {
         for dof in &mut self.dofs {
             *dof = coordinate(*dof);
         }
+    }
+
+    /// The deepest rub penetration the contact law is trusted at, m (`None` without a rub).
+    pub fn rub_penetration_limit_m(&self) -> Option<f64> {
+        self.rub.as_ref().map(|rub| rub.law.penetration_limit_m)
     }
 
     /// A zeroed evaluation of the right size.

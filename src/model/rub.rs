@@ -23,6 +23,7 @@
 //!     friction_coefficient: 0.1,
 //!     slip_regularisation_m_s: 1e-3,
 //!     hysteresis: None,
+//!     penetration_limit_m: 1e-3,
 //! };
 //! // LPR centre 0.13 mm off the HPR's along +x: 10 µm penetration.
 //! let motion = RubKinematics { lpr_speed_rad_s: 500.0, hpr_speed_rad_s: -600.0, displacement_m: [1.3e-4, 0.0], ..Default::default() };
@@ -37,7 +38,7 @@ use nalgebra::{Matrix2, SMatrix, Vector2};
 /// Lankarani–Nikravesh hysteresis damping of the normal force (off by default; not in the paper).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Hysteresis {
-    /// Coefficient of restitution c_e in (0, 1].
+    /// Coefficient of restitution c_e in [0, 1).
     pub restitution: f64,
 }
 
@@ -57,6 +58,8 @@ pub struct RubLaw {
     /// v_ε of the regularised sign tanh(v_slip / v_ε), m/s.
     pub slip_regularisation_m_s: f64,
     pub hysteresis: Option<Hysteresis>,
+    /// Largest penetration the law is trusted at, m: the integrator refuses a step that goes deeper.
+    pub penetration_limit_m: f64,
 }
 
 /// The motion the rub law needs: relative lateral motion of the rub nodes, their twist rates and the

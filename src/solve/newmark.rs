@@ -53,6 +53,7 @@ use crate::model::Model;
 use crate::model::forces::{ForceEvaluation, NonlinearForces, RotorMotion};
 use faer::Mat;
 use nalgebra::DMatrix;
+use serde::{Deserialize, Serialize};
 use std::fmt;
 
 /// γ, β, the Newton settings and the model the integration runs on.
@@ -98,8 +99,9 @@ impl Default for NewmarkSettings {
     }
 }
 
-/// Everything that evolves: copy it to save a state, assign it back to restore one exactly.
-#[derive(Debug, Clone, PartialEq)]
+/// Everything that evolves: copy it to save a state, assign it back to restore one exactly (also
+/// through serde, bit for bit).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct State {
     pub time_s: f64,
     /// Free-DOF displacements, rates and accelerations.
@@ -142,10 +144,35 @@ pub struct StepReport {
 /// Why a step failed.
 #[derive(Debug, Clone, PartialEq)]
 pub enum StepError {
-    NotConverged { time_s: f64, iterations: usize, increment: f64 },
-    NonFinite { time_s: f64 },
-    InvalidStep { time_s: f64, reason: String },
-    SingularMatrix { time_s: f64 },
+    NotConverged {
+        time_s: f64,
+        iterations: usize,
+        increment: f64,
+    },
+    NonFinite {
+        time_s: f64,
+    },
+    InvalidStep {
+        time_s: f64,
+        reason: String,
+    },
+    SingularMatrix {
+        time_s: f64,
+    },
+    /// The rub penetrated deeper than its contact law holds: the response has left the model.
+    BeyondContactLaw {
+        time_s: f64,
+        penetration_m: f64,
+        limit_m: f64,
+    },
+}
+
+impl StepError {
+    /// Whether a shorter step may succeed where this one failed (a numerical failure, not a bad
+    /// request).
+    pub fn is_numerical(&self) -> bool {
+        !matches!(self, StepError::InvalidStep { .. })
+    }
 }
 
 impl fmt::Display for StepError {
@@ -165,6 +192,12 @@ impl fmt::Display for StepError {
             StepError::SingularMatrix { time_s } => {
                 write!(f, "the iteration matrix is singular at t = {time_s} s")
             }
+            StepError::BeyondContactLaw { time_s, penetration_m, limit_m } => write!(
+                f,
+                "at t = {time_s} s the rub penetration reached {penetration_m:.3e} m, deeper than the \
+                 {limit_m:.3e} m up to which the contact law holds (rub.penetration_limit_m): the response \
+                 has left the model; the speed or the unbalance is far beyond what the rotor can run at"
+            ),
         }
     }
 }
@@ -495,6 +528,13 @@ impl Newmark {
         self.factorization = Some(factorization);
         let (mut report, next_carry) = result?;
         report.refactored = refactored;
+        // The last iterate's forces are within the tolerance of the step's.
+        if let (Some(rub), Some(limit_m)) =
+            (&self.scratch.evaluation.rub, self.forces.rub_penetration_limit_m())
+            && rub.penetration_m > limit_m
+        {
+            return Err(StepError::BeyondContactLaw { time_s, penetration_m: rub.penetration_m, limit_m });
+        }
 
         // The forces of the state left behind join the history.
         state.force_history.swap(0, 1);

@@ -65,23 +65,34 @@ def fmpy_log_of_bad_calls():
     fmu.instantiate()
     outcomes = {}
 
-    def attempt(name, call):
+    def initialized():
+        fmu.setupExperiment(startTime=0.0)
+        fmu.enterInitializationMode()
+        fmu.exitInitializationMode()
+
+    def attempt(name, call, setup=lambda: None):
+        """`call` from a fresh instance (after `setup`); an fmi2Error leaves the instance in the Error
+        state, where stepping is an illegal call sequence until fmi2Reset."""
+        fmu.reset()
+        setup()
         try:
             call()
             outcomes[name] = "ok"
         except FMICallException as e:
             outcomes[name] = e.status
+            try:
+                fmu.doStep(0.0, 1e-3)
+                outcomes[name + ": then"] = "stepped"
+            except FMICallException as again:
+                outcomes[name + ": then"] = again.status
 
     attempt("doStep before init", lambda: fmu.doStep(0.0, 1e-3))
     attempt("NaN input", lambda: fmu.setReal([vr["lpr_speed"]], [float("nan")]))
     attempt("friction out of range", lambda: fmu.setReal([vr["friction_coefficient"]], [5.0]))
-    fmu.setupExperiment(startTime=0.0)
-    fmu.enterInitializationMode()
-    fmu.exitInitializationMode()
-    attempt("h = 0", lambda: fmu.doStep(0.0, 0.0))
-    attempt("h < 0", lambda: fmu.doStep(0.0, -1e-3))
-    attempt("wrong communication point", lambda: fmu.doStep(0.3, 1e-3))
-    attempt("good step", lambda: fmu.doStep(0.0, 1e-3))
+    attempt("h = 0", lambda: fmu.doStep(0.0, 0.0), initialized)
+    attempt("h < 0", lambda: fmu.doStep(0.0, -1e-3), initialized)
+    attempt("wrong communication point", lambda: fmu.doStep(0.3, 1e-3), initialized)
+    attempt("good step", lambda: fmu.doStep(0.0, 1e-3), initialized)
     fmu.terminate()
     fmu.freeInstance()
     sys.stdout.flush()

@@ -55,16 +55,14 @@ def test_the_reduced_order_model_is_a_parameter_fmpy_sets(master):
 
 def test_bad_calls_return_fmi2error_and_log_why(master):
     outcome = master("fmpy_log_of_bad_calls")
-    assert outcome.value == {
-        "doStep before init": ERROR,
-        "NaN input": ERROR,
-        "friction out of range": ERROR,
-        "h = 0": ERROR,
-        "h < 0": ERROR,
-        "wrong communication point": ERROR,
-        "good step": "ok",
-    }
+    bad = ["doStep before init", "NaN input", "friction out of range", "h = 0", "h < 0", "wrong communication point"]
+    expected = {name: ERROR for name in bad}
+    # After an fmi2Error the instance is in the Error state: a step is an illegal call sequence.
+    expected.update({name + ": then": ERROR for name in bad})
+    expected["good step"] = "ok"
+    assert outcome.value == expected
     log = outcome.stdout
+    assert "called in state Error" in log
     assert "illegal call sequence" in log
     assert "lpr_speed must be finite" in log
     assert "friction_coefficient = 5 is out of its range" in log

@@ -1,0 +1,160 @@
+//! The values the master set, parameters and inputs alike, checked against the variable table.
+//!
+//! [`Values::check`] is the one rule a value must pass: on fmi2Set* and again when a saved state
+//! brings values back, so a restored state can hold nothing a setter would have refused.
+
+use super::variables::{Causality, Kind, ValueRef, Variable};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// A value of one of the four FMI 2.0 types.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum Value {
+    Real(f64),
+    Integer(i32),
+    Boolean(bool),
+    String(String),
+}
+
+impl Value {
+    pub fn type_name(&self) -> &'static str {
+        match self {
+            Value::Real(_) => "Real",
+            Value::Integer(_) => "Integer",
+            Value::Boolean(_) => "Boolean",
+            Value::String(_) => "String",
+        }
+    }
+
+    pub fn as_real(&self) -> Option<f64> {
+        if let Value::Real(v) = self { Some(*v) } else { None }
+    }
+
+    pub fn as_integer(&self) -> Option<i32> {
+        if let Value::Integer(v) = self { Some(*v) } else { None }
+    }
+
+    pub fn as_boolean(&self) -> Option<bool> {
+        if let Value::Boolean(v) = self { Some(*v) } else { None }
+    }
+
+    pub fn as_str(&self) -> Option<&str> {
+        if let Value::String(v) = self { Some(v) } else { None }
+    }
+}
+
+/// The values the master set (parameters and inputs), over the start values of the table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Values {
+    table: &'static [Variable],
+    set: BTreeMap<ValueRef, Value>,
+}
+
+impl Values {
+    /// No value set: every variable at its start value.
+    pub fn new(table: &'static [Variable]) -> Values {
+        Values { table, set: BTreeMap::new() }
+    }
+
+    /// The values in `set` over the start values, each checked as a setter would check it (and by
+    /// `model_check`, the model's own rule).
+    pub fn restored(
+        table: &'static [Variable],
+        set: BTreeMap<ValueRef, Value>,
+        model_check: impl Fn(ValueRef, &Value) -> Result<(), String>,
+    ) -> Result<Values, String> {
+        for (vr, value) in &set {
+            let variable = table
+                .iter()
+                .find(|v| v.value_reference == *vr)
+                .ok_or_else(|| format!("a value for value reference {vr}, which this FMU does not have"))?;
+            if variable.causality == Causality::Output {
+                return Err(format!("a value for the output {}", variable.name));
+            }
+            Self::check(variable, value, &model_check)?;
+        }
+        Ok(Values { table, set })
+    }
+
+    /// Whether `value` fits `variable`: its type, a finite real within [min, max], an integer within
+    /// its range, and the model's own rule; the reason names the variable.
+    pub fn check(
+        variable: &Variable,
+        value: &Value,
+        model_check: impl Fn(ValueRef, &Value) -> Result<(), String>,
+    ) -> Result<(), String> {
+        Self::fits(variable, value)
+            .and_then(|()| model_check(variable.value_reference, value).map_err(|m| format!(": {m}")))
+            .map_err(|m| format!("{}{m}", variable.name))
+    }
+
+    /// The table's rule; the reason follows the variable's name.
+    fn fits(variable: &Variable, value: &Value) -> Result<(), String> {
+        if variable.kind.type_name() != value.type_name() {
+            return Err(format!(" is a {}, not a {}", variable.kind.type_name(), value.type_name()));
+        }
+        let outside = |v: f64, min: Option<f64>, max: Option<f64>| {
+            min.is_some_and(|m| v < m) || max.is_some_and(|m| v > m)
+        };
+        let bound = |b: Option<f64>, none: &str| b.map_or(none.to_string(), |b| b.to_string());
+        match (&variable.kind, value) {
+            (Kind::Real { .. }, Value::Real(v)) if !v.is_finite() => Err(format!(" must be finite, got {v}")),
+            (Kind::Real { min, max, .. }, Value::Real(v)) if outside(*v, *min, *max) => {
+                Err(format!(" = {v} is out of its range [{}, {}]", bound(*min, "-inf"), bound(*max, "inf")))
+            }
+            (Kind::Integer { min, max, .. }, Value::Integer(v)) => {
+                let (min, max) = (min.map(f64::from), max.map(f64::from));
+                if outside(f64::from(*v), min, max) {
+                    Err(format!(" = {v} is out of its range [{}, {}]", bound(min, "-inf"), bound(max, "inf")))
+                } else {
+                    Ok(())
+                }
+            }
+            _ => Ok(()),
+        }
+    }
+
+    /// Records a value (the caller checked it with [`Values::check`]).
+    pub fn set(&mut self, vr: ValueRef, value: Value) {
+        self.set.insert(vr, value);
+    }
+
+    /// Whether the master set `vr`.
+    pub fn is_set(&self, vr: ValueRef) -> bool {
+        self.set.contains_key(&vr)
+    }
+
+    /// The values the master set.
+    pub fn set_values(&self) -> &BTreeMap<ValueRef, Value> {
+        &self.set
+    }
+
+    /// The value set, or the start value; `None` for an output or an unknown reference.
+    pub fn value(&self, vr: ValueRef) -> Option<Value> {
+        if let Some(value) = self.set.get(&vr) {
+            return Some(value.clone());
+        }
+        let variable = self.table.iter().find(|v| v.value_reference == vr)?;
+        match variable.kind {
+            Kind::Real { start, .. } => start.map(Value::Real),
+            Kind::Integer { start, .. } => start.map(Value::Integer),
+            Kind::Boolean { start } => start.map(Value::Boolean),
+            Kind::String { start } => start.map(|s| Value::String(s.to_string())),
+        }
+    }
+
+    /// A Real's value (NaN when there is none: an output, or not a Real).
+    pub fn real(&self, vr: ValueRef) -> f64 {
+        self.value(vr).and_then(|v| v.as_real()).unwrap_or(f64::NAN)
+    }
+
+    /// A Boolean's value (false when there is none).
+    pub fn boolean(&self, vr: ValueRef) -> bool {
+        self.value(vr).and_then(|v| v.as_boolean()).unwrap_or(false)
+    }
+
+    /// A String's value (empty when there is none).
+    pub fn string(&self, vr: ValueRef) -> String {
+        self.value(vr).and_then(|v| v.as_str().map(str::to_string)).unwrap_or_default()
+    }
+}
