@@ -1,7 +1,7 @@
 //! The `rubsim` program end to end: it writes the tables and pictures it promises, and bad input gives
 //! a non-zero exit with a message naming the field.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::Command;
 
 fn rubsim() -> Command {
@@ -251,5 +251,75 @@ fn study_runs_every_case_and_writes_one_summary() {
         assert!(out.join(case).join("rub_map.svg").exists(), "{case}");
     }
     assert!(out.join("study_rub_map.svg").exists());
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+/// Runs `rubsim args --out out`, fails the test with both outputs unless it succeeds, returns stdout.
+fn succeed_into(out: &Path, args: &[&str]) -> String {
+    let run = rubsim().args(args).arg("--out").arg(out).output().unwrap();
+    let stdout = String::from_utf8_lossy(&run.stdout).into_owned();
+    assert!(run.status.success(), "{args:?}: {stdout}{}", String::from_utf8_lossy(&run.stderr));
+    stdout
+}
+
+/// The rows of a CSV table as (header → value) lookups.
+fn csv_rows(table: &str) -> Vec<std::collections::HashMap<String, String>> {
+    let mut lines = table.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    lines
+        .map(|l| header.iter().map(|h| h.to_string()).zip(l.split(',').map(String::from)).collect())
+        .collect()
+}
+
+fn number(row: &std::collections::HashMap<String, String>, column: &str) -> f64 {
+    row[column].parse().unwrap_or_else(|_| panic!("{column}: {:?}", row[column]))
+}
+
+#[test]
+fn damped_modes_list_vibration_modes_and_the_overdamped_roots_apart() {
+    // The coupled rotor with the 5e7 N/m rub spring at rest: first mode the LPR torsion at 76.1 Hz, first
+    // bending 82.4 Hz (tests/default_rotor.rs); damping moves them by ~1e-4.
+    let out = scratch_dir("damped-modes");
+    let stdout = succeed_into(
+        &out,
+        &["modes", "--damped", "--speed-rpm", "0", "--rub-stiffness-n-m", "5e7", "--count", "20"],
+    );
+    let rows = csv_rows(&std::fs::read_to_string(out.join("modes_0rpm.csv")).unwrap());
+    for row in &rows {
+        assert!(number(row, "frequency_hz") > 10.0 && number(row, "damping_ratio") < 0.995, "{row:?}");
+        let zeta = number(row, "damping_ratio");
+        let delta = 2.0 * std::f64::consts::PI * zeta / (1.0 - zeta * zeta).sqrt();
+        assert!((number(row, "log_decrement") - delta).abs() <= 1e-9 * delta.max(1.0), "{row:?}");
+    }
+    assert!((number(&rows[0], "frequency_hz") / 76.1 - 1.0).abs() < 2e-3, "{:?}", rows[0]);
+    let bending = rows.iter().find(|r| r["kind"] == "lateral").unwrap();
+    assert!((number(bending, "frequency_hz") / 82.4 - 1.0).abs() < 2e-3, "{bending:?}");
+    assert!(stdout.contains("log decrement"), "{stdout}");
+    assert!(stdout.contains("overdamped roots (decay without vibrating, not modes): 228"), "{stdout}");
+    let overdamped = csv_rows(&std::fs::read_to_string(out.join("modes_0rpm_overdamped.csv")).unwrap());
+    assert_eq!(overdamped.len(), 228);
+    assert!(overdamped.iter().all(|r| number(r, "decay_rate_1_s") > 1e4), "slower than 1/β = 11 111 1/s");
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn damped_campbell_has_no_crossing_of_an_overdamped_root() {
+    // Damping (1.5 % at the first LPR mode) moves the critical speeds by well under 1 %: the LPR alone's
+    // first is 3373.8 rpm undamped (campbell_writes_tables_and_pictures).
+    let out = scratch_dir("damped-campbell");
+    let stdout = succeed_into(&out, &["campbell", "--damped", "--max-rpm", "10000", "--points", "21"]);
+    let crossings = csv_rows(&std::fs::read_to_string(out.join("critical_speeds.csv")).unwrap());
+    assert!(crossings.len() >= 6, "{crossings:?}");
+    for c in &crossings {
+        assert!(number(c, "lpr_speed_rpm") > 1000.0, "a crossing near 0 rpm: {c:?}");
+        assert!(number(c, "frequency_hz") > 10.0 && number(c, "damping_ratio") < 0.995, "{c:?}");
+    }
+    let first = crossings.iter().find(|c| c["case"] == "lpr_alone" && c["critical"] == "true").unwrap();
+    assert!((number(first, "lpr_speed_rpm") / 3373.8 - 1.0).abs() < 5e-3, "{first:?}");
+    let branches = csv_rows(&std::fs::read_to_string(out.join("campbell.csv")).unwrap());
+    assert!(branches.iter().all(|b| number(b, "damping_ratio") < 0.995 && number(b, "frequency_hz") > 10.0));
+    assert!(stdout.contains("coupled, rub spring 4.723e7 N/m: overdamped roots (decay without vibrating, not modes): 228 at every speed"), "{stdout}");
+    let overdamped = csv_rows(&std::fs::read_to_string(out.join("overdamped_roots.csv")).unwrap());
+    assert_eq!(overdamped.len(), 3 * 21);
     let _ = std::fs::remove_dir_all(&out);
 }

@@ -20,6 +20,7 @@ use crate::model::Model;
 use crate::rpm_to_rad_s;
 use crate::solve::modal::{ModalError, ModalOptions, ModalProblem, ModalResult, Mode, ModeKind, Whirl};
 use faer::c64;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// Speed grid and extent of a Campbell diagram.
 #[derive(Debug, Clone, PartialEq)]
@@ -50,6 +51,8 @@ impl CampbellSettings {
 pub struct BranchPoint {
     pub frequency_hz: f64,
     pub damping_ratio: f64,
+    /// Logarithmic decrement δ = 2πζ/√(1 − ζ²).
+    pub log_decrement: f64,
     pub kind: ModeKind,
     pub dominant_rotor: RotorId,
     /// Share of the modal kinetic energy in the LPR.
@@ -63,6 +66,7 @@ impl BranchPoint {
         BranchPoint {
             frequency_hz: mode.frequency_hz,
             damping_ratio: mode.damping_ratio,
+            log_decrement: mode.log_decrement,
             kind: mode.kind(),
             dominant_rotor: mode.dominant_rotor(),
             lpr_energy_fraction: mode.rotor_energy_fraction[0],
@@ -116,6 +120,9 @@ pub struct CampbellDiagram {
     /// Every computed frequency at every speed, ascending (for excitation-line crossings).
     pub sorted_frequencies_hz: Vec<Vec<f64>>,
     pub max_frequency_hz: f64,
+    /// Decay rates σ of the overdamped roots at every speed, 1/s, slowest first (empty undamped):
+    /// they are no modes, so no branch and no crossing (see [`crate::solve::modal`]).
+    pub overdamped_decay_rates_1_s: Vec<Vec<f64>>,
 }
 
 /// Computes the Campbell diagram of `model`.
@@ -124,8 +131,18 @@ pub fn campbell(
     settings: &CampbellSettings,
     options: &ModalOptions,
 ) -> Result<CampbellDiagram, ModalError> {
+    campbell_with_progress(model, settings, options, &|_, _| {})
+}
+
+/// [`campbell`], calling `progress(done, total)` (from worker threads) after each grid speed.
+pub fn campbell_with_progress(
+    model: &Model,
+    settings: &CampbellSettings,
+    options: &ModalOptions,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<CampbellDiagram, ModalError> {
     let problem = ModalProblem::new(model, options)?;
-    let results = modes_over_speeds(&problem, &settings.speeds_rpm, settings.threads)?;
+    let results = modes_over_speeds(&problem, &settings.speeds_rpm, settings.threads, progress)?;
 
     // Track every mode below the frequency limit at some speed, plus two for the ones that enter.
     let available = results.iter().map(|r| r.modes.len()).min().unwrap_or(0);
@@ -165,25 +182,31 @@ pub fn campbell(
             .map(|r| r.modes.iter().map(|m| m.frequency_hz).collect())
             .collect(),
         max_frequency_hz: settings.max_frequency_hz,
+        overdamped_decay_rates_1_s: results.iter().map(ModalResult::overdamped_decay_rates_1_s).collect(),
     })
 }
 
-/// Modal results at each LPR speed (rpm), computed on `threads` threads (0: all cores).
+/// Modal results at each LPR speed (rpm), computed on `threads` threads (0: all cores);
+/// `progress(done, total)` after each speed.
 pub fn modes_over_speeds(
     problem: &ModalProblem<'_>,
     speeds_rpm: &[f64],
     threads: usize,
+    progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Vec<ModalResult>, ModalError> {
     let threads =
         if threads == 0 { std::thread::available_parallelism().map_or(1, |n| n.get()) } else { threads }
             .min(speeds_rpm.len().max(1));
     let mut slots: Vec<Option<Result<ModalResult, ModalError>>> = vec![None; speeds_rpm.len()];
+    let done = AtomicUsize::new(0);
     std::thread::scope(|scope| {
         let chunk = speeds_rpm.len().div_ceil(threads).max(1);
         for (speeds, out) in speeds_rpm.chunks(chunk).zip(slots.chunks_mut(chunk)) {
+            let done = &done;
             scope.spawn(move || {
                 for (speed, slot) in speeds.iter().zip(out.iter_mut()) {
                     *slot = Some(problem.modes(rpm_to_rad_s(*speed)));
+                    progress(done.fetch_add(1, Ordering::Relaxed) + 1, speeds_rpm.len());
                 }
             });
         }

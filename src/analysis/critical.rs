@@ -47,6 +47,17 @@ pub fn excitation_frequency_hz(speed_ratio: f64, rotor: RotorId, lpr_speed_rpm: 
     factor * lpr_speed_rpm / 60.0
 }
 
+/// A grid interval where the k-th smallest frequency crosses an excitation line: (speed rpm, gap
+/// f_k − line Hz) at both ends, of opposite signs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bracket {
+    pub excitation: RotorId,
+    /// Position of the frequency in ascending order (0-based).
+    pub sorted_index: usize,
+    pub low: (f64, f64),
+    pub high: (f64, f64),
+}
+
 /// Every crossing of `excitation`'s line with the frequencies of `diagram` inside its speed range,
 /// ascending in speed. `problem` must be the one the diagram was computed with.
 pub fn crossings(
@@ -54,11 +65,20 @@ pub fn crossings(
     diagram: &CampbellDiagram,
     excitation: RotorId,
 ) -> Result<Vec<Crossing>, ModalError> {
-    let ratio = diagram.speed_ratio;
-    let line = |rpm: f64| excitation_frequency_hz(ratio, excitation, rpm);
+    let mut found = brackets(diagram, excitation)
+        .iter()
+        .map(|bracket| crossing_in(problem, diagram.speed_ratio, bracket))
+        .collect::<Result<Vec<_>, _>>()?;
+    found.sort_by(|a, b| a.lpr_speed_rpm.total_cmp(&b.lpr_speed_rpm));
+    Ok(found)
+}
+
+/// The grid intervals of `diagram` where a frequency crosses `excitation`'s line, up to 1.5 times the
+/// diagram's frequency limit (each refined by [`crossing_in`]).
+pub fn brackets(diagram: &CampbellDiagram, excitation: RotorId) -> Vec<Bracket> {
+    let line = |rpm: f64| excitation_frequency_hz(diagram.speed_ratio, excitation, rpm);
     let count = diagram.sorted_frequencies_hz.iter().map(Vec::len).min().unwrap_or(0);
     let mut found = Vec::new();
-
     for k in 0..count {
         // Stop early: above the tracked band no crossing is wanted.
         if diagram.sorted_frequencies_hz.iter().all(|f| f[k] > diagram.max_frequency_hz * 1.5) {
@@ -70,24 +90,38 @@ pub fn crossings(
             if g0 == 0.0 || g0.signum() == g1.signum() {
                 continue;
             }
-            let rpm =
-                refine(problem, k, &line, (diagram.speeds_rpm[i], g0), (diagram.speeds_rpm[i + 1], g1))?;
-            let result = problem.modes(rpm_to_rad_s(rpm))?;
-            let mode = &result.modes[k];
-            found.push(Crossing {
+            found.push(Bracket {
                 excitation,
-                lpr_speed_rpm: rpm,
-                exciting_rotor_speed_rpm: rad_s_to_rpm(
-                    problem.model().rotor_speed_rad_s(excitation, rpm_to_rad_s(rpm)).abs(),
-                ),
-                frequency_hz: mode.frequency_hz,
                 sorted_index: k,
-                mode: BranchPoint::from_mode(mode),
+                low: (diagram.speeds_rpm[i], g0),
+                high: (diagram.speeds_rpm[i + 1], g1),
             });
         }
     }
-    found.sort_by(|a, b| a.lpr_speed_rpm.total_cmp(&b.lpr_speed_rpm));
-    Ok(found)
+    found
+}
+
+/// The crossing inside a bracket, refined to 1e-3 rpm, with its mode there.
+pub fn crossing_in(
+    problem: &ModalProblem<'_>,
+    speed_ratio: f64,
+    bracket: &Bracket,
+) -> Result<Crossing, ModalError> {
+    let (excitation, k) = (bracket.excitation, bracket.sorted_index);
+    let line = |rpm: f64| excitation_frequency_hz(speed_ratio, excitation, rpm);
+    let rpm = refine(problem, k, &line, bracket.low, bracket.high)?;
+    let result = problem.lowest_modes(rpm_to_rad_s(rpm), k + 1, &|_, _| {})?;
+    let mode = &result.modes[k];
+    Ok(Crossing {
+        excitation,
+        lpr_speed_rpm: rpm,
+        exciting_rotor_speed_rpm: rad_s_to_rpm(
+            problem.model().rotor_speed_rad_s(excitation, rpm_to_rad_s(rpm)).abs(),
+        ),
+        frequency_hz: mode.frequency_hz,
+        sorted_index: k,
+        mode: BranchPoint::from_mode(mode),
+    })
 }
 
 /// Root of g(Ω) = f_k(Ω) − line(Ω) in a bracket, by the Illinois variant of false position: stops when

@@ -35,6 +35,8 @@ pub struct ModeShape {
     pub number: usize,
     pub frequency_hz: f64,
     pub damping_ratio: f64,
+    /// Logarithmic decrement δ = 2πζ/√(1 − ζ²).
+    pub log_decrement: f64,
     pub kind: ModeKind,
     pub dominant_rotor: RotorId,
     pub lpr_energy_fraction: f64,
@@ -107,6 +109,7 @@ fn describe(model: &Model, number: usize, mode: &Mode) -> ModeShape {
         number,
         frequency_hz: mode.frequency_hz,
         damping_ratio: mode.damping_ratio,
+        log_decrement: mode.log_decrement,
         kind: mode.kind(),
         dominant_rotor: mode.dominant_rotor(),
         lpr_energy_fraction: mode.rotor_energy_fraction[0],

@@ -5,14 +5,14 @@ use crate::analysis::campbell::BranchPoint;
 use crate::analysis::mode_shapes::ModeShape;
 use crate::analysis::study::CampbellCase;
 use crate::config::RotorId;
-use crate::solve::modal::ModeKind;
+use crate::solve::modal::{ModalResult, ModeKind};
 use std::fmt::Write;
 
 /// Campbell table of every case: one row per (case, speed, branch).
 pub fn campbell_table(cases: &[CampbellCase], speed_ratio: f64) -> String {
     let mut out = String::from(
-        "case,lpr_speed_rpm,hpr_speed_rpm,branch,label,frequency_hz,damping_ratio,kind,dominant_rotor,\
-         lpr_energy_fraction,whirl_lpr,whirl_hpr\n",
+        "case,lpr_speed_rpm,hpr_speed_rpm,branch,label,frequency_hz,damping_ratio,log_decrement,kind,\
+         dominant_rotor,lpr_energy_fraction,whirl_lpr,whirl_hpr\n",
     );
     for case in cases {
         let diagram = &case.diagram;
@@ -36,11 +36,12 @@ pub fn campbell_table(cases: &[CampbellCase], speed_ratio: f64) -> String {
     out
 }
 
-/// Damping ratio, kind, dominant rotor, LPR energy share and whirl per rotor.
+/// Damping ratio, log decrement, kind, dominant rotor, LPR energy share and whirl per rotor.
 fn point_columns(p: &BranchPoint) -> String {
     format!(
-        "{},{},{},{},{},{}",
+        "{},{},{},{},{},{},{}",
         p.damping_ratio,
+        p.log_decrement,
         p.kind.name(),
         p.dominant_rotor,
         p.lpr_energy_fraction,
@@ -53,7 +54,7 @@ fn point_columns(p: &BranchPoint) -> String {
 pub fn crossings_table(cases: &[CampbellCase]) -> String {
     let mut out = String::from(
         "case,excitation,critical,lpr_speed_rpm,exciting_rotor_speed_rpm,frequency_hz,whirl_vs_exciting_rotor,\
-         damping_ratio,kind,dominant_rotor,lpr_energy_fraction,whirl_lpr,whirl_hpr\n",
+         damping_ratio,log_decrement,kind,dominant_rotor,lpr_energy_fraction,whirl_lpr,whirl_hpr\n",
     );
     for case in cases {
         for c in &case.crossings {
@@ -77,18 +78,19 @@ pub fn crossings_table(cases: &[CampbellCase]) -> String {
 /// Node-by-node table of mode shapes.
 pub fn mode_shapes_table(shapes: &[ModeShape]) -> String {
     let mut out = String::from(
-        "mode,frequency_hz,damping_ratio,kind,dominant_rotor,whirl,node,rotor,z_m,x_re,x_im,y_re,y_im,\
-         theta_z_re,theta_z_im,orbit_major,orbit_minor_signed,deflection\n",
+        "mode,frequency_hz,damping_ratio,log_decrement,kind,dominant_rotor,whirl,node,rotor,z_m,x_re,x_im,\
+         y_re,y_im,theta_z_re,theta_z_im,orbit_major,orbit_minor_signed,deflection\n",
     );
     for shape in shapes {
         let whirl = if shape.kind == ModeKind::Lateral { shape.whirl.short() } else { "-" };
         for n in &shape.nodes {
             let _ = writeln!(
                 out,
-                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
                 shape.number,
                 shape.frequency_hz,
                 shape.damping_ratio,
+                shape.log_decrement,
                 shape.kind.name(),
                 shape.dominant_rotor,
                 whirl,
@@ -108,6 +110,68 @@ pub fn mode_shapes_table(shapes: &[ModeShape]) -> String {
         }
     }
     out
+}
+
+/// The overdamped roots of a damped modal result (no modes: they decay without vibrating), slowest
+/// first: decay rate σ = −Re s, 1/s, time constant 1/σ, s, and the turning rate Im s the spin gives
+/// them, rad/s.
+pub fn overdamped_roots_table(result: &ModalResult) -> String {
+    let mut out = String::from("root,decay_rate_1_s,time_constant_s,turning_rate_rad_s\n");
+    for (i, s) in result.overdamped_roots.iter().enumerate() {
+        let _ = writeln!(out, "{},{},{},{}", i + 1, -s.re, -1.0 / s.re, s.im);
+    }
+    out
+}
+
+/// The overdamped roots of each Campbell case at each speed: their number and the slowest and fastest
+/// decay rates, 1/s.
+pub fn overdamped_campbell_table(cases: &[CampbellCase]) -> String {
+    let mut out =
+        String::from("case,lpr_speed_rpm,overdamped_roots,slowest_decay_rate_1_s,fastest_decay_rate_1_s\n");
+    for case in cases {
+        let diagram = &case.diagram;
+        for (rpm, rates) in diagram.speeds_rpm.iter().zip(&diagram.overdamped_decay_rates_1_s) {
+            let (slowest, fastest) = decay_range(rates.iter().copied());
+            let _ = writeln!(out, "{},{rpm},{},{slowest},{fastest}", case.key, rates.len());
+        }
+    }
+    out
+}
+
+/// "overdamped roots (decay without vibrating, not modes): N, decay rates a–b 1/s", or "" when
+/// there are none; `count` may be a range "N–M" over speeds.
+pub fn overdamped_summary(count: &str, rates_1_s: impl Iterator<Item = f64>) -> String {
+    let (slowest, fastest) = decay_range(rates_1_s);
+    if slowest.is_nan() {
+        return String::new();
+    }
+    format!(
+        "overdamped roots (decay without vibrating, not modes): {count}, decay rates {slowest:.4e} to \
+         {fastest:.4e} 1/s (time constants {:.3e} s and shorter)",
+        1.0 / slowest
+    )
+}
+
+/// The overdamped roots of each case, one summary line each (nothing for an undamped study).
+pub fn overdamped_campbell_summary(cases: &[CampbellCase]) -> String {
+    let mut out = String::new();
+    for case in cases {
+        let counts = case.diagram.overdamped_decay_rates_1_s.iter().map(Vec::len);
+        let (fewest, most) = (counts.clone().min().unwrap_or(0), counts.max().unwrap_or(0));
+        let count =
+            if fewest == most { format!("{most} at every speed") } else { format!("{fewest}–{most}") };
+        let line =
+            overdamped_summary(&count, case.diagram.overdamped_decay_rates_1_s.iter().flatten().copied());
+        if !line.is_empty() {
+            let _ = writeln!(out, "{}: {line}", case.name);
+        }
+    }
+    out
+}
+
+/// (slowest, fastest) decay rate, NaN for none.
+fn decay_range(rates: impl Iterator<Item = f64>) -> (f64, f64) {
+    rates.fold((f64::NAN, f64::NAN), |(lo, hi), r| (lo.min(r), hi.max(r)))
 }
 
 /// A text table of the critical speeds of every case, for the terminal.

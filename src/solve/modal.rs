@@ -16,7 +16,20 @@
 //! textbook `[[0, I], [−M⁻¹K, −M⁻¹C_t]]`, whose low modes lose digits to the stiff ones.
 //!
 //! Eigenvalues s = −σ ± iω_d come in conjugate pairs; each mode is reported once, with ω_d > 0, its
-//! damping ratio ζ = −Re(s)/|s| and its shape q̂ = T η̂ on all DOFs.
+//! damping ratio ζ = σ/|s|, its logarithmic decrement δ = 2πσ/ω_d = 2πζ/√(1 − ζ²) (the log of the
+//! ratio of successive peaks) and its shape q̂ = T η̂ on all DOFs.
+//!
+//! Overdamped roots are not modes. A modal coordinate damped beyond critical (ζ ≥ 1, e.g. the high
+//! modes under stiffness-proportional damping, ζ = βω/2) has two real roots and decays without
+//! vibrating. A root counts as overdamped when ω_d < [`OVERDAMPED_FREQUENCY_FRACTION`] · |s|, i.e.
+//! ζ > √(1 − 0.1²) = 0.995, δ > 62.5: such a motion loses all but e⁻⁶ of its amplitude within a tenth
+//! of its "period", so there is nothing to call a vibration. The threshold is well clear of both sides
+//! on the shipped rotor. In exact arithmetic the overdamped roots at rest are real; the spin gives them
+//! an imaginary part (the gyroscopic moment turns a decaying deflection at a rate ∝ Ω), measured
+//! ω_d/|s| ≈ 3.5e-7 per LPR rpm: 1.8e-3 at 5000 rpm, 3.3e-2 at 100 000 rpm (the command line's speed
+//! limit); round-off splits clusters of equal real roots by ~1e-14 |s|. Its vibration modes have
+//! ω_d ≥ 0.46 |s| (ζ ≤ 0.89) at every speed. Overdamped roots are listed apart in
+//! [`ModalResult::overdamped_roots`], with their decay rates σ.
 //!
 //! Whirl: a node moving as `Re[(x̂, ŷ) e^{iω t}]` whirls about +z when `Im(conj(x̂) ŷ) < 0` (y lags x).
 //! A mode's whirl index over one rotor's nodes is
@@ -133,6 +146,8 @@ pub struct Mode {
     pub frequency_hz: f64,
     /// ζ = −Re(s)/|s|.
     pub damping_ratio: f64,
+    /// Logarithmic decrement δ = 2πσ/ω_d = 2πζ/√(1 − ζ²): ln of the ratio of successive peaks.
+    pub log_decrement: f64,
     /// q̂ on every DOF of the full numbering (constrained DOFs are 0), scaled to max |q̂_i| = 1 on the
     /// translations (or on the twists for a torsional mode) with that entry real and positive.
     pub shape: Vec<c64>,
@@ -176,13 +191,29 @@ impl Mode {
     }
 }
 
-/// All modes at one speed, sorted by frequency.
+/// All modes at one speed, sorted by frequency, and the overdamped roots apart.
 #[derive(Debug, Clone)]
 pub struct ModalResult {
     pub lpr_speed_rad_s: f64,
     pub hpr_speed_rad_s: f64,
     pub modes: Vec<Mode>,
+    /// The overdamped roots (see the module documentation), slowest decay first, both roots of a
+    /// near-real conjugate pair listed: a coordinate damped beyond critical has two real roots at rest,
+    /// which the spin may turn into such a pair, so their number does not change with speed. Empty
+    /// without damping.
+    pub overdamped_roots: Vec<c64>,
 }
+
+impl ModalResult {
+    /// Decay rates σ = −Re s of the overdamped roots, 1/s, slowest first.
+    pub fn overdamped_decay_rates_1_s(&self) -> Vec<f64> {
+        self.overdamped_roots.iter().map(|s| -s.re).collect()
+    }
+}
+
+/// A root s = −σ + iω_d with ω_d below this fraction of |s| is overdamped, not a mode (module
+/// documentation: ζ > 0.995, log decrement > 62.5).
+pub const OVERDAMPED_FREQUENCY_FRACTION: f64 = 0.1;
 
 /// The eigenproblem of one model with fixed options; evaluate it at any speed.
 pub struct ModalProblem<'a> {
@@ -289,27 +320,52 @@ impl<'a> ModalProblem<'a> {
     /// and the same list).
     pub fn frequencies_hz(&self, lpr_speed_rad_s: f64) -> Result<Vec<f64>, ModalError> {
         let (eigenvalues, _) = self.eigen(lpr_speed_rad_s, false)?;
-        Ok(oscillatory(&eigenvalues).into_iter().map(|k| eigenvalues[k].im / (2.0 * PI)).collect())
+        let roots = Roots::split(&eigenvalues);
+        Ok(roots.vibrating.into_iter().map(|k| eigenvalues[k].im / (2.0 * PI)).collect())
     }
 
-    /// Every oscillatory mode at an LPR speed, ascending in frequency.
+    /// Every mode at an LPR speed, ascending in frequency, and the overdamped roots.
     pub fn modes(&self, lpr_speed_rad_s: f64) -> Result<ModalResult, ModalError> {
+        self.lowest_modes(lpr_speed_rad_s, usize::MAX, &|_, _| {})
+    }
+
+    /// The `count` lowest modes at an LPR speed (all of them for `usize::MAX`) and every overdamped
+    /// root. Each shape costs O(n²) for n DOFs, all of them together about as much as the
+    /// eigensolution; `progress(done, total)` is called after the eigensolution (done = 0) and after
+    /// each shape.
+    pub fn lowest_modes(
+        &self,
+        lpr_speed_rad_s: f64,
+        count: usize,
+        progress: &(dyn Fn(usize, usize) + Sync),
+    ) -> Result<ModalResult, ModalError> {
         let (eigenvalues, vectors) = self.eigen(lpr_speed_rad_s, true)?;
         let vectors = vectors.expect("eigenvectors requested");
         let m = self.basis_frequencies_rad_s.len();
         let standstill = lpr_speed_rad_s == 0.0;
-        let modes = oscillatory(&eigenvalues)
-            .into_iter()
-            .map(|k| {
+        let roots = Roots::split(&eigenvalues);
+        let total = roots.vibrating.len().min(count);
+        progress(0, total);
+        let modes = roots.vibrating[..total]
+            .iter()
+            .enumerate()
+            .map(|(done, &k)| {
                 // The lower half of y is η̇ = s η.
                 let eta = Mat::from_fn(m, 1, |i, _| vectors[(m + i, k)] / eigenvalues[k]);
                 let free: Vec<c64> = (0..self.model.dof_count())
                     .map(|i| (0..m).map(|j| eta[(j, 0)] * self.basis[(i, j)]).sum())
                     .collect();
-                self.describe(eigenvalues[k], &free, standstill)
+                let mode = self.describe(eigenvalues[k], &free, standstill);
+                progress(done + 1, total);
+                mode
             })
             .collect();
-        Ok(ModalResult { lpr_speed_rad_s, hpr_speed_rad_s: self.model.speed_ratio * lpr_speed_rad_s, modes })
+        Ok(ModalResult {
+            lpr_speed_rad_s,
+            hpr_speed_rad_s: self.model.speed_ratio * lpr_speed_rad_s,
+            modes,
+            overdamped_roots: roots.overdamped.into_iter().map(|k| eigenvalues[k]).collect(),
+        })
     }
 
     /// Energies, whirl and normalised shape of one eigenpair.
@@ -367,6 +423,7 @@ impl<'a> ModalProblem<'a> {
             frequency_hz: eigenvalue.im / (2.0 * PI),
             // + 0.0 turns the −0.0 of an undamped root into 0.0.
             damping_ratio: -eigenvalue.re / eigenvalue.norm() + 0.0,
+            log_decrement: -2.0 * PI * eigenvalue.re / eigenvalue.im + 0.0,
             shape,
             rotor_energy_fraction,
             lateral_fraction,
@@ -444,12 +501,35 @@ fn rigid_body_modes(stiffness: &Mat<f64>) -> Result<usize, ModalError> {
     Ok(eigenvalues.iter().filter(|w| w.abs() <= 1e-11).count())
 }
 
-/// Indices of the eigenvalues that are one of an oscillatory pair (Im s > 0), sorted by frequency;
-/// overdamped real roots are left out.
-fn oscillatory(eigenvalues: &[c64]) -> Vec<usize> {
-    let mut kept: Vec<usize> = (0..eigenvalues.len()).filter(|&k| eigenvalues[k].im > 0.0).collect();
-    kept.sort_by(|&a, &b| eigenvalues[a].im.total_cmp(&eigenvalues[b].im));
-    kept
+/// A real root, or one whose frequency is below [`OVERDAMPED_FREQUENCY_FRACTION`] of its modulus.
+fn is_overdamped(s: c64) -> bool {
+    s.im == 0.0 || s.im.abs() < OVERDAMPED_FREQUENCY_FRACTION * s.norm()
+}
+
+/// The eigenvalues of A sorted into vibration modes and overdamped roots (module documentation).
+struct Roots {
+    /// Indices of one root of each vibrating conjugate pair (Im s > 0), ascending in frequency.
+    vibrating: Vec<usize>,
+    /// Indices of the overdamped roots, slowest decay first.
+    overdamped: Vec<usize>,
+}
+
+impl Roots {
+    fn split(eigenvalues: &[c64]) -> Roots {
+        let (mut overdamped, oscillating): (Vec<usize>, Vec<usize>) =
+            (0..eigenvalues.len()).partition(|&k| is_overdamped(eigenvalues[k]));
+        // Conjugate pairs come out exactly conjugate (real Schur form): Im s > 0 keeps one of each.
+        let mut vibrating: Vec<usize> =
+            oscillating.into_iter().filter(|&k| eigenvalues[k].im > 0.0).collect();
+        vibrating.sort_by(|&a, &b| eigenvalues[a].im.total_cmp(&eigenvalues[b].im));
+        overdamped.sort_by(|&a, &b| {
+            eigenvalues[b]
+                .re
+                .total_cmp(&eigenvalues[a].re)
+                .then(eigenvalues[a].im.total_cmp(&eigenvalues[b].im))
+        });
+        Roots { vibrating, overdamped }
+    }
 }
 
 /// Scales a shape so that its largest translation (lateral mode) or twist (torsional mode) is 1.

@@ -32,11 +32,15 @@ enum Command {
     ///
     /// Writes campbell.csv (every branch at every speed), critical_speeds.csv (every crossing of the
     /// unbalance excitation lines f = Ω_L/2π and f = |λ|Ω_L/2π, critical ones flagged) and one
-    /// campbell_<case>.svg per case. Speeds are LPR speeds; the HPR turns at speed_ratio times it.
+    /// campbell_<case>.svg per case, and with --damped overdamped_roots.csv (the roots that decay
+    /// without vibrating: no modes, so neither branches nor crossings). Speeds are LPR speeds; the HPR
+    /// turns at speed_ratio times it.
     Campbell(CampbellArgs),
-    /// Mode shapes at one LPR speed: frequencies, damping, whirl, and each node's orbit and deflection.
+    /// Mode shapes at one LPR speed: frequencies, damping ratio and log decrement, whirl, and each
+    /// node's orbit and deflection.
     ///
-    /// Writes modes_<speed>rpm.csv and modes_<speed>rpm.svg.
+    /// Writes modes_<speed>rpm.csv and modes_<speed>rpm.svg, and with --damped
+    /// modes_<speed>rpm_overdamped.csv (the roots that decay without vibrating, which are no modes).
     Modes(ModesArgs),
     /// Time response at a constant speed or through a run-up: waveforms, orbit, spectrum, Poincaré
     /// maps of the lateral and torsional motion, rub force.
@@ -94,7 +98,8 @@ struct CampbellArgs {
     /// rub.modal_penetration_m of the rotor file.
     #[arg(long)]
     rub_stiffness_n_m: Option<f64>,
-    /// Include damping (bearings, Rayleigh) in the eigenproblem; default is undamped.
+    /// Include damping (bearings, Rayleigh) in the eigenproblem; default is undamped. Roots with a
+    /// frequency below a tenth of their modulus (ζ > 0.995) are overdamped, reported apart.
     #[arg(long)]
     damped: bool,
 }
@@ -126,7 +131,7 @@ struct ModesArgs {
     /// rub.modal_penetration_m.
     #[arg(long)]
     rub_stiffness_n_m: Option<f64>,
-    /// Include damping in the eigenproblem.
+    /// Include damping in the eigenproblem (overdamped roots, ζ > 0.995, are reported apart).
     #[arg(long)]
     damped: bool,
 }

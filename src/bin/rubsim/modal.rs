@@ -29,12 +29,16 @@ pub fn run_campbell(args: &CampbellArgs) -> Result<(), Error> {
         write(out, "campbell.csv", &csv::campbell_table(&cases, rotor.speed_ratio))?,
         write(out, "critical_speeds.csv", &csv::crossings_table(&cases))?,
     ];
+    if args.damped {
+        written.push(write(out, "overdamped_roots.csv", &csv::overdamped_campbell_table(&cases))?);
+    }
     for case in &cases {
         let name = format!("campbell_{}.svg", case.key);
         let title = format!("Campbell diagram: {} (speed ratio {})", case.name, rotor.speed_ratio);
         written.push(write(out, &name, &picture(plot::campbell_svg(case, &title), &name)?)?);
     }
     print!("{}", csv::critical_speed_summary(&cases));
+    print!("{}", csv::overdamped_campbell_summary(&cases));
     println!("computed in {:.1} s; wrote:", started.elapsed().as_secs_f64());
     for path in written {
         println!("  {}", path.display());
@@ -56,7 +60,7 @@ pub fn run_modes(args: &ModesArgs) -> Result<(), Error> {
     };
     let options = ModalOptions { damped: args.damped, rub_spring_n_m };
     let problem = ModalProblem::new(&model, &options)?;
-    let result = problem.modes(rpm_to_rad_s(args.speed_rpm))?;
+    let result = problem.lowest_modes(rpm_to_rad_s(args.speed_rpm), args.count, &|_, _| {})?;
     let shapes = mode_shapes(&model, &result, args.count);
 
     let stem = format!("modes_{}rpm", args.speed_rpm);
@@ -67,18 +71,30 @@ pub fn run_modes(args: &ModesArgs) -> Result<(), Error> {
     };
     let title = format!("Mode shapes at {} rpm LPR ({system})", args.speed_rpm);
     let svg_name = format!("{stem}.svg");
-    let written = [
+    let mut written = vec![
         write(&args.common.out, &format!("{stem}.csv"), &csv::mode_shapes_table(&shapes))?,
         write(&args.common.out, &svg_name, &picture(plot::mode_shapes_svg(&shapes, &title), &svg_name)?)?,
     ];
+    if args.damped {
+        let name = format!("{stem}_overdamped.csv");
+        written.push(write(&args.common.out, &name, &csv::overdamped_roots_table(&result))?);
+    }
     println!("{title}");
     for shape in &shapes {
         println!(
-            "  {:<45} damping ratio {:.4}  LPR energy {:.3}",
+            "  {:<45} damping ratio {:.4}  log decrement {:.4}  LPR energy {:.3}",
             shape.title(),
             shape.damping_ratio,
+            shape.log_decrement,
             shape.lpr_energy_fraction
         );
+    }
+    let overdamped = csv::overdamped_summary(
+        &result.overdamped_roots.len().to_string(),
+        result.overdamped_decay_rates_1_s().into_iter(),
+    );
+    if !overdamped.is_empty() {
+        println!("{overdamped}");
     }
     println!("wrote:");
     for path in written {
