@@ -254,12 +254,13 @@ fn study_runs_every_case_and_writes_one_summary() {
     let _ = std::fs::remove_dir_all(&out);
 }
 
-/// Runs `rubsim args --out out`, fails the test with both outputs unless it succeeds, returns stdout.
-fn succeed_into(out: &Path, args: &[&str]) -> String {
+/// Runs `rubsim args --out out`, fails the test with both outputs unless it succeeds; returns
+/// (stdout, stderr).
+fn succeed_into(out: &Path, args: &[&str]) -> (String, String) {
     let run = rubsim().args(args).arg("--out").arg(out).output().unwrap();
-    let stdout = String::from_utf8_lossy(&run.stdout).into_owned();
-    assert!(run.status.success(), "{args:?}: {stdout}{}", String::from_utf8_lossy(&run.stderr));
-    stdout
+    let [stdout, stderr] = [&run.stdout, &run.stderr].map(|o| String::from_utf8_lossy(o).into_owned());
+    assert!(run.status.success(), "{args:?}: {stdout}{stderr}");
+    (stdout, stderr)
 }
 
 /// The rows of a CSV table as (header → value) lookups.
@@ -280,7 +281,7 @@ fn damped_modes_list_vibration_modes_and_the_overdamped_roots_apart() {
     // The coupled rotor with the 5e7 N/m rub spring at rest: first mode the LPR torsion at 76.1 Hz, first
     // bending 82.4 Hz (tests/default_rotor.rs); damping moves them by ~1e-4.
     let out = scratch_dir("damped-modes");
-    let stdout = succeed_into(
+    let (stdout, _) = succeed_into(
         &out,
         &["modes", "--damped", "--speed-rpm", "0", "--rub-stiffness-n-m", "5e7", "--count", "20"],
     );
@@ -307,7 +308,7 @@ fn damped_campbell_has_no_crossing_of_an_overdamped_root() {
     // Damping (1.5 % at the first LPR mode) moves the critical speeds by well under 1 %: the LPR alone's
     // first is 3373.8 rpm undamped (campbell_writes_tables_and_pictures).
     let out = scratch_dir("damped-campbell");
-    let stdout = succeed_into(&out, &["campbell", "--damped", "--max-rpm", "10000", "--points", "21"]);
+    let (stdout, _) = succeed_into(&out, &["campbell", "--damped", "--max-rpm", "10000", "--points", "21"]);
     let crossings = csv_rows(&std::fs::read_to_string(out.join("critical_speeds.csv")).unwrap());
     assert!(crossings.len() >= 6, "{crossings:?}");
     for c in &crossings {
@@ -322,4 +323,185 @@ fn damped_campbell_has_no_crossing_of_an_overdamped_root() {
     let overdamped = csv_rows(&std::fs::read_to_string(out.join("overdamped_roots.csv")).unwrap());
     assert_eq!(overdamped.len(), 3 * 21);
     let _ = std::fs::remove_dir_all(&out);
+}
+
+/// Runs `rubsim args` expecting a refusal before any computation and before --out is made: see
+/// [`refused_into`].
+fn refused(args: &[&str]) -> String {
+    let out = scratch_dir(&format!("refused-{}", args.join("_").replace(['/', ' '], "")));
+    let stderr = refused_into(&out, args);
+    assert!(!out.exists(), "{args:?}: refused after creating --out");
+    stderr
+}
+
+/// Runs `rubsim args --out out` expecting a refusal before any computation: fails the test if the
+/// command succeeds or is still running after 30 s (accepted and computing); returns stderr.
+fn refused_into(out: &Path, args: &[&str]) -> String {
+    use std::process::Stdio;
+    use std::time::{Duration, Instant};
+    let mut child = rubsim()
+        .args(args)
+        .arg("--out")
+        .arg(out)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let started = Instant::now();
+    let status = loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            break status;
+        }
+        if started.elapsed() > Duration::from_secs(30) {
+            let _ = child.kill();
+            let _ = child.wait();
+            panic!("{args:?} was accepted: still computing after 30 s");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    let mut stderr = String::new();
+    std::io::Read::read_to_string(&mut child.stderr.take().unwrap(), &mut stderr).unwrap();
+    assert!(!status.success(), "{args:?} must fail: {stderr}");
+    assert!(stderr.starts_with("error: "), "{args:?}: {stderr}");
+    stderr
+}
+
+#[test]
+fn nonsense_options_are_refused_naming_the_option_and_the_reason() {
+    for (args, message) in [
+        (vec!["sweep", "--points", "0"], "--points 0: must be at least 1"),
+        (
+            vec!["sweep", "--points", "1", "--min-rpm", "5000", "--max-rpm", "6000"],
+            "--points 1 runs one speed",
+        ),
+        (
+            vec!["sweep", "--min-rpm", "5000", "--max-rpm", "5000"],
+            "--min-rpm 5000 must be below --max-rpm 5000",
+        ),
+        (
+            vec!["sweep", "--steps-per-rev", "1"],
+            "--steps-per-rev 1: 1.0 time steps per LPR revolution; at least 32",
+        ),
+        (vec!["sweep", "--record-revs", "0"], "--record-revs 0: must be at least 1"),
+        (vec!["simulate", "--steps-per-rev", "16", "--duration-s", "0.01"], "--steps-per-rev 16"),
+        (
+            vec!["simulate", "--dt", "1e-3", "--duration-s", "0.01"],
+            "--dt 0.001: 10.7 time steps per LPR revolution",
+        ),
+        (vec!["simulate", "--record-every", "0"], "--record-every 0: must be at least 1"),
+        (vec!["simulate", "--record-from-s", "2"], "--record-from-s 2: not before the end of the run"),
+        (vec!["simulate", "--speed-rpm", "1e9"], "--speed-rpm 1000000000: above the 100000 rpm limit"),
+        (
+            vec!["simulate", "--run-up", "-1:3000,2:5000"],
+            "--run-up `-1:3000`: times must be finite and not negative",
+        ),
+        (
+            vec!["simulate", "--run-up", "0:3000,2:5000,1:6000"],
+            "--run-up: times must increase, but 1 s follows 2 s",
+        ),
+        (
+            vec!["simulate", "--run-up", "0:3000,1:nan"],
+            "--run-up `1:nan`: the speed NaN: must be a finite number",
+        ),
+        // 90 000 rpm for 2000 s at 512 steps a revolution: 1.5e9 steps.
+        (
+            vec!["simulate", "--speed-rpm", "90000", "--duration-s", "2000"],
+            "simulate would take about 1.536e9 time steps",
+        ),
+        (vec!["study", "--friction", "0.1,0.2,0.1"], "--friction 0.1: given twice"),
+        (vec!["study", "--coating-modulus-pa", "1e10,1e10"], "--coating-modulus-pa 10000000000: given twice"),
+        (
+            vec!["study", "--points", "201", "--steps-per-rev", "1024"],
+            "the study would take about 7.410e8 time steps",
+        ),
+        (vec!["campbell", "--points", "1"], "--points 1: must be at least 2"),
+        (vec!["campbell", "--max-rpm", "2e5"], "--max-rpm 200000: above the 100000 rpm limit"),
+        (vec!["campbell", "--max-frequency-hz", "nan"], "--max-frequency-hz NaN: must be a finite number"),
+        (vec!["campbell", "--rub-stiffness-n-m", "inf"], "--rub-stiffness-n-m inf: must be a finite number"),
+        (vec!["modes", "--count", "0"], "--count 0: must be at least 1"),
+        (vec!["modes", "--rub-stiffness-n-m", "-1"], "--rub-stiffness-n-m -1: must not be negative"),
+    ] {
+        let stderr = refused(&args);
+        assert!(stderr.contains(message), "{args:?}: {stderr}");
+        assert!(stderr.contains("--max-steps") == message.contains("would take"), "{args:?}: {stderr}");
+    }
+}
+
+#[test]
+fn bench_refuses_nonsense_before_running() {
+    // bench has no --out; refused() passes one, which clap refuses, so run it directly.
+    for (args, message) in [
+        (vec!["bench", "--sweep-points", "1"], "--sweep-points 1: must be at least 2"),
+        (vec!["bench", "--dt", "1e-3"], "--dt 0.001: 10.7 time steps per LPR revolution"),
+        (vec!["bench", "--speed-rpm", "inf"], "--speed-rpm inf: must be a finite number"),
+        (vec!["bench", "--sweep-steps-per-rev", "8"], "--sweep-steps-per-rev 8"),
+        (vec!["bench", "--steps", "1000000000"], "bench would take about 4.010e9 time steps"),
+    ] {
+        let run = rubsim().args(&args).output().unwrap();
+        let stderr = String::from_utf8_lossy(&run.stderr);
+        assert!(!run.status.success() && stderr.starts_with("error: "), "{args:?}: {stderr}");
+        assert!(stderr.contains(message), "{args:?}: {stderr}");
+    }
+}
+
+#[test]
+fn coarse_time_steps_are_warned_but_run() {
+    let out = scratch_dir("coarse");
+    let (_, stderr) = succeed_into(&out, &["simulate", "--steps-per-rev", "64", "--duration-s", "0.01"]);
+    assert!(
+        stderr.contains("warning: --steps-per-rev 64: 64 time steps per LPR revolution is coarse"),
+        "{stderr}"
+    );
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn messages_name_the_option_at_fault() {
+    // Each used to blame something else: "give --dt when the LPR does not turn", "--run-up: speed
+    // profile times and speeds must be finite", or clap's "unexpected argument '-5000'".
+    let stderr = refused(&["simulate", "--steps-per-rev", "0"]);
+    assert!(stderr.contains("--steps-per-rev 0:") && !stderr.contains("does not turn"), "{stderr}");
+    let stderr = refused(&["simulate", "--speed-rpm", "inf"]);
+    assert!(
+        stderr.contains("--speed-rpm inf: must be a finite number") && !stderr.contains("--run-up"),
+        "{stderr}"
+    );
+    let stderr = refused(&["simulate", "--dt", "-1e-5"]);
+    assert!(stderr.contains("--dt -0.00001: must be positive"), "{stderr}");
+    let stderr = refused(&["campbell", "--min-rpm", "-100"]);
+    assert!(stderr.contains("--min-rpm -100: must not be negative"), "{stderr}");
+    let stderr = refused(&["simulate", "--speed-rpm", "0"]);
+    assert!(stderr.contains("the LPR does not turn (speed 0)") && stderr.contains("--dt"), "{stderr}");
+
+    // A negative speed is a speed: the LPR spins about −z.
+    let out = scratch_dir("negative-speed");
+    succeed_into(&out, &["simulate", "--speed-rpm", "-5000", "--duration-s", "0.05"]);
+    let poincare = std::fs::read_to_string(out.join("poincare.csv")).unwrap();
+    assert_eq!(poincare.lines().count() - 1, 4, "one sample per revolution turning backwards");
+    let (stdout, _) = succeed_into(&out, &["modes", "--speed-rpm", "-5000", "--count", "2"]);
+    assert!(stdout.contains("Mode shapes at -5000 rpm"), "{stdout}");
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn a_bad_out_is_refused_before_any_computation() {
+    // The default sweep computes for minutes: a refusal within refused()'s 30 s comes before it.
+    let dir = scratch_dir("bad-out");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("a-file");
+    std::fs::write(&file, "").unwrap();
+    for command in ["sweep", "study", "campbell", "modes", "simulate"] {
+        let stderr = refused_into(&file, &[command]);
+        assert!(
+            stderr.contains(&format!("--out {}: is a file, not a directory", file.display())),
+            "{stderr}"
+        );
+    }
+    let below_a_file = file.join("results");
+    let stderr = refused_into(&below_a_file, &["sweep"]);
+    assert!(
+        stderr.contains(&format!("--out {}: cannot create the directory", below_a_file.display())),
+        "{stderr}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
 }

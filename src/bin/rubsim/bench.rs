@@ -1,6 +1,6 @@
 //! `rubsim bench`: the performance figures of the README.
 
-use super::{BenchArgs, load_file};
+use super::{BenchArgs, checks, load_file};
 use rubsim::analysis::sweep::{SweepResult, SweepSettings, SweepStart, sweep};
 use rubsim::model::{Dof, Model};
 use rubsim::solve::newmark::{Newmark, NewmarkSettings, Reduction};
@@ -111,18 +111,44 @@ fn print_stepping(label: &str, run: &SteppingRun) {
     );
 }
 
+/// The speeds of the timed bifurcation sweep, rpm.
+const SWEEP_RPM: (f64, f64) = (4500.0, 6500.0);
+
+/// Checks the options before any run: bounds, and the time steps of the whole benchmark.
+fn check(args: &BenchArgs) -> Result<(), Error> {
+    checks::speed_rpm("--speed-rpm", args.speed_rpm)?;
+    checks::positive("--dt", args.dt)?;
+    if args.speed_rpm != 0.0 {
+        let revolution_s = 60.0 / args.speed_rpm.abs();
+        checks::steps_per_revolution("--dt", args.dt, revolution_s / args.dt)?;
+    }
+    checks::at_least("--steps", args.steps, 1, "timed steps")?;
+    if let Some(cutoff) = args.reduction_cutoff_hz {
+        checks::positive("--reduction-cutoff-hz", cutoff)?;
+    }
+    checks::at_least("--sweep-points", args.sweep_points, 2, "speeds of the sweep over 4500–6500 rpm")?;
+    checks::at_least("--sweep-revs", args.sweep_revs, 1, "recorded revolutions")?;
+    let spr = args.sweep_steps_per_rev;
+    checks::steps_per_revolution("--sweep-steps-per-rev", spr, spr as f64)?;
+    // Warm-up and timed steps of the full and the reduced model, then one or two sweeps.
+    let stepping = 4.0 * args.steps as f64;
+    let sweeps = if args.reduced_sweep { 2.0 } else { 1.0 };
+    let sweep = sweeps * args.sweep_points as f64 * 2.0 * args.sweep_revs as f64 * spr as f64;
+    checks::time_steps(
+        "bench",
+        stepping + sweep,
+        args.budget.max_steps,
+        "lower --steps, --sweep-points, --sweep-revs or --sweep-steps-per-rev",
+    )
+}
+
 pub fn run_bench(args: &BenchArgs) -> Result<(), Error> {
+    check(args)?;
     let rotor = load_file(&args.config)?;
     let model = Model::new(&rotor)?;
     let integrator = NewmarkSettings::from(&rotor.integrator);
     let w = rpm_to_rad_s(args.speed_rpm);
     let speeds = [w, rotor.speed_ratio * w];
-    if args.dt.is_nan() || args.dt <= 0.0 || args.steps == 0 {
-        return Err(Error::Usage("need --dt > 0 and --steps > 0".into()));
-    }
-    if let Some(cutoff) = args.reduction_cutoff_hz.filter(|c| c.is_nan() || *c <= 0.0) {
-        return Err(Error::Usage(format!("--reduction-cutoff-hz must be positive, got {cutoff}")));
-    }
 
     let full_settings = NewmarkSettings { reduction: Reduction::Full, ..integrator };
     let full = stepping(&model, full_settings, speeds, args.dt, args.steps)?;
@@ -154,7 +180,7 @@ pub fn run_bench(args: &BenchArgs) -> Result<(), Error> {
         full.per_step_us / reduced.per_step_us
     );
 
-    let mut settings = SweepSettings::new(4500.0, 6500.0, args.sweep_points, SweepStart::Rest);
+    let mut settings = SweepSettings::new(SWEEP_RPM.0, SWEEP_RPM.1, args.sweep_points, SweepStart::Rest);
     settings.transient_revolutions = args.sweep_revs;
     settings.record_revolutions = args.sweep_revs;
     settings.steps_per_revolution = args.sweep_steps_per_rev;

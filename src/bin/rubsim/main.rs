@@ -3,7 +3,9 @@
 //! bench.rs: bench).
 
 mod bench;
+mod checks;
 mod modal;
+mod output;
 mod progress;
 mod response;
 mod sweep;
@@ -11,7 +13,7 @@ mod sweep;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use rubsim::Error;
 use rubsim::config::RotorConfig;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 /// Rotordynamics of a counter-rotating aero-engine dual rotor with inter-shaft rub-impact.
@@ -69,7 +71,7 @@ struct Common {
     /// Rotor file (TOML). Without it the built-in default rotor (rotors/default.toml) is used.
     #[arg(long, short)]
     config: Option<PathBuf>,
-    /// Output directory (created if needed).
+    /// Output directory (created if needed, and checked writable before any computation).
     #[arg(long, short, default_value = "results")]
     out: PathBuf,
     /// Change one value of the rotor file, e.g. --set rub.friction_coefficient=0.2 or
@@ -82,21 +84,21 @@ struct Common {
 struct CampbellArgs {
     #[command(flatten)]
     common: Common,
-    /// Lowest LPR speed, rpm.
-    #[arg(long, default_value_t = 0.0)]
+    /// Lowest LPR speed, rpm (0 or more).
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     min_rpm: f64,
-    /// Highest LPR speed, rpm.
-    #[arg(long, default_value_t = 12000.0)]
+    /// Highest LPR speed, rpm (at most 100 000).
+    #[arg(long, default_value_t = 12000.0, allow_hyphen_values = true)]
     max_rpm: f64,
-    /// Number of speeds in the grid (critical speeds are refined between grid points).
-    #[arg(long, default_value_t = 121)]
+    /// Number of speeds in the grid, at least 2 (critical speeds are refined between grid points).
+    #[arg(long, default_value_t = 121, allow_negative_numbers = true)]
     points: usize,
     /// Upper frequency of the diagram, Hz.
-    #[arg(long, default_value_t = 400.0)]
+    #[arg(long, default_value_t = 400.0, allow_hyphen_values = true)]
     max_frequency_hz: f64,
-    /// Rub spring stiffness for the coupled case, N/m. Default: Liu's tangent stiffness at
+    /// Rub spring stiffness for the coupled case, N/m (0 or more). Default: Liu's tangent stiffness at
     /// rub.modal_penetration_m of the rotor file.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     rub_stiffness_n_m: Option<f64>,
     /// Include damping (bearings, Rayleigh) in the eigenproblem; default is undamped. Roots with a
     /// frequency below a tenth of their modulus (ζ > 0.995) are overdamped, reported apart.
@@ -118,18 +120,18 @@ enum System {
 struct ModesArgs {
     #[command(flatten)]
     common: Common,
-    /// LPR speed, rpm.
-    #[arg(long, default_value_t = 5000.0)]
+    /// LPR speed, rpm (signed: negative spins the LPR about −z; |speed| at most 100 000).
+    #[arg(long, default_value_t = 5000.0, allow_hyphen_values = true)]
     speed_rpm: f64,
     /// Number of modes, lowest first.
-    #[arg(long, default_value_t = 10)]
+    #[arg(long, default_value_t = 10, allow_negative_numbers = true)]
     count: usize,
     /// Which system to analyse.
     #[arg(long, value_enum, default_value_t = System::Coupled)]
     system: System,
     /// Rub spring for the coupled system, N/m (0 for none). Default: Liu's tangent stiffness at
     /// rub.modal_penetration_m.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     rub_stiffness_n_m: Option<f64>,
     /// Include damping in the eigenproblem (overdamped roots, ζ > 0.995, are reported apart).
     #[arg(long)]
@@ -140,28 +142,29 @@ struct ModesArgs {
 struct SimulateArgs {
     #[command(flatten)]
     common: Common,
-    /// Constant LPR speed, rpm (ignored with --run-up).
-    #[arg(long, default_value_t = 5600.0)]
-    speed_rpm: f64,
+    /// Constant LPR speed, rpm (default 5600; signed: negative spins the LPR about −z; |speed| at most
+    /// 100 000).
+    #[arg(long, conflicts_with = "run_up", allow_hyphen_values = true)]
+    speed_rpm: Option<f64>,
     /// LPR speed profile as time:rpm points, linear in between and held after the last, e.g.
-    /// --run-up 0:3000,2:7000. The HPR follows at the speed ratio.
-    #[arg(long, value_name = "T:RPM,...")]
+    /// --run-up 0:3000,2:7000: times from 0 s up, increasing. The HPR follows at the speed ratio.
+    #[arg(long, value_name = "T:RPM,...", allow_hyphen_values = true)]
     run_up: Option<String>,
     /// Simulated time, s (default: 1 s, or the run-up's last time).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     duration_s: Option<f64>,
-    /// Time step as steps per LPR revolution at the highest speed (exact Poincaré strobing at
-    /// constant speed).
-    #[arg(long, default_value_t = 512)]
-    steps_per_rev: usize,
-    /// Time step, s (instead of --steps-per-rev).
-    #[arg(long)]
+    /// Time step as steps per LPR revolution at the highest speed (default 512; exact Poincaré
+    /// strobing at constant speed). At least 32 (fewer miss the rub), below 128 coarse (warned).
+    #[arg(long, conflicts_with = "dt", allow_negative_numbers = true)]
+    steps_per_rev: Option<usize>,
+    /// Time step, s (instead of --steps-per-rev; held to the same bounds at the highest speed).
+    #[arg(long, allow_hyphen_values = true)]
     dt: Option<f64>,
     /// Start recording at this time, s (the transient before it is discarded).
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     record_from_s: f64,
-    /// Record every n-th step in response.csv (Poincaré samples are always exact).
-    #[arg(long, default_value_t = 8)]
+    /// Record every n-th step in response.csv, at least 1 (Poincaré samples are always exact).
+    #[arg(long, default_value_t = 8, allow_negative_numbers = true)]
     record_every: usize,
     /// Nodes recorded in response.csv and poincare.csv, comma separated: disk names (D1), node labels
     /// (L10, H5) or rub_lpr / rub_hpr. Default: every disk and both rub nodes.
@@ -170,6 +173,15 @@ struct SimulateArgs {
     /// The recorded node shown in the picture.
     #[arg(long, default_value = "D4")]
     node: String,
+    #[command(flatten)]
+    budget: Budget,
+}
+
+#[derive(Args)]
+struct Budget {
+    /// Refuse a run estimated at more time steps than this (the default is about an hour of one core).
+    #[arg(long, default_value_t = checks::DEFAULT_MAX_STEPS, allow_hyphen_values = true)]
+    max_steps: f64,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -182,37 +194,39 @@ enum Start {
 
 #[derive(Args)]
 struct SweepOptions {
-    /// Lowest LPR speed, rpm.
-    #[arg(long, default_value_t = 4500.0)]
+    /// Lowest LPR speed, rpm (above 0).
+    #[arg(long, default_value_t = 4500.0, allow_hyphen_values = true)]
     min_rpm: f64,
-    /// Highest LPR speed, rpm.
-    #[arg(long, default_value_t = 6500.0)]
+    /// Highest LPR speed, rpm (at most 100 000).
+    #[arg(long, default_value_t = 6500.0, allow_hyphen_values = true)]
     max_rpm: f64,
-    /// Number of speeds.
-    #[arg(long, default_value_t = 21)]
+    /// Number of speeds (1 for a single speed, given as both --min-rpm and --max-rpm).
+    #[arg(long, default_value_t = 21, allow_negative_numbers = true)]
     points: usize,
     /// How each speed starts.
     #[arg(long, value_enum, default_value_t = Start::Continuation)]
     start: Start,
     /// LPR revolutions integrated and discarded at each speed.
-    #[arg(long, default_value_t = 150)]
+    #[arg(long, default_value_t = 150, allow_negative_numbers = true)]
     transient_revs: usize,
     /// LPR revolutions recorded at each speed (also the number of Poincaré samples: the 0–1 test for
     /// chaos needs a few hundred to tell quasi-periodic from chaotic motion reliably).
-    #[arg(long, default_value_t = 300)]
+    #[arg(long, default_value_t = 300, allow_negative_numbers = true)]
     record_revs: usize,
-    /// Time steps per LPR revolution.
-    #[arg(long, default_value_t = 512)]
+    /// Time steps per LPR revolution: at least 32 (fewer miss the rub), below 128 coarse (warned).
+    #[arg(long, default_value_t = 512, allow_negative_numbers = true)]
     steps_per_rev: usize,
     /// Disk whose lateral displacement and twist make the bifurcation diagram and the waterfall.
     #[arg(long, default_value = "D4")]
     node: String,
     /// Highest order of the LPR frequency in the waterfall.
-    #[arg(long, default_value_t = 4.0)]
+    #[arg(long, default_value_t = 4.0, allow_hyphen_values = true)]
     max_order: f64,
     /// Worker threads (0: all cores).
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, allow_negative_numbers = true)]
     threads: usize,
+    #[command(flatten)]
+    budget: Budget,
 }
 
 #[derive(Args)]
@@ -229,11 +243,11 @@ struct StudyArgs {
     common: Common,
     #[command(flatten)]
     sweep: SweepOptions,
-    /// Friction coefficients, comma separated.
-    #[arg(long, value_delimiter = ',', default_value = "0.1,0.2")]
+    /// Friction coefficients, comma separated, each once.
+    #[arg(long, value_delimiter = ',', default_value = "0.1,0.2", allow_hyphen_values = true)]
     friction: Vec<f64>,
-    /// Coating elastic moduli, Pa, comma separated.
-    #[arg(long, value_delimiter = ',', default_value = "1e10,5e10")]
+    /// Coating elastic moduli, Pa, comma separated, each once.
+    #[arg(long, value_delimiter = ',', default_value = "1e10,5e10", allow_hyphen_values = true)]
     coating_modulus_pa: Vec<f64>,
 }
 
@@ -242,33 +256,36 @@ struct BenchArgs {
     /// Rotor file (default: the built-in rotor).
     #[arg(long, short)]
     config: Option<PathBuf>,
-    /// LPR speed of the stepping benchmark, rpm (5600 rubs continuously on the default rotor).
-    #[arg(long, default_value_t = 5600.0)]
+    /// LPR speed of the stepping benchmark, rpm (5600 rubs continuously on the default rotor; signed,
+    /// |speed| at most 100 000).
+    #[arg(long, default_value_t = 5600.0, allow_hyphen_values = true)]
     speed_rpm: f64,
-    /// Time step, s.
-    #[arg(long, default_value_t = 1e-5)]
+    /// Time step, s (held to the bounds of --steps-per-rev at --speed-rpm).
+    #[arg(long, default_value_t = 1e-5, allow_hyphen_values = true)]
     dt: f64,
     /// Timed steps (after as many warm-up steps).
-    #[arg(long, default_value_t = 100_000)]
+    #[arg(long, default_value_t = 100_000, allow_negative_numbers = true)]
     steps: usize,
     /// Cutoff of the Craig–Bampton model compared with the full one, Hz (default: the rotor file's
     /// integrator.reduction_cutoff_hz).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     reduction_cutoff_hz: Option<f64>,
     /// Also time the bifurcation sweep on the reduced model and compare its rub types with the full
     /// model's.
     #[arg(long)]
     reduced_sweep: bool,
-    /// Speeds of the timed bifurcation sweep (from rest, 4500–6500 rpm, all cores).
-    #[arg(long, default_value_t = 200)]
+    /// Speeds of the timed bifurcation sweep (from rest, 4500–6500 rpm, all cores), at least 2.
+    #[arg(long, default_value_t = 200, allow_negative_numbers = true)]
     sweep_points: usize,
     /// Transient and recorded revolutions per speed of the timed sweep (each).
-    #[arg(long, default_value_t = 100)]
+    #[arg(long, default_value_t = 100, allow_negative_numbers = true)]
     sweep_revs: usize,
     /// Time steps per LPR revolution in the timed sweep (256: Δt = 4.3e-5 s at 5600 rpm, 38 steps per
     /// period of the 630 Hz contact oscillation of a rub node).
-    #[arg(long, default_value_t = 256)]
+    #[arg(long, default_value_t = 256, allow_negative_numbers = true)]
     sweep_steps_per_rev: usize,
+    #[command(flatten)]
+    budget: Budget,
 }
 
 #[derive(Args)]
@@ -310,19 +327,4 @@ fn load_file(config: &Option<PathBuf>) -> Result<RotorConfig, Error> {
         Some(path) => RotorConfig::from_file(path)?,
         None => RotorConfig::default_rotor(),
     })
-}
-
-fn write(dir: &Path, name: &str, contents: &str) -> Result<PathBuf, Error> {
-    let fail = |path: &Path, e: std::io::Error| Error::Output {
-        path: path.display().to_string(),
-        reason: e.to_string(),
-    };
-    std::fs::create_dir_all(dir).map_err(|e| fail(dir, e))?;
-    let path = dir.join(name);
-    std::fs::write(&path, contents).map_err(|e| fail(&path, e))?;
-    Ok(path)
-}
-
-fn picture(result: Result<String, String>, path: &str) -> Result<String, Error> {
-    result.map_err(|reason| Error::Output { path: path.to_string(), reason })
 }

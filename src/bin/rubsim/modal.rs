@@ -1,6 +1,7 @@
 //! The modal commands: `campbell`, `modes`, `config`.
 
-use super::{CampbellArgs, ConfigArgs, ModesArgs, System, load, picture, write};
+use super::output::{picture, prepare, write};
+use super::{CampbellArgs, ConfigArgs, ModesArgs, System, checks, load};
 use rubsim::analysis::campbell::CampbellSettings;
 use rubsim::analysis::mode_shapes::mode_shapes;
 use rubsim::analysis::study::campbell_study;
@@ -12,13 +13,13 @@ use rubsim::{Error, rpm_to_rad_s};
 use std::time::Instant;
 
 pub fn run_campbell(args: &CampbellArgs) -> Result<(), Error> {
-    let rotor = load(&args.common)?;
-    if !(args.min_rpm >= 0.0 && args.max_rpm > args.min_rpm && args.max_rpm.is_finite()) {
-        return Err(Error::Output {
-            path: "--min-rpm/--max-rpm".into(),
-            reason: "need 0 <= min < max, both finite".into(),
-        });
+    checks::speed_grid(("--min-rpm", args.min_rpm), ("--max-rpm", args.max_rpm), args.points, 2, false)?;
+    checks::positive("--max-frequency-hz", args.max_frequency_hz)?;
+    if let Some(k) = args.rub_stiffness_n_m {
+        checks::non_negative("--rub-stiffness-n-m", k)?;
     }
+    let rotor = load(&args.common)?;
+    prepare(&args.common.out)?;
     let mut settings = CampbellSettings::new(args.min_rpm, args.max_rpm, args.points);
     settings.max_frequency_hz = args.max_frequency_hz;
     let started = Instant::now();
@@ -47,7 +48,16 @@ pub fn run_campbell(args: &CampbellArgs) -> Result<(), Error> {
 }
 
 pub fn run_modes(args: &ModesArgs) -> Result<(), Error> {
+    checks::speed_rpm("--speed-rpm", args.speed_rpm)?;
+    checks::at_least("--count", args.count, 1, "modes to describe")?;
+    if let Some(k) = args.rub_stiffness_n_m {
+        checks::non_negative("--rub-stiffness-n-m", k)?;
+        if !matches!(args.system, System::Coupled) {
+            checks::warn("--rub-stiffness-n-m is ignored: a rotor alone has no rub section");
+        }
+    }
     let rotor = load(&args.common)?;
+    prepare(&args.common.out)?;
     let model = match args.system {
         System::Coupled => Model::new(&rotor)?,
         System::Lpr => Model::single_rotor(&rotor, RotorId::Lpr)?,
@@ -62,6 +72,9 @@ pub fn run_modes(args: &ModesArgs) -> Result<(), Error> {
     let problem = ModalProblem::new(&model, &options)?;
     let result = problem.lowest_modes(rpm_to_rad_s(args.speed_rpm), args.count, &|_, _| {})?;
     let shapes = mode_shapes(&model, &result, args.count);
+    if shapes.len() < args.count {
+        checks::warn(&format!("--count {}: the model has only {} modes", args.count, shapes.len()));
+    }
 
     let stem = format!("modes_{}rpm", args.speed_rpm);
     let system = match args.system {

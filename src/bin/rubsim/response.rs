@@ -1,7 +1,8 @@
 //! `rubsim simulate`: one time history.
 
+use super::output::{picture, prepare, write};
 use super::progress::Progress;
-use super::{SimulateArgs, load, picture, write};
+use super::{SimulateArgs, checks, load};
 use rubsim::analysis::response::{Recording, SpeedProfile, default_watches, simulate, watches_by_name};
 use rubsim::model::Model;
 use rubsim::report::response::{poincare_table, response_svg, time_history_table};
@@ -9,9 +10,16 @@ use rubsim::solve::newmark::{Newmark, NewmarkSettings};
 use rubsim::{Error, rpm_to_rad_s};
 use std::f64::consts::TAU;
 
-/// Parses "t:rpm,t:rpm,..." into (time s, LPR rpm) points.
+/// The constant speed when no --run-up is given, rpm.
+const DEFAULT_SPEED_RPM: f64 = 5600.0;
+/// The time step per LPR revolution when neither --dt nor --steps-per-rev is given.
+const DEFAULT_STEPS_PER_REV: usize = 512;
+
+/// Parses "t:rpm,t:rpm,..." into (time s, LPR rpm) points: times from 0 up, increasing, speeds within
+/// the limit.
 fn parse_profile(text: &str) -> Result<Vec<(f64, f64)>, Error> {
-    text.split(',')
+    let points = text
+        .split(',')
         .map(|pair| {
             let (t, rpm) = pair
                 .split_once(':')
@@ -19,19 +27,40 @@ fn parse_profile(text: &str) -> Result<Vec<(f64, f64)>, Error> {
             let number = |s: &str| {
                 s.trim().parse::<f64>().map_err(|_| Error::Usage(format!("--run-up: `{s}` is not a number")))
             };
-            Ok((number(t)?, number(rpm)?))
+            let (t, rpm) = (number(t)?, number(rpm)?);
+            if !(t.is_finite() && t >= 0.0) {
+                return Err(Error::Usage(format!(
+                    "--run-up `{pair}`: times must be finite and not negative (the run starts at 0 s)"
+                )));
+            }
+            checks::speed_rpm(&format!("--run-up `{pair}`: the speed"), rpm)?;
+            Ok((t, rpm))
         })
-        .collect()
+        .collect::<Result<Vec<_>, Error>>()?;
+    if let Some(w) = points.windows(2).find(|w| w[1].0 <= w[0].0) {
+        return Err(Error::Usage(format!(
+            "--run-up: times must increase, but {} s follows {} s",
+            w[1].0, w[0].0
+        )));
+    }
+    Ok(points)
 }
 
 pub fn run_simulate(args: &SimulateArgs) -> Result<(), Error> {
+    let lpr_points = match &args.run_up {
+        Some(text) => parse_profile(text)?,
+        None => {
+            vec![(0.0, checks::speed_rpm("--speed-rpm", args.speed_rpm.unwrap_or(DEFAULT_SPEED_RPM))?)]
+        }
+    };
+    checks::at_least("--record-every", args.record_every, 1, "1 records every step")?;
+    checks::non_negative("--record-from-s", args.record_from_s)?;
+    if let Some(duration) = args.duration_s {
+        checks::positive("--duration-s", duration)?;
+    }
     let rotor = load(&args.common)?;
     let model = Model::new(&rotor)?;
     let ratio = rotor.speed_ratio;
-    let lpr_points = match &args.run_up {
-        Some(text) => parse_profile(text)?,
-        None => vec![(0.0, args.speed_rpm)],
-    };
     let points: Vec<(f64, [f64; 2])> = lpr_points
         .iter()
         .map(|&(t, rpm)| {
@@ -42,20 +71,47 @@ pub fn run_simulate(args: &SimulateArgs) -> Result<(), Error> {
     let profile =
         SpeedProfile::piecewise_linear(points).map_err(|e| Error::Usage(format!("--run-up: {e}")))?;
     let duration = args.duration_s.unwrap_or_else(|| lpr_points.last().map_or(1.0, |p| p.0).max(1.0));
-    if !(duration > 0.0 && duration.is_finite()) {
-        return Err(Error::Usage("--duration-s must be positive".into()));
+    if args.record_from_s >= duration {
+        return Err(Error::Usage(format!(
+            "--record-from-s {}: not before the end of the run ({duration} s), nothing would be recorded",
+            args.record_from_s
+        )));
     }
+    let revolution_s = TAU / profile.max_lpr_speed_rad_s();
     let dt = match args.dt {
-        Some(dt) if dt > 0.0 && dt.is_finite() => dt,
-        Some(dt) => return Err(Error::Usage(format!("--dt must be positive, got {dt}"))),
-        None => {
-            let fastest = profile.max_lpr_speed_rad_s();
-            if fastest <= 0.0 || args.steps_per_rev == 0 {
-                return Err(Error::Usage("give --dt when the LPR does not turn".into()));
+        Some(dt) => {
+            checks::positive("--dt", dt)?;
+            if revolution_s.is_finite() {
+                checks::steps_per_revolution("--dt", dt, revolution_s / dt)?;
             }
-            TAU / fastest / args.steps_per_rev as f64
+            dt
+        }
+        None => {
+            let steps = args.steps_per_rev.unwrap_or(DEFAULT_STEPS_PER_REV);
+            if !revolution_s.is_finite() {
+                return Err(Error::Usage(
+                    "the LPR does not turn (speed 0), so --steps-per-rev makes no time step: give --dt"
+                        .into(),
+                ));
+            }
+            checks::steps_per_revolution("--steps-per-rev", steps, steps as f64)?;
+            revolution_s / steps as f64
         }
     };
+    let steps = (duration / dt).ceil();
+    checks::time_steps(
+        "simulate",
+        steps,
+        args.budget.max_steps,
+        "shorten --duration-s, lower the speed or --steps-per-rev, or lengthen --dt",
+    )?;
+    let recorded_steps = ((duration - args.record_from_s) / dt).floor();
+    if (args.record_every as f64) > recorded_steps {
+        checks::warn(&format!(
+            "--record-every {}: more than the {recorded_steps} steps recorded, response.csv gets no rows",
+            args.record_every
+        ));
+    }
     let watches = if args.watch.is_empty() {
         default_watches(&model)
     } else {
@@ -67,6 +123,7 @@ pub fn run_simulate(args: &SimulateArgs) -> Result<(), Error> {
         return Err(Error::Usage(format!("--node {}: not a watched node ({})", args.node, known.join(", "))));
     }
     let recording = Recording { watches, from_s: args.record_from_s, every: args.record_every };
+    prepare(&args.common.out)?;
 
     let mut newmark = Newmark::new(&model, NewmarkSettings::from(&rotor.integrator))?;
     let mut state = newmark.state_at_rest(0.0, profile.at(0.0))?;
@@ -82,7 +139,7 @@ pub fn run_simulate(args: &SimulateArgs) -> Result<(), Error> {
         args.node,
         match &args.run_up {
             Some(text) => format!("run-up {text} (time:rpm), speed ratio {ratio}"),
-            None => format!("{} rpm LPR, {} rpm HPR", args.speed_rpm, ratio * args.speed_rpm),
+            None => format!("{} rpm LPR, {} rpm HPR", lpr_points[0].1, ratio * lpr_points[0].1),
         }
     );
     let written = [

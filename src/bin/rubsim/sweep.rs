@@ -1,7 +1,8 @@
 //! `rubsim sweep` and `rubsim study`.
 
+use super::output::{picture, prepare, write};
 use super::progress::Progress;
-use super::{Start, StudyArgs, SweepArgs, SweepOptions, load, picture, write};
+use super::{Start, StudyArgs, SweepArgs, SweepOptions, checks, load};
 use rubsim::Error;
 use rubsim::analysis::sweep::{SweepResult, SweepSettings, SweepStart, sweep};
 use rubsim::config::RotorConfig;
@@ -15,10 +16,31 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-fn settings(options: &SweepOptions) -> Result<SweepSettings, Error> {
-    if !(options.min_rpm > 0.0 && options.max_rpm >= options.min_rpm && options.max_rpm.is_finite()) {
-        return Err(Error::Usage("need 0 < --min-rpm <= --max-rpm".into()));
-    }
+/// The sweep settings of the options, checked; `cases` sweeps of them are to run (for the estimate of
+/// the time steps).
+fn settings(options: &SweepOptions, cases: usize) -> Result<SweepSettings, Error> {
+    checks::speed_grid(
+        ("--min-rpm", options.min_rpm),
+        ("--max-rpm", options.max_rpm),
+        options.points,
+        1,
+        true,
+    )?;
+    checks::at_least("--record-revs", options.record_revs, 1, "the recorded window")?;
+    let spr = options.steps_per_rev;
+    checks::steps_per_revolution("--steps-per-rev", spr, spr as f64)?;
+    checks::positive("--max-order", options.max_order)?;
+    let legs = match options.start {
+        Start::Continuation => 2.0,
+        Start::Rest => 1.0,
+    };
+    let steps_per_speed = (options.transient_revs as f64 + options.record_revs as f64) * spr as f64;
+    checks::time_steps(
+        if cases > 1 { "the study" } else { "the sweep" },
+        cases as f64 * options.points as f64 * legs * steps_per_speed,
+        options.budget.max_steps,
+        "lower --points, --transient-revs, --record-revs or --steps-per-rev (or the study's cases)",
+    )?;
     let start = match options.start {
         Start::Continuation => SweepStart::Continuation,
         Start::Rest => SweepStart::Rest,
@@ -150,8 +172,9 @@ fn print_points(result: &SweepResult) {
 }
 
 pub fn run_sweep(args: &SweepArgs) -> Result<(), Error> {
+    let settings = settings(&args.sweep, 1)?;
     let rotor = load(&args.common)?;
-    let settings = settings(&args.sweep)?;
+    prepare(&args.common.out)?;
     let result = run_one(&rotor, &settings, "sweep")?;
     print_points(&result);
     let title = format!(
@@ -167,8 +190,10 @@ pub fn run_sweep(args: &SweepArgs) -> Result<(), Error> {
 }
 
 pub fn run_study(args: &StudyArgs) -> Result<(), Error> {
+    checks::distinct("--friction", &args.friction)?;
+    checks::distinct("--coating-modulus-pa", &args.coating_modulus_pa)?;
+    let settings = settings(&args.sweep, args.friction.len() * args.coating_modulus_pa.len())?;
     let base = load(&args.common)?;
-    let settings = settings(&args.sweep)?;
     let mut cases: Vec<(String, String, RotorConfig)> = Vec::new();
     for &friction in &args.friction {
         for &modulus in &args.coating_modulus_pa {
@@ -180,6 +205,7 @@ pub fn run_study(args: &StudyArgs) -> Result<(), Error> {
             cases.push((name, format!("μ = {friction}, coating E = {modulus:.3e} Pa"), rotor));
         }
     }
+    prepare(&args.common.out)?;
     let swept = run_cases(&cases, &settings)?;
     let mut written = Vec::new();
     let mut results: Vec<(String, SweepResult)> = Vec::new();
