@@ -505,3 +505,55 @@ fn a_bad_out_is_refused_before_any_computation() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn progress_in_a_log_is_plain_lines_and_a_summary() {
+    // stderr is a pipe here, as in CI: no carriage-return line, at most a line a tenth and the summary,
+    // for every command that computes for long (bench, campbell, modes had none).
+    let out = scratch_dir("progress");
+    let runs: [(&str, Vec<&str>); 5] = [
+        (
+            "sweep",
+            vec![
+                "sweep",
+                "--points",
+                "3",
+                "--min-rpm",
+                "5000",
+                "--max-rpm",
+                "5400",
+                "--transient-revs",
+                "5",
+                "--record-revs",
+                "5",
+                "--steps-per-rev",
+                "256",
+            ],
+        ),
+        ("simulate", vec!["simulate", "--duration-s", "0.02"]),
+        ("campbell", vec!["campbell", "--damped", "--max-rpm", "6000", "--points", "7"]),
+        ("modes", vec!["modes", "--damped"]),
+        ("bench", vec!["bench", "--steps", "2000", "--sweep-points", "2", "--sweep-revs", "5"]),
+    ];
+    for (label, args) in runs {
+        let mut command = rubsim();
+        command.args(&args);
+        if label != "bench" {
+            command.arg("--out").arg(&out);
+        }
+        let run = command.output().unwrap();
+        let stderr = String::from_utf8_lossy(&run.stderr);
+        assert!(run.status.success(), "{args:?}: {stderr}");
+        assert!(!stderr.contains('\r'), "{label}: a carriage return in a log: {stderr:?}");
+        let lines: Vec<&str> = stderr.lines().collect();
+        assert!(lines.len() <= 11, "{label}: {stderr}");
+        assert!(
+            lines.last().is_some_and(|l| l.starts_with(&format!("{label}: done in "))),
+            "{label}: {stderr}"
+        );
+        for line in &lines[..lines.len() - 1] {
+            assert!(line.starts_with(&format!("{label}: ")) && line.ends_with(" s left"), "{label}: {line}");
+        }
+    }
+    let _ = std::fs::remove_dir_all(&out);
+}

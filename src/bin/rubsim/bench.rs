@@ -1,5 +1,6 @@
 //! `rubsim bench`: the performance figures of the README.
 
+use super::progress::Progress;
 use super::{BenchArgs, checks, load_file};
 use rubsim::analysis::sweep::{SweepResult, SweepSettings, SweepStart, sweep};
 use rubsim::model::{Dof, Model};
@@ -48,13 +49,19 @@ struct RubWindow {
 /// makes trajectories part.
 const EARLY_S: f64 = 0.05;
 
-/// `2 steps` from rest at constant speed; the second half timed.
+/// Steps between two progress reports of a stepping run (a report costs far less than a step, but the
+/// timed loop should measure the stepping alone).
+const REPORT_EVERY: usize = 1024;
+
+/// `2 steps` from rest at constant speed; the second half timed. `advance(done)` reports the steps
+/// done so far.
 fn stepping(
     model: &Model,
     settings: NewmarkSettings,
     speeds: [f64; 2],
     dt: f64,
     steps: usize,
+    advance: &dyn Fn(usize),
 ) -> Result<SteppingRun, Error> {
     let mut newmark = Newmark::new(model, settings)?;
     let observed = model.disks.iter().find(|d| d.name == "D4").or(model.disks.last()).map(|d| d.node);
@@ -62,7 +69,10 @@ fn stepping(
     let (x, y) = (free(Dof::X), free(Dof::Y));
     let mut state = newmark.state_at_rest(0.0, speeds)?;
     let mut early_orbit = Vec::new();
-    for _ in 0..steps {
+    for done in 0..steps {
+        if done.is_multiple_of(REPORT_EVERY) {
+            advance(done);
+        }
         newmark.step(&mut state, dt, speeds)?;
         if state.time_s <= EARLY_S + 0.5 * dt {
             let value = |dof: Option<usize>| dof.map_or(0.0, |i| newmark.coordinates().value(&state.q, i));
@@ -71,7 +81,10 @@ fn stepping(
     }
     let (mut iterations, mut rub) = (0usize, RubWindow { r_min_m: f64::INFINITY, ..Default::default() });
     let started = Instant::now();
-    for _ in 0..steps {
+    for done in 0..steps {
+        if done.is_multiple_of(REPORT_EVERY) {
+            advance(steps + done);
+        }
         iterations += newmark.step(&mut state, dt, speeds)?.iterations;
         if let Some(r) = &newmark.forces().rub {
             rub.contact_fraction += f64::from(u8::from(r.in_contact));
@@ -130,16 +143,24 @@ fn check(args: &BenchArgs) -> Result<(), Error> {
     checks::at_least("--sweep-revs", args.sweep_revs, 1, "recorded revolutions")?;
     let spr = args.sweep_steps_per_rev;
     checks::steps_per_revolution("--sweep-steps-per-rev", spr, spr as f64)?;
-    // Warm-up and timed steps of the full and the reduced model, then one or two sweeps.
-    let stepping = 4.0 * args.steps as f64;
-    let sweeps = if args.reduced_sweep { 2.0 } else { 1.0 };
-    let sweep = sweeps * args.sweep_points as f64 * 2.0 * args.sweep_revs as f64 * spr as f64;
     checks::time_steps(
         "bench",
-        stepping + sweep,
+        total_steps(args),
         args.budget.max_steps,
         "lower --steps, --sweep-points, --sweep-revs or --sweep-steps-per-rev",
     )
+}
+
+/// Time steps of one speed of the timed sweep.
+fn sweep_steps_per_speed(args: &BenchArgs) -> f64 {
+    2.0 * args.sweep_revs as f64 * args.sweep_steps_per_rev as f64
+}
+
+/// Time steps of the whole benchmark: warm-up and timed steps of the full and the reduced model, then
+/// one or two sweeps.
+fn total_steps(args: &BenchArgs) -> f64 {
+    let sweeps = if args.reduced_sweep { 2.0 } else { 1.0 };
+    4.0 * args.steps as f64 + sweeps * args.sweep_points as f64 * sweep_steps_per_speed(args)
 }
 
 pub fn run_bench(args: &BenchArgs) -> Result<(), Error> {
@@ -150,16 +171,23 @@ pub fn run_bench(args: &BenchArgs) -> Result<(), Error> {
     let w = rpm_to_rad_s(args.speed_rpm);
     let speeds = [w, rotor.speed_ratio * w];
 
+    let total = total_steps(args) as usize;
+    let progress = Progress::new("bench", total, "steps");
     let full_settings = NewmarkSettings { reduction: Reduction::Full, ..integrator };
-    let full = stepping(&model, full_settings, speeds, args.dt, args.steps)?;
-    println!("rubsim bench: default rotor with rub, {} free DOFs, single thread", model.dof_count());
+    let full =
+        stepping(&model, full_settings, speeds, args.dt, args.steps, &|done| progress.update(done, total))?;
     let case = format!("at {} rpm, dt = {:e} s", args.speed_rpm, args.dt);
-    print_stepping(&format!("stepping {case}, full model ({} DOFs)", full.coordinates), &full);
+    progress.suspend(|| {
+        println!("rubsim bench: default rotor with rub, {} free DOFs, single thread", model.dof_count());
+        print_stepping(&format!("stepping {case}, full model ({} DOFs)", full.coordinates), &full);
+    });
 
     let cutoff_hz = args.reduction_cutoff_hz.unwrap_or(rotor.integrator.reduction_cutoff_hz);
     let reduced_settings = NewmarkSettings { reduction: Reduction::CraigBampton { cutoff_hz }, ..integrator };
-    let reduced = stepping(&model, reduced_settings, speeds, args.dt, args.steps)?;
-    print_stepping(&format!("reduced stepping {case}, {}", reduced.description), &reduced);
+    let offset = 2 * args.steps;
+    let reduced = stepping(&model, reduced_settings, speeds, args.dt, args.steps, &|done| {
+        progress.update(offset + done, total)
+    })?;
     let size = full.early_orbit.iter().fold(0.0f64, |m, p| m.max(p[0].hypot(p[1])));
     let deviation = full
         .early_orbit
@@ -167,18 +195,21 @@ pub fn run_bench(args: &BenchArgs) -> Result<(), Error> {
         .zip(&reduced.early_orbit)
         .fold(0.0f64, |m, (a, b)| m.max((a[0] - b[0]).hypot(a[1] - b[1])));
     let relative = |reduced: f64, full: f64| 100.0 * (reduced - full) / full;
-    println!(
-        "    error against the full model: D4 orbit over the first {EARLY_S} s (first contacts) within \
+    progress.suspend(|| {
+        print_stepping(&format!("reduced stepping {case}, {}", reduced.description), &reduced);
+        println!(
+            "    error against the full model: D4 orbit over the first {EARLY_S} s (first contacts) within \
          {:.3} µm of {:.1} µm ({:.2} %); timed window: r_max {:+.2} %, mean normal force {:+.2} %, \
          contact fraction {:+.2} points; {:.2}× faster",
-        1e6 * deviation,
-        1e6 * size,
-        100.0 * deviation / size,
-        relative(reduced.rub.r_max_m, full.rub.r_max_m),
-        relative(reduced.rub.mean_force_n, full.rub.mean_force_n),
-        100.0 * (reduced.rub.contact_fraction - full.rub.contact_fraction),
-        full.per_step_us / reduced.per_step_us
-    );
+            1e6 * deviation,
+            1e6 * size,
+            100.0 * deviation / size,
+            relative(reduced.rub.r_max_m, full.rub.r_max_m),
+            relative(reduced.rub.mean_force_n, full.rub.mean_force_n),
+            100.0 * (reduced.rub.contact_fraction - full.rub.contact_fraction),
+            full.per_step_us / reduced.per_step_us
+        );
+    });
 
     let mut settings = SweepSettings::new(SWEEP_RPM.0, SWEEP_RPM.1, args.sweep_points, SweepStart::Rest);
     settings.transient_revolutions = args.sweep_revs;
@@ -187,37 +218,44 @@ pub fn run_bench(args: &BenchArgs) -> Result<(), Error> {
     settings.spectrum_samples_per_revolution =
         [32, 16, 8, 4, 2, 1].into_iter().find(|n| args.sweep_steps_per_rev.is_multiple_of(*n)).unwrap_or(1);
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let steps = settings.speeds_rpm.len() * 2 * args.sweep_revs * settings.steps_per_revolution;
-    let timed_sweep = |settings_of_model: NewmarkSettings| -> Result<(SweepResult, f64), Error> {
-        let started = Instant::now();
-        let result = sweep(&model, settings_of_model, &settings, &|_, _| {})?;
-        Ok((result, started.elapsed().as_secs_f64()))
-    };
-    let (full_sweep, full_wall) = timed_sweep(full_settings)?;
+    let per_speed = sweep_steps_per_speed(args) as usize;
+    let steps = settings.speeds_rpm.len() * per_speed;
+    let timed_sweep =
+        |settings_of_model: NewmarkSettings, offset: usize| -> Result<(SweepResult, f64), Error> {
+            let started = Instant::now();
+            let result = sweep(&model, settings_of_model, &settings, &|done, _| {
+                progress.update(offset + done * per_speed, total)
+            })?;
+            Ok((result, started.elapsed().as_secs_f64()))
+        };
+    let (full_sweep, full_wall) = timed_sweep(full_settings, 4 * args.steps)?;
     let rubbing = full_sweep.points.iter().filter(|p| p.max_normal_force_n > 0.0).count();
-    println!(
-        "  bifurcation sweep: {} speeds 4500–6500 rpm from rest ({rubbing} rubbing), {} + {} revolutions \
+    progress.suspend(|| {
+        println!(
+            "  bifurcation sweep: {} speeds 4500–6500 rpm from rest ({rubbing} rubbing), {} + {} revolutions \
          at {} steps/rev ({steps} steps) on {threads} threads: {full_wall:.1} s wall ({:.2} µs/step/thread)",
-        settings.speeds_rpm.len(),
-        args.sweep_revs,
-        args.sweep_revs,
-        settings.steps_per_revolution,
-        1e6 * full_wall * threads as f64 / steps as f64
-    );
+            settings.speeds_rpm.len(),
+            args.sweep_revs,
+            args.sweep_revs,
+            settings.steps_per_revolution,
+            1e6 * full_wall * threads as f64 / steps as f64
+        )
+    });
     if args.reduced_sweep {
-        let (reduced_sweep, reduced_wall) = timed_sweep(reduced_settings)?;
+        let (reduced_sweep, reduced_wall) = timed_sweep(reduced_settings, 4 * args.steps + steps)?;
         let pairs = full_sweep.points.iter().zip(&reduced_sweep.points);
         let same_rub = pairs.clone().filter(|(a, b)| a.rub == b.rub).count();
         let rubbing_pairs = pairs.filter(|(a, _)| a.max_normal_force_n > 0.0);
         let r_max_error =
             rubbing_pairs.fold(0.0f64, |m, (a, b)| m.max((b.r_max_m - a.r_max_m).abs() / a.r_max_m));
-        println!(
+        progress.suspend(|| println!(
             "  the same sweep on the reduced model: {reduced_wall:.1} s wall; the rub type of {same_rub} of \
              {} speeds as the full model's, r_max of the rubbing speeds within {:.2} %",
             full_sweep.points.len(),
             100.0 * r_max_error
-        );
+        ));
     }
+    progress.finish();
     println!("  peak memory: {:.1} MiB", peak_memory_mib());
     Ok(())
 }

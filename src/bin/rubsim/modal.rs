@@ -1,16 +1,16 @@
 //! The modal commands: `campbell`, `modes`, `config`.
 
 use super::output::{picture, prepare, write};
+use super::progress::Progress;
 use super::{CampbellArgs, ConfigArgs, ModesArgs, System, checks, load};
 use rubsim::analysis::campbell::CampbellSettings;
 use rubsim::analysis::mode_shapes::mode_shapes;
-use rubsim::analysis::study::campbell_study;
+use rubsim::analysis::study::campbell_study_with_progress;
 use rubsim::config::{RotorConfig, RotorId};
 use rubsim::model::Model;
 use rubsim::report::{csv, plot};
 use rubsim::solve::modal::{ModalOptions, ModalProblem};
 use rubsim::{Error, rpm_to_rad_s};
-use std::time::Instant;
 
 pub fn run_campbell(args: &CampbellArgs) -> Result<(), Error> {
     checks::speed_grid(("--min-rpm", args.min_rpm), ("--max-rpm", args.max_rpm), args.points, 2, false)?;
@@ -22,8 +22,16 @@ pub fn run_campbell(args: &CampbellArgs) -> Result<(), Error> {
     prepare(&args.common.out)?;
     let mut settings = CampbellSettings::new(args.min_rpm, args.max_rpm, args.points);
     settings.max_frequency_hz = args.max_frequency_hz;
-    let started = Instant::now();
-    let cases = campbell_study(&rotor, &settings, args.damped, args.rub_stiffness_n_m)?;
+    // Three cases (each rotor alone, coupled) on the grid, then the crossings each grid shows.
+    let progress = Progress::new("campbell", 3 * args.points, "grid speeds and crossings");
+    let cases = campbell_study_with_progress(
+        &rotor,
+        &settings,
+        args.damped,
+        args.rub_stiffness_n_m,
+        &|done, total| progress.update(done, total),
+    )?;
+    progress.finish();
 
     let out = &args.common.out;
     let mut written = vec![
@@ -40,7 +48,7 @@ pub fn run_campbell(args: &CampbellArgs) -> Result<(), Error> {
     }
     print!("{}", csv::critical_speed_summary(&cases));
     print!("{}", csv::overdamped_campbell_summary(&cases));
-    println!("computed in {:.1} s; wrote:", started.elapsed().as_secs_f64());
+    println!("computed in {:.1} s; wrote:", progress.elapsed_s());
     for path in written {
         println!("  {}", path.display());
     }
@@ -69,8 +77,12 @@ pub fn run_modes(args: &ModesArgs) -> Result<(), Error> {
         (None, _) => 0.0,
     };
     let options = ModalOptions { damped: args.damped, rub_spring_n_m };
+    let progress = Progress::new("modes", args.count, "mode shapes");
     let problem = ModalProblem::new(&model, &options)?;
-    let result = problem.lowest_modes(rpm_to_rad_s(args.speed_rpm), args.count, &|_, _| {})?;
+    let result = problem.lowest_modes(rpm_to_rad_s(args.speed_rpm), args.count, &|done, total| {
+        progress.update(done, total)
+    })?;
+    progress.finish();
     let shapes = mode_shapes(&model, &result, args.count);
     if shapes.len() < args.count {
         checks::warn(&format!("--count {}: the model has only {} modes", args.count, shapes.len()));

@@ -127,9 +127,9 @@ pub fn run_simulate(args: &SimulateArgs) -> Result<(), Error> {
 
     let mut newmark = Newmark::new(&model, NewmarkSettings::from(&rotor.integrator))?;
     let mut state = newmark.state_at_rest(0.0, profile.at(0.0))?;
-    let progress = Progress::new("simulate");
+    let progress = Progress::new("simulate", steps as usize, "steps");
     let history = simulate(&model, &mut newmark, &mut state, &profile, dt, duration, &recording, |t| {
-        progress.update(t, duration, "s")
+        progress.update((t / dt).round() as usize, steps as usize)
     })?;
     progress.finish();
 

@@ -56,12 +56,20 @@ fn settings(options: &SweepOptions, cases: usize) -> Result<SweepSettings, Error
     Ok(settings)
 }
 
+/// The speeds a sweep runs: each grid speed once from rest, twice (up and down) in continuation.
+fn speeds_of(settings: &SweepSettings) -> usize {
+    match settings.start {
+        SweepStart::Rest => settings.speeds_rpm.len(),
+        SweepStart::Continuation => 2 * settings.speeds_rpm.len(),
+    }
+}
+
 /// Runs one sweep with a progress line.
 fn run_one(rotor: &RotorConfig, settings: &SweepSettings, label: &str) -> Result<SweepResult, Error> {
     let model = Model::new(rotor)?;
-    let progress = Progress::new(label);
+    let progress = Progress::new(label, speeds_of(settings), "speeds");
     let result = sweep(&model, NewmarkSettings::from(&rotor.integrator), settings, &|done, total| {
-        progress.update(done as f64, total as f64, "speeds")
+        progress.update(done, total)
     })?;
     progress.finish();
     Ok(result)
@@ -73,16 +81,10 @@ fn run_cases(
     cases: &[(String, String, RotorConfig)],
     settings: &SweepSettings,
 ) -> Result<Vec<SweepResult>, Error> {
-    let per_case = match settings.start {
-        SweepStart::Rest => settings.speeds_rpm.len(),
-        SweepStart::Continuation => 2 * settings.speeds_rpm.len(),
-    };
-    let total = (per_case * cases.len()) as f64;
-    let progress = Progress::new("study");
+    let total = speeds_of(settings) * cases.len();
+    let progress = Progress::new("study", total, "speeds");
     let done = AtomicUsize::new(0);
-    let tick = |_: usize, _: usize| {
-        progress.update((done.fetch_add(1, Ordering::Relaxed) + 1) as f64, total, "speeds")
-    };
+    let tick = |_: usize, _: usize| progress.update(done.fetch_add(1, Ordering::Relaxed) + 1, total);
     let run = |rotor: &RotorConfig| -> Result<SweepResult, Error> {
         let model = Model::new(rotor)?;
         Ok(sweep(&model, NewmarkSettings::from(&rotor.integrator), settings, &tick)?)
