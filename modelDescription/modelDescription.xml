@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="rubsim" guid="{c31e094c-9085-c921-6765-33cb1021bf88}" description="Counter-rotating aero-engine dual rotor with inter-shaft rub-impact: Timoshenko FE, coupled bending-torsion, Liu contact with Coulomb friction, Newmark-beta" author="rubsim" version="0.1.0" generationTool="rubsim 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="rubsim" guid="{d26268f6-19f5-3365-a4fa-5664ad19dda4}" description="Counter-rotating aero-engine dual rotor with inter-shaft rub-impact: Timoshenko FE, coupled bending-torsion, Liu contact with Coulomb friction, Newmark-beta" author="rubsim" version="0.1.0" generationTool="rubsim 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="rubsim" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad/s">
@@ -41,10 +41,10 @@
   <DefaultExperiment startTime="0.0" stopTime="1.0" stepSize="0.0001"/>
   <ModelVariables>
     <ScalarVariable name="lpr_speed" valueReference="0" description="LPR speed Ω_L (signed, +z); held over a communication step" causality="input" variability="continuous">
-      <Real start="586.4306286700946" unit="rad/s" displayUnit="rpm" min="-10000.0" max="10000.0"/>
+      <Real start="586.4306286700946" unit="rad/s" displayUnit="rpm" min="-10471.975511965977" max="10471.975511965977"/>
     </ScalarVariable>
     <ScalarVariable name="hpr_speed" valueReference="1" description="HPR speed Ω_H (signed; negative counter-rotates); used only when hpr_speed_from_ratio is false" causality="input" variability="continuous">
-      <Real start="-703.7167544041135" unit="rad/s" displayUnit="rpm" min="-10000.0" max="10000.0"/>
+      <Real start="-703.7167544041135" unit="rad/s" displayUnit="rpm" min="-10471.975511965977" max="10471.975511965977"/>
     </ScalarVariable>
     <ScalarVariable name="rotor_file" valueReference="10" description="Rotor configuration (TOML): a file name in the FMU&apos;s resources/ or an absolute path" causality="parameter" variability="fixed" initial="exact">
       <String start="default.toml"/>

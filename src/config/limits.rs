@@ -49,9 +49,13 @@ impl fmt::Display for Range {
     }
 }
 
-/// The largest rotor speed the model accepts, rad/s (about 95 500 rpm): above the spools of any
-/// aero-engine; beyond it the default time steps no longer resolve a revolution.
-pub const MAX_SPEED_RAD_S: f64 = 1.0e4;
+/// The largest rotor speed the model accepts, rpm: far above any aero-engine spool (large turbofans'
+/// HP spools turn at 10 000–20 000 rpm, small turboshafts' at up to about 50 000 rpm), so a larger
+/// value is a typing error; the command line and the FMU's speed inputs both hold to it.
+pub const MAX_SPEED_RPM: f64 = 100_000.0;
+
+/// [`MAX_SPEED_RPM`] in rad/s.
+pub const MAX_SPEED_RAD_S: f64 = MAX_SPEED_RPM * std::f64::consts::PI / 30.0;
 
 /// Elastic moduli, Pa: from soft polymers to diamond.
 const MODULUS_PA: Range = Range::new(1.0e6, 1.2e12);
