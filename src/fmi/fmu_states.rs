@@ -111,12 +111,20 @@ const MAGIC: &[u8] = b"RUBSIM-FMU-STATE";
 const FORMAT_VERSION: u32 = 2;
 const HEADER_BYTES: usize = MAGIC.len() + 4 + 8 + 8;
 
-/// FNV-1a, 64 bits.
-pub fn fnv1a_64(bytes: &[u8], seed: u64) -> u64 {
+/// FNV-1a, 64 bits, from `seed`.
+pub(crate) fn fnv1a_64(bytes: &[u8], seed: u64) -> u64 {
     bytes.iter().fold(seed, |hash, byte| (hash ^ u64::from(*byte)).wrapping_mul(0x0000_0100_0000_01b3))
 }
 
 const FNV_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
+
+/// The checksum the header holds for `payload`.
+pub fn checksum(payload: &[u8]) -> u64 {
+    fnv1a_64(payload, FNV_OFFSET)
+}
+
+/// Where the payload starts in the serialized bytes (after magic, version, length, checksum).
+pub const PAYLOAD_OFFSET: usize = HEADER_BYTES;
 
 /// The bytes of a saved state.
 pub fn serialize<T: Serialize>(saved: &T) -> Vec<u8> {
@@ -125,7 +133,7 @@ pub fn serialize<T: Serialize>(saved: &T) -> Vec<u8> {
     bytes.extend_from_slice(MAGIC);
     bytes.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
     bytes.extend_from_slice(&(payload.len() as u64).to_le_bytes());
-    bytes.extend_from_slice(&fnv1a_64(&payload, FNV_OFFSET).to_le_bytes());
+    bytes.extend_from_slice(&checksum(&payload).to_le_bytes());
     bytes.extend_from_slice(&payload);
     bytes
 }
@@ -152,7 +160,7 @@ pub fn deserialize<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, String> {
             payload.len()
         ));
     }
-    if fnv1a_64(payload, FNV_OFFSET) != word(MAGIC.len() + 12, 8) {
+    if checksum(payload) != word(MAGIC.len() + 12, 8) {
         return Err("serialized state is corrupted (checksum mismatch)".into());
     }
     let (saved, rest) =

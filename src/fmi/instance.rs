@@ -101,7 +101,6 @@ pub struct SavedState<M> {
     start_time: f64,
     stop_time: Option<f64>,
     terminated: bool,
-    last_successful_time: f64,
     values: BTreeMap<ValueRef, Value>,
     model: M,
 }
@@ -118,8 +117,6 @@ pub struct Instance<S: Slave> {
     stop_time: Option<f64>,
     /// fmi2Terminated: the model cannot go on (after a Discard, or fmi2Terminate).
     terminated: bool,
-    /// fmi2LastSuccessfulTime.
-    last_successful_time: f64,
     /// The strings handed out by the last fmi2GetString (valid until the next call).
     strings: Vec<CString>,
     fmu_states: FmuStates<SavedState<S::State>>,
@@ -137,7 +134,6 @@ impl<S: Slave> Instance<S> {
             start_time: 0.0,
             stop_time: None,
             terminated: false,
-            last_successful_time: 0.0,
             strings: Vec::new(),
             fmu_states: FmuStates::default(),
         }
@@ -198,7 +194,6 @@ impl<S: Slave> Instance<S> {
         }
         self.start_time = start_time;
         self.time = start_time;
-        self.last_successful_time = start_time;
         self.stop_time = stop_time;
         Ok(())
     }
@@ -213,7 +208,6 @@ impl<S: Slave> Instance<S> {
             .initialize(&self.values, self.start_time, &mut self.logger)
             .map_err(|m| error(format!("fmi2ExitInitializationMode: {m}")))?;
         self.time = self.start_time;
-        self.last_successful_time = self.start_time;
         self.state = State::StepComplete;
         Ok(())
     }
@@ -234,7 +228,6 @@ impl<S: Slave> Instance<S> {
         self.start_time = 0.0;
         self.stop_time = None;
         self.terminated = false;
-        self.last_successful_time = 0.0;
         Ok(())
     }
 
@@ -313,7 +306,6 @@ impl<S: Slave> Instance<S> {
             Ok(()) => {
                 // t = tc + h, not an accumulated sum.
                 self.time = current + step;
-                self.last_successful_time = self.time;
                 Ok(())
             }
             Err(StepFailure::Refused(reason)) => {
@@ -321,7 +313,6 @@ impl<S: Slave> Instance<S> {
             }
             Err(StepFailure::Ended { reached_s, reason }) => {
                 self.time = reached_s;
-                self.last_successful_time = reached_s;
                 self.terminated = true;
                 self.state = State::StepFailed;
                 Err(Problem {
@@ -334,9 +325,10 @@ impl<S: Slave> Instance<S> {
         }
     }
 
-    /// fmi2GetRealStatus(fmi2LastSuccessfulTime).
+    /// fmi2GetRealStatus(fmi2LastSuccessfulTime): the time the last step reached, where the
+    /// instance's clock stands (a step that ends the simulation stops the clock where it got).
     pub fn last_successful_time(&self) -> f64 {
-        self.last_successful_time
+        self.time
     }
 
     /// fmi2GetBooleanStatus(fmi2Terminated).
@@ -351,7 +343,6 @@ impl<S: Slave> Instance<S> {
             start_time: self.start_time,
             stop_time: self.stop_time,
             terminated: self.terminated,
-            last_successful_time: self.last_successful_time,
             values: self.values.set_values().clone(),
             model: self.slave.save(),
         }
@@ -359,14 +350,15 @@ impl<S: Slave> Instance<S> {
 
     /// The clock and values of a saved state, checked by the rules that setting them obeys.
     fn checked_values(saved: &SavedState<S::State>) -> Result<Values, String> {
-        let times = [saved.time, saved.start_time, saved.last_successful_time];
-        if times.iter().any(|t| !t.is_finite())
+        if !saved.time.is_finite()
+            || !saved.start_time.is_finite()
             || saved.stop_time.is_some_and(|stop| !stop.is_finite() || stop < saved.start_time)
             || saved.time < saved.start_time
+            || saved.stop_time.is_some_and(|stop| saved.time > stop * (1.0 + 1e-12) + 1e-12)
         {
             return Err(format!(
-                "the saved clock is not valid (time {}, start {}, stop {:?}, last successful {})",
-                saved.time, saved.start_time, saved.stop_time, saved.last_successful_time
+                "the saved clock is not valid (time {}, start {}, stop {:?})",
+                saved.time, saved.start_time, saved.stop_time
             ));
         }
         if saved.state == State::Fatal {
@@ -400,7 +392,6 @@ impl<S: Slave> Instance<S> {
         self.start_time = saved.start_time;
         self.stop_time = saved.stop_time;
         self.terminated = saved.terminated;
-        self.last_successful_time = saved.last_successful_time;
         Ok(())
     }
 

@@ -19,9 +19,7 @@ pub fn guid<S: Slave>() -> String {
 
 /// A GUID-shaped 128-bit FNV-1a hash of the text.
 fn guid_of(text: &str) -> String {
-    let fnv = |seed: u64| {
-        text.bytes().fold(seed, |hash, byte| (hash ^ u64::from(byte)).wrapping_mul(0x0000_0100_0000_01b3))
-    };
+    let fnv = |seed: u64| super::fmu_states::fnv1a_64(text.as_bytes(), seed);
     let (a, b) = (fnv(0xcbf2_9ce4_8422_2325), fnv(0x8422_2325_cbf2_9ce4));
     format!(
         "{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}",

@@ -278,23 +278,26 @@ impl Runtime {
         }
     }
 
-    /// What happened, and what to change.
+    /// What happened, and what to change, after the internal step failed down to pieces of `h`.
     fn explain(&self, error: &StepError, h: f64) -> String {
-        let advice = match error {
-            StepError::BeyondContactLaw { .. } => {
-                "lower the speed inputs or the unbalances, or check the clearance".to_string()
-            }
-            StepError::InvalidStep { .. } => "this is a bug; please report it".to_string(),
+        let speeds = self.dynamics.state.rotors.speed_rad_s;
+        let rub = &self.config.rub;
+        let cause = match error {
+            StepError::InvalidStep { .. } => return format!("{error}; this is a bug, please report it"),
+            StepError::BeyondContactLaw { .. } => format!(
+                "the rub drove the seal deeper than its contact law holds: the speeds ({:.1}, {:.1} rad/s), the \
+                 unbalances or the friction coefficient ({}) are beyond what this rotor can run at",
+                speeds[0], speeds[1], rub.friction_coefficient
+            ),
             _ => format!(
-                "it failed at every internal step down to {h:.3e} s, so a smaller time_step will not help: the \
-                 response has no solution the iteration can find here (friction coefficient {}, coating modulus \
-                 {:e} Pa, speeds {:?} rad/s)",
-                self.config.rub.friction_coefficient,
-                self.config.rub.coating_youngs_modulus_pa,
-                self.dynamics.state.rotors.speed_rad_s
+                "the response has no solution the iteration can find here (friction coefficient {}, coating \
+                 modulus {:e} Pa, speeds {:.1}, {:.1} rad/s)",
+                rub.friction_coefficient, rub.coating_youngs_modulus_pa, speeds[0], speeds[1]
             ),
         };
-        format!("{error}; {advice}")
+        format!(
+            "{error}; it failed at every internal step down to {h:.3e} s, so a smaller time_step will not help: {cause}"
+        )
     }
 
     /// The rub outputs and contact times of the state just reached.

@@ -181,7 +181,7 @@ impl fmt::Display for StepError {
             StepError::NotConverged { time_s, iterations, increment } => write!(
                 f,
                 "Newton did not converge in {iterations} iterations at t = {time_s} s (last relative \
-                 increment {increment:.3e}); reduce the time step"
+                 increment {increment:.3e})"
             ),
             StepError::NonFinite { time_s } => {
                 write!(f, "the response became non-finite at t = {time_s} s (diverged)")

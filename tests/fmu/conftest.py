@@ -29,16 +29,16 @@ class Outcome:
         self.value = json.loads(lines[-1][len("RESULT "):]) if lines else None
 
 
-@pytest.fixture
-def master(fmu):
-    """master(scenario, *args) runs masters.<scenario>(*args) in a subprocess and returns its Outcome;
-    the subprocess must exit cleanly (a crash of the FMU fails the test here)."""
+def runner(module, fmu):
+    """run(scenario, *args, timeout=, cwd=) runs <module>.<scenario>(*args) in a subprocess (in `cwd`,
+    default tests/fmu) and returns its Outcome; the subprocess must exit cleanly within `timeout`
+    seconds (a crash or a hang of the FMU fails the test here)."""
 
-    def run(scenario, *args, timeout=600):
+    def run(scenario, *args, timeout=600, cwd=HERE):
         completed = subprocess.run(
-            [sys.executable, str(HERE / "masters.py"), scenario, json.dumps(list(args))],
-            cwd=HERE,
-            env={**os.environ, "FMU": str(fmu)},
+            [sys.executable, str(HERE / f"{module}.py"), scenario, json.dumps(list(args))],
+            cwd=cwd,
+            env={**os.environ, "FMU": str(fmu), "PYTHONPATH": str(HERE)},
             capture_output=True,
             text=True,
             timeout=timeout,
@@ -49,3 +49,15 @@ def master(fmu):
         return outcome
 
     return run
+
+
+@pytest.fixture
+def master(fmu):
+    """The scenarios of masters.py: what the harness asks of real masters."""
+    return runner("masters", fmu)
+
+
+@pytest.fixture
+def adversary(fmu):
+    """The scenarios of adversary.py: what careless masters and users do to the FMU."""
+    return runner("adversary", fmu)
