@@ -132,7 +132,8 @@ pub struct DiskConfig {
     /// Unbalance magnitude m·e, kg·m.
     #[serde(default)]
     pub unbalance_kg_m: f64,
-    /// Angular position of the unbalance at t = 0, degrees, measured from +x in the rotor's spin sense.
+    /// Angular position of the unbalance at t = 0, degrees, measured from +x about +z (for both rotors,
+    /// whatever their sense of spin).
     #[serde(default)]
     pub unbalance_phase_deg: f64,
 }

@@ -1,9 +1,11 @@
 //! The nonlinear forces of the time response, gathered on the few DOFs they act on.
 //!
 //! The rub acts on x, y, θz of the two rub nodes and each unbalance on x, y, θz of its disk: a set S
-//! of 6 + 3 per unbalanced disk free DOFs (18 on the default rotor). [`NonlinearForces::evaluate`] gives the forces on S and their derivatives
-//! with respect to the displacements, rates and accelerations of S, which is all Newton's method needs
-//! (the integrator condenses the linear rest of the system onto S).
+//! of 6 + 3 per unbalanced disk free DOFs, less those a fixed drive removes (17 on the default rotor:
+//! D2 sits on the HPR's drive node, whose twist is fixed). [`NonlinearForces::evaluate`] gives the
+//! forces on S and their derivatives with respect to the displacements, rates and accelerations of
+//! S, which is all Newton's method needs (the integrator condenses the linear rest of the system onto
+//! S).
 
 use super::rub::{RubKinematics, RubLaw, RubResponse};
 use super::unbalance::{DiskMotion, Unbalance};
