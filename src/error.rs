@@ -30,12 +30,26 @@ impl fmt::Display for Error {
         match self {
             Error::Config(e) => e.fmt(f),
             Error::Modal(e) => write!(f, "modal analysis: {e}"),
-            Error::Step(e) => write!(f, "time integration: {e}"),
+            Error::Step(e) => write!(f, "time integration: {e}{}", step_advice(e)),
             Error::Reduction(e) => e.fmt(f),
             Error::Sweep(e) => e.fmt(f),
             Error::Usage(reason) => f.write_str(reason),
             Error::Output { path, reason } => write!(f, "cannot write {path}: {reason}"),
         }
+    }
+}
+
+/// What a user can change after a failed step.
+fn step_advice(error: &StepError) -> &'static str {
+    match error {
+        StepError::NotConverged { .. } | StepError::SingularMatrix { .. } | StepError::NonFinite { .. } => {
+            "; a smaller time step (--dt, --steps-per-rev) may help; if the failure stays at smaller steps, the \
+             response has left what the model can follow (check the speeds, unbalances and friction)"
+        }
+        StepError::BeyondContactLaw { .. } => {
+            "; the speeds, the unbalances or the friction coefficient are beyond what this rotor can run at"
+        }
+        StepError::InvalidStep { .. } => "",
     }
 }
 

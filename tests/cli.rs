@@ -575,3 +575,30 @@ fn a_rotor_without_bearings_is_warned_about() {
     assert!(stderr.contains("warning: rotor file: hpr.bearings: none"), "{stderr}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_friction_that_drives_the_rub_out_of_the_model_says_so() {
+    // μ = 2 drives the default rotor into a backward whirl that rolls the seal millimetres deep in the
+    // bore: the message says the response left the contact law and what to look at, not "reduce the
+    // time step" (no time step helps).
+    let dir = scratch_dir("friction");
+    let run = rubsim()
+        .args(["simulate", "--set", "rub.friction_coefficient=2", "--duration-s", "0.06", "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(!run.status.success());
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(stderr.contains("deeper than the 1.000e-3 m up to which the contact law holds"), "{stderr}");
+    assert!(stderr.contains("friction coefficient"), "{stderr}");
+    assert!(!stderr.contains("reduce the time step"), "{stderr}");
+    // μ = 50 is refused before any computation.
+    let run = rubsim()
+        .args(["simulate", "--set", "rub.friction_coefficient=50", "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(stderr.contains("rub.friction_coefficient: must lie in [0, 2], got 50"), "{stderr}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

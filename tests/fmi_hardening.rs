@@ -49,9 +49,10 @@ fn the_speed_inputs_have_a_physical_range() {
 
 #[test]
 fn a_response_that_leaves_the_contact_law_ends_the_simulation_with_discard() {
-    // With μ = 2 no internal step finds a solution once the rub starts, at any step length: the
-    // failing step is retried in shorter pieces, then the simulation ends there (fmi2Discard,
-    // fmi2Terminated true, fmi2LastSuccessfulTime where it stopped), the outputs there valid.
+    // μ = 2 drives the rub into a friction-driven backward whirl that rolls the seal in the bore,
+    // millimetres deep: the step that would penetrate beyond the contact law's 1 mm is retried in
+    // shorter pieces, then the simulation ends there (fmi2Discard, fmi2Terminated true,
+    // fmi2LastSuccessfulTime where it stopped), the outputs there valid and within the law.
     let c = instantiate();
     assert_eq!(set_real(c, FRICTION, 2.0), OK);
     start(c, None);

@@ -12,7 +12,7 @@ use std::cell::Cell;
 use std::collections::HashSet;
 use std::ffi::CString;
 use std::panic::PanicHookInfo;
-use std::sync::Once;
+use std::sync::OnceLock;
 
 /// The master's logger, behind [`Log`].
 pub struct Logger {
@@ -91,20 +91,28 @@ thread_local! {
     static LOCATION: Cell<(usize, [u8; LOCATION_BYTES])> = const { Cell::new((0, [0; LOCATION_BYTES])) };
 }
 
-static INSTALL: Once = Once::new();
+type Hook = Box<dyn Fn(&PanicHookInfo<'_>) + Sync + Send + 'static>;
+
+/// The panic hook that was there before this library's (the default one is a zero-sized box, so
+/// nothing of it is left allocated when the library is unloaded).
+static PREVIOUS_HOOK: OnceLock<Hook> = OnceLock::new();
+
+/// This library's panic hook; a plain function, so that its box allocates nothing.
+fn hook(info: &PanicHookInfo<'_>) {
+    if IN_CALL.get() {
+        remember_location(info);
+    } else if let Some(previous) = PREVIOUS_HOOK.get() {
+        previous(info);
+    }
+}
 
 /// Runs `body` with panics captured for the master's logger: a panic inside it prints nothing and
 /// returns `Err` with its message and location.
 pub fn capture_panics<T>(body: impl FnOnce() -> T) -> Result<T, String> {
-    INSTALL.call_once(|| {
+    PREVIOUS_HOOK.get_or_init(|| {
         let previous = std::panic::take_hook();
-        std::panic::set_hook(Box::new(move |info: &PanicHookInfo<'_>| {
-            if IN_CALL.get() {
-                remember_location(info);
-            } else {
-                previous(info);
-            }
-        }));
+        std::panic::set_hook(Box::new(hook));
+        previous
     });
     let outer = IN_CALL.replace(true);
     LOCATION.set((0, [0; LOCATION_BYTES]));

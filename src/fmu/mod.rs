@@ -121,7 +121,7 @@ impl Slave for RotorSlave {
     }
 
     fn variables() -> &'static [Variable] {
-        &VARIABLES
+        &*VARIABLES
     }
 
     fn units() -> &'static [Unit] {

@@ -78,17 +78,16 @@ pub struct Entry {
     pub binding: Binding,
 }
 
-static DEFAULT_ROTOR: LazyLock<RotorConfig> = LazyLock::new(RotorConfig::default_rotor);
-
 /// A Real parameter bound to a rotor-file key: start from the default rotor, range from the limits.
 fn key_parameter(
+    rotor: &RotorConfig,
     name: &'static str,
     value_reference: ValueRef,
     description: &'static str,
     key: &'static str,
     unit: Option<&'static str>,
 ) -> Entry {
-    let value = DEFAULT_ROTOR.value_at(key).expect("every FMU key is in the default rotor");
+    let value = rotor.value_at(key).expect("every FMU key is in the default rotor");
     let start = value.as_float().or_else(|| value.as_integer().map(|i| i as f64)).expect("a number");
     let range = limits::range_of(key).expect("every FMU key has a range");
     Entry {
@@ -112,13 +111,14 @@ fn key_parameter(
 
 /// A Boolean parameter standing for a rotor-file key's two values: start from the default rotor.
 fn choice_parameter(
+    rotor: &RotorConfig,
     name: &'static str,
     value_reference: ValueRef,
     description: &'static str,
     binding: Binding,
 ) -> Entry {
     let Binding::Choice { key, when_true, .. } = binding else { unreachable!("a choice") };
-    let value = DEFAULT_ROTOR.value_at(key).expect("every FMU key is in the default rotor");
+    let value = rotor.value_at(key).expect("every FMU key is in the default rotor");
     Entry {
         variable: Variable {
             name,
@@ -213,13 +213,29 @@ fn node_outputs(k: u32, names: [&'static str; 3], descriptions: [&'static str; 3
     ]
 }
 
-fn unbalance(k: u32, name: &'static str, key: &'static str, description: &'static str) -> Entry {
-    key_parameter(name, UNBALANCE + k, description, key, Some("kg.m"))
+fn unbalance(
+    rotor: &RotorConfig,
+    k: u32,
+    name: &'static str,
+    key: &'static str,
+    description: &'static str,
+) -> Entry {
+    key_parameter(rotor, name, UNBALANCE + k, description, key, Some("kg.m"))
 }
 
-/// The table, in the order of the model description.
-pub static ENTRIES: LazyLock<Vec<Entry>> = LazyLock::new(|| {
-    let speed_ratio = DEFAULT_ROTOR.speed_ratio;
+/// Variables in the table.
+pub const VARIABLE_COUNT: usize = 49;
+
+/// The table, in the order of the model description. Held in place, not on the heap: a library
+/// unloaded by dlclose frees no static, so a static must leave nothing allocated.
+pub static ENTRIES: LazyLock<[Entry; VARIABLE_COUNT]> = LazyLock::new(entries);
+
+/// The variables of [`ENTRIES`], as the FMI layer takes them.
+pub static VARIABLES: LazyLock<[Variable; VARIABLE_COUNT]> = LazyLock::new(|| ENTRIES.map(|e| e.variable));
+
+fn entries() -> [Entry; VARIABLE_COUNT] {
+    let rotor = &RotorConfig::default_rotor();
+    let speed_ratio = rotor.speed_ratio;
     let mut entries = vec![
         input(
             "lpr_speed",
@@ -240,6 +256,7 @@ pub static ENTRIES: LazyLock<Vec<Entry>> = LazyLock::new(|| {
             Kind::String { start: Some("default.toml") },
         ),
         key_parameter(
+            rotor,
             "speed_ratio",
             SPEED_RATIO,
             "Ω_H / Ω_L when hpr_speed_from_ratio (rotor file: speed_ratio)",
@@ -253,6 +270,7 @@ pub static ENTRIES: LazyLock<Vec<Entry>> = LazyLock::new(|| {
             Kind::Boolean { start: Some(true) },
         ),
         key_parameter(
+            rotor,
             "friction_coefficient",
             FRICTION,
             "Coulomb friction μ of the rub (rotor file: rub.friction_coefficient)",
@@ -260,6 +278,7 @@ pub static ENTRIES: LazyLock<Vec<Entry>> = LazyLock::new(|| {
             None,
         ),
         key_parameter(
+            rotor,
             "coating_modulus",
             COATING_MODULUS,
             "Elastic modulus of the HPR coating (rotor file: rub.coating_youngs_modulus_pa)",
@@ -267,6 +286,7 @@ pub static ENTRIES: LazyLock<Vec<Entry>> = LazyLock::new(|| {
             Some("Pa"),
         ),
         key_parameter(
+            rotor,
             "clearance",
             CLEARANCE,
             "Radial clearance ΔR of the rub section; the seal follows it inside the HPR bore unless the \
@@ -275,30 +295,35 @@ pub static ENTRIES: LazyLock<Vec<Entry>> = LazyLock::new(|| {
             Some("m"),
         ),
         unbalance(
+            rotor,
             0,
             "unbalance_D1",
             "lpr.disks[D1].unbalance_kg_m",
             "Unbalance m·e of D1 (rotor file: lpr.disks[D1].unbalance_kg_m)",
         ),
         unbalance(
+            rotor,
             1,
             "unbalance_D2",
             "hpr.disks[D2].unbalance_kg_m",
             "Unbalance m·e of D2 (rotor file: hpr.disks[D2].unbalance_kg_m)",
         ),
         unbalance(
+            rotor,
             2,
             "unbalance_D3",
             "hpr.disks[D3].unbalance_kg_m",
             "Unbalance m·e of D3 (rotor file: hpr.disks[D3].unbalance_kg_m)",
         ),
         unbalance(
+            rotor,
             3,
             "unbalance_D4",
             "lpr.disks[D4].unbalance_kg_m",
             "Unbalance m·e of D4 (rotor file: lpr.disks[D4].unbalance_kg_m)",
         ),
         key_parameter(
+            rotor,
             "shaft_damping",
             SHAFT_DAMPING,
             "Stiffness-proportional Rayleigh damping β of the shafts (rotor file: damping.stiffness_proportional_s)",
@@ -319,6 +344,7 @@ pub static ENTRIES: LazyLock<Vec<Entry>> = LazyLock::new(|| {
             },
         ),
         key_parameter(
+            rotor,
             "newmark_gamma",
             NEWMARK_GAMMA,
             "Newmark γ (rotor file: integrator.newmark_gamma)",
@@ -326,6 +352,7 @@ pub static ENTRIES: LazyLock<Vec<Entry>> = LazyLock::new(|| {
             None,
         ),
         key_parameter(
+            rotor,
             "newmark_beta",
             NEWMARK_BETA,
             "Newmark β (rotor file: integrator.newmark_beta)",
@@ -345,6 +372,7 @@ pub static ENTRIES: LazyLock<Vec<Entry>> = LazyLock::new(|| {
             },
         ),
         key_parameter(
+            rotor,
             "hysteresis_restitution",
             HYSTERESIS_RESTITUTION,
             "Restitution c_e of the Lankarani–Nikravesh contact damping; 1 is purely elastic contact \
@@ -353,6 +381,7 @@ pub static ENTRIES: LazyLock<Vec<Entry>> = LazyLock::new(|| {
             None,
         ),
         choice_parameter(
+            rotor,
             "reduced_order_model",
             REDUCED_ORDER_MODEL,
             "true: integrate the Craig–Bampton reduction (disk and rub nodes physical); false: the full model \
@@ -360,6 +389,7 @@ pub static ENTRIES: LazyLock<Vec<Entry>> = LazyLock::new(|| {
             Binding::Choice { key: "integrator.reduction", when_true: "craig_bampton", when_false: "full" },
         ),
         key_parameter(
+            rotor,
             "reduction_cutoff",
             REDUCTION_CUTOFF,
             "Highest fixed-interface mode the reduced-order model keeps (rotor file: integrator.reduction_cutoff_hz)",
@@ -453,12 +483,9 @@ pub static ENTRIES: LazyLock<Vec<Entry>> = LazyLock::new(|| {
             Kind::Integer { start: None, min: None, max: None },
         ),
     ]);
-    entries
-});
-
-/// The variables of [`ENTRIES`], as the FMI layer takes them.
-pub static VARIABLES: LazyLock<Vec<Variable>> =
-    LazyLock::new(|| ENTRIES.iter().map(|e| e.variable).collect());
+    let count = entries.len();
+    entries.try_into().unwrap_or_else(|_| panic!("VARIABLE_COUNT is {VARIABLE_COUNT}, the table has {count}"))
+}
 
 /// What the parameter `vr` stands for.
 pub fn binding(vr: ValueRef) -> Binding {

@@ -167,6 +167,34 @@ impl NonlinearForces {
         self.visit(rotors, q, v, a, approach_speed_m_s, &mut sink)
     }
 
+    /// The rub's slip speed and its regularisation v_ε at displacements and rates of S (`None`
+    /// without a rub or with the rub nodes exactly centred).
+    pub fn rub_slip(&self, rotors: &RotorMotion, q: &[f64], v: &[f64]) -> Option<(f64, f64)> {
+        let element = self.rub.as_ref()?;
+        let value = |x: &[f64], slot: Option<usize>| slot.map_or(0.0, |s| x[s]);
+        let [lx, ly, lz] = element.lpr;
+        let [hx, hy, hz] = element.hpr;
+        let motion = RubKinematics {
+            displacement_m: [value(q, lx) - value(q, hx), value(q, ly) - value(q, hy)],
+            velocity_m_s: [value(v, lx) - value(v, hx), value(v, ly) - value(v, hy)],
+            twist_rate_rad_s: [value(v, lz), value(v, hz)],
+            lpr_speed_rad_s: rotors.speed(RotorId::Lpr),
+            hpr_speed_rad_s: rotors.speed(RotorId::Hpr),
+        };
+        element.law.slip_speed_m_s(&motion).map(|slip| (slip, element.law.slip_regularisation_m_s))
+    }
+
+    /// v_ε of the rub's regularised sign of the slip (`None` without a rub).
+    pub fn slip_regularisation_m_s(&self) -> Option<f64> {
+        self.rub.as_ref().map(|e| e.law.slip_regularisation_m_s)
+    }
+
+    /// The positions in S of x, y, θz of the LPR and of the HPR rub node (`None` without a rub; an
+    /// entry is `None` where its DOF is constrained).
+    pub fn rub_slots(&self) -> Option<[Option<usize>; 6]> {
+        self.rub.as_ref().map(|e| [e.lpr[0], e.lpr[1], e.lpr[2], e.hpr[0], e.hpr[1], e.hpr[2]])
+    }
+
     /// For each DOF of S, the DOFs of S its force may depend on (the Jacobians' sparsity pattern).
     pub fn pattern(&self) -> Vec<Vec<usize>> {
         let mut pattern = vec![Vec::new(); self.dofs.len()];

@@ -121,6 +121,23 @@ impl RubLaw {
         self.seal_radius_m + self.contact.clearance_m
     }
 
+    /// The slip speed v_slip at `motion` (defined whenever the rub nodes are off-centre, in contact or
+    /// not), m/s.
+    pub fn slip_speed_m_s(&self, motion: &RubKinematics) -> Option<f64> {
+        let d = Vector2::from(motion.displacement_m);
+        let r = d.norm();
+        if r == 0.0 {
+            return None;
+        }
+        let t = Vector2::new(-d.y / r, d.x / r);
+        let [twist_rate_l, twist_rate_h] = motion.twist_rate_rad_s;
+        Some(
+            Vector2::from(motion.velocity_m_s).dot(&t)
+                + (motion.lpr_speed_rad_s + twist_rate_l) * self.seal_radius_m
+                - (motion.hpr_speed_rad_s + twist_rate_h) * self.bore_radius_m(),
+        )
+    }
+
     /// Forces and Jacobians. `approach_speed_m_s` is δ̇⁻, the radial speed when the current contact
     /// began (used only with hysteresis).
     pub fn evaluate(&self, motion: &RubKinematics, approach_speed_m_s: Option<f64>) -> RubResponse {

@@ -196,7 +196,7 @@ impl fmt::Display for StepError {
                 f,
                 "at t = {time_s} s the rub penetration reached {penetration_m:.3e} m, deeper than the \
                  {limit_m:.3e} m up to which the contact law holds (rub.penetration_limit_m): the response \
-                 has left the model; the speed or the unbalance is far beyond what the rotor can run at"
+                 has left the model"
             ),
         }
     }
@@ -265,6 +265,8 @@ struct Scratch {
     newton: NewtonMatrix,
     /// g(f) = f − F, then the Newton step.
     newton_step: Vec<f64>,
+    /// The condensed Newton's last step.
+    last_step: Vec<f64>,
     /// For each DOF of S, the DOFs its force depends on (D's sparsity pattern).
     pattern: Vec<Vec<usize>>,
 }
@@ -326,6 +328,7 @@ impl Newmark {
                 jacobian: vec![0.0; s * s],
                 newton: NewtonMatrix::new(s),
                 newton_step: vec![0.0; s],
+                last_step: vec![0.0; s],
                 pattern: forces.pattern(),
             },
             damping,
@@ -680,6 +683,9 @@ impl Newmark {
             Carry::FreshFor(_) => false,
         };
         let mut report = StepReport::default();
+        let slip_band = self.forces.slip_regularisation_m_s();
+        // The rub's slip at the last iterate, in contact.
+        let mut last_slip = None;
         for iteration in 1..=self.settings.max_iterations {
             report.iterations = iteration;
             if s == 0 {
@@ -702,6 +708,24 @@ impl Newmark {
                 &mut sc.evaluation.force,
                 &mut sc.jacobian,
             );
+            // A step that carried the slip across the friction's regularisation band is taken back
+            // to where the slip crossed zero ([`slip_crossing_fraction`]).
+            let slip = sc.evaluation.rub.as_ref().filter(|r| r.in_contact).map(|r| r.slip_speed_m_s);
+            if let (Some(before), Some(after), Some(band)) = (last_slip, slip, slip_band)
+                && let Some(fraction) = slip_crossing_fraction(before, after, band)
+            {
+                take_back(&mut sc.force, &sc.last_step, 1.0 - fraction);
+                last_slip = None;
+                if iteration == self.settings.max_iterations {
+                    return Err(StepError::NotConverged {
+                        time_s,
+                        iterations: iteration,
+                        increment: report.increment,
+                    });
+                }
+                continue;
+            }
+            last_slip = slip;
             // g(f) = f − F(a_S(f)).
             let mut g_norm = 0.0;
             for ((g, f), force) in sc.newton_step.iter_mut().zip(&sc.force).zip(&sc.evaluation.force) {
@@ -718,9 +742,11 @@ impl Newmark {
                 sc.newton.form(&sc.jacobian, &sc.pattern, z_s, generation).map_err(singular)?;
             }
             sc.newton.solve_in_place(&mut sc.newton_step, &mut sc.a_s);
+            // The step is kept (the next iteration writes g into the other buffer).
+            std::mem::swap(&mut sc.newton_step, &mut sc.last_step);
             let z = &factorization.z;
-            let increment = z.gram_form(&sc.newton_step, &sc.newton_step).max(0.0).sqrt();
-            for (f, df) in sc.force.iter_mut().zip(&sc.newton_step) {
+            let increment = z.gram_form(&sc.last_step, &sc.last_step).max(0.0).sqrt();
+            for (f, df) in sc.force.iter_mut().zip(&sc.last_step) {
                 *f -= df;
             }
             let relative = increment / scale;
@@ -822,6 +848,22 @@ impl Newmark {
                     system.lu().solve(&(&d * &y_s)).ok_or(StepError::SingularMatrix { time_s })?;
                 factorization.z.add_product(correction.as_slice(), y);
             }
+            // The same guard against a step across the friction's regularisation band.
+            let mut shortened = false;
+            if let (Some(rub), Some(slots)) =
+                (sc.evaluation.rub.as_ref().filter(|r| r.in_contact), self.forces.rub_slots())
+            {
+                for k in slots.into_iter().flatten() {
+                    sc.q_s[k] -= c_q * y[dofs[k]];
+                    sc.v_s[k] -= c_v * y[dofs[k]];
+                }
+                if let Some((after, band)) = self.forces.rub_slip(rotors, &sc.q_s, &sc.v_s)
+                    && let Some(fraction) = slip_crossing_fraction(rub.slip_speed_m_s, after, band)
+                {
+                    y.iter_mut().for_each(|yi| *yi *= fraction);
+                    shortened = true;
+                }
+            }
             // a ← a − Δ
             let mut increment = 0.0;
             for (ai, yi) in sc.a.iter_mut().zip(y.iter()) {
@@ -834,7 +876,7 @@ impl Newmark {
             if !relative.is_finite() {
                 return Err(StepError::NonFinite { time_s });
             }
-            if relative <= self.settings.tolerance {
+            if relative <= self.settings.tolerance && !shortened {
                 if !correct(&sc.a, (&sc.q_pred, c_q, &mut sc.q), (&sc.v_pred, c_v, &mut sc.v)) {
                     return Err(StepError::NonFinite { time_s });
                 }
@@ -843,6 +885,30 @@ impl Newmark {
         }
         Err(StepError::NotConverged { time_s, iterations: report.iterations, increment: report.increment })
     }
+}
+
+/// f += fraction · step: part of the last Newton step taken back.
+#[cold]
+fn take_back(force: &mut [f64], step: &[f64], fraction: f64) {
+    for (f, d) in force.iter_mut().zip(step) {
+        *f += fraction * d;
+    }
+}
+
+/// The fraction of a Newton step that lands the rub's slip on zero, when the step took it from
+/// `before` to `after` across the friction's regularisation band (|v_slip| ≲ v_ε = `band`), from
+/// one flat side of tanh(v_slip/v_ε) to the other; `None` otherwise.
+///
+/// Outside the band the Jacobian does not see the friction's dependence on the slip, so such a step
+/// reverses the whole friction, and the next one reverses it back: an undamped Newton iteration
+/// cycles between the two sides around a root inside the band (the step's equation for the slip,
+/// w + κ tanh(w/v_ε) = w̃ with κ = γΔt μ F_n / m_slip, has exactly one root), and a shorter time
+/// step does not help unless κ < v_ε, i.e. Δt < v_ε m_slip / (γ μ F_n): about 1e-9 s when the rub
+/// reaches rolling at μ = 2 on the default rotor (F_n = 3e5 N, m_slip = 0.29 kg). The slip is
+/// nearly linear along the step, so its shortened version lands close to zero, where the Jacobian
+/// sees the band and Newton converges.
+fn slip_crossing_fraction(before: f64, after: f64, band: f64) -> Option<f64> {
+    (before * after < 0.0 && before.abs() > band && after.abs() > band).then(|| before / (before - after))
 }
 
 /// How a step's condensed Newton gets its matrix I − D Z_S.
