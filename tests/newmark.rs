@@ -5,7 +5,7 @@
 
 use faer::{Mat, c64};
 use rubsim::config::{RotorConfig, RotorId};
-use rubsim::model::{Dof, Model};
+use rubsim::model::{Dof, Model, SparseMatrix};
 use rubsim::rpm_to_rad_s;
 use rubsim::solve::banded::{BandLu, BandMatrix};
 use rubsim::solve::modal::{ModalOptions, ModalProblem};
@@ -39,7 +39,7 @@ fn without_unbalance(config: &mut RotorConfig) {
     }
 }
 
-fn quadratic(matrix: &Mat<f64>, x: &[f64]) -> f64 {
+fn quadratic(matrix: &SparseMatrix, x: &[f64]) -> f64 {
     let n = x.len();
     (0..n).map(|i| x[i] * (0..n).map(|j| matrix[(i, j)] * x[j]).sum::<f64>()).sum()
 }
@@ -201,7 +201,7 @@ fn torsion_block(model: &Model, rotor: RotorId) -> (Vec<usize>, [Mat<f64>; 3]) {
     let dofs: Vec<usize> = (0..model.dof_count())
         .filter(|&i| model.rotor_of_dof(i) == rotor && model.dofs.node_dof(i).1 == Dof::ThetaZ)
         .collect();
-    let pick = |m: &Mat<f64>| Mat::from_fn(dofs.len(), dofs.len(), |i, j| m[(dofs[i], dofs[j])]);
+    let pick = |m: &SparseMatrix| Mat::from_fn(dofs.len(), dofs.len(), |i, j| m[(dofs[i], dofs[j])]);
     let blocks = [pick(&model.stiffness), pick(&model.mass), pick(&model.damping)];
     (dofs, blocks)
 }

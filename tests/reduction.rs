@@ -5,7 +5,7 @@
 use faer::linalg::solvers::Solve;
 use faer::{Mat, Side, c64};
 use rubsim::config::{ReductionMethod, RotorConfig, RotorId};
-use rubsim::model::{Dof, Model};
+use rubsim::model::{Dof, Model, SparseMatrix};
 use rubsim::rpm_to_rad_s;
 use rubsim::solve::newmark::{Newmark, NewmarkSettings, Reduction};
 use rubsim::solve::reduction::CraigBampton;
@@ -73,7 +73,7 @@ fn natural_frequencies_converge_from_above_as_modes_are_added() {
     // A Craig–Bampton basis is a Rayleigh–Ritz subspace: every reduced frequency lies above the full
     // model's, and the error falls as the cutoff rises.
     let model = Model::new(&RotorConfig::default_rotor()).unwrap();
-    let full = natural_frequencies_hz(&model.mass, &model.stiffness);
+    let full = natural_frequencies_hz(&model.mass.to_dense(), &model.stiffness.to_dense());
     let boundary = CraigBampton::physical_dofs(&model);
     let mut previous_error = f64::INFINITY;
     for cutoff_hz in [500.0, 1000.0, 2000.0, 4000.0] {
@@ -98,7 +98,7 @@ fn natural_frequencies_converge_from_above_as_modes_are_added() {
 /// in the coordinates of `basis` (the identity for the full model), read back on the free DOFs.
 fn harmonic_response(model: &Model, basis: &Mat<f64>, spin: [f64; 2], rotor: RotorId) -> Vec<c64> {
     let omega = spin[rotor.index()];
-    let project = |m: &Mat<f64>| basis.transpose() * m * basis;
+    let project = |m: &SparseMatrix| basis.transpose() * m.to_dense() * basis;
     let (mass, stiffness) = (project(&model.mass), project(&model.stiffness));
     let damping = project(&model.damping)
         + spin[0] * project(&model.gyroscopic_lpr)

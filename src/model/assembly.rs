@@ -6,47 +6,50 @@
 //! M q̈ + (C + Ω_L G_L + Ω_H G_H) q̇ + K q = F
 //! ```
 //! The rotors share no node: they are coupled only through the rub. Fixed torsional drives remove their
-//! θz DOF; every matrix of the [`Model`] is over the free DOFs.
+//! θz DOF; every matrix of the [`Model`] is over the free DOFs, and sparse: the element matrices are
+//! placed at their free indices as entries ([`SparseBuilder`]), so assembly costs time and memory
+//! linear in the mesh.
 
-use super::beam::BeamElement;
 use super::bearing::LinearBearing;
 use super::contact::LiuContact;
 use super::disk::RigidDisk;
 use super::dofs::{DOF_PER_NODE, Dof, DofMap};
 use super::drive::TorsionalDrive;
-use super::material::Material;
 use super::rub::{Hysteresis, RubLaw};
+use super::sparse::{SparseBuilder, SparseMatrix};
 use super::{DiskSite, Model, Node, RotorInfo, RubSite};
 use crate::config::{ConfigError, DriveKind, RotorConfig, RotorId};
-use faer::Mat;
 use nalgebra::SMatrix;
 
-/// Full-DOF matrices being assembled (before the constraints are removed).
+/// The free-DOF matrices being assembled, as entries not yet summed.
 struct Global {
-    mass: Mat<f64>,
-    stiffness: Mat<f64>,
-    shaft_stiffness: Mat<f64>,
-    damping: Mat<f64>,
-    gyroscopic: [Mat<f64>; 2],
+    mass: SparseBuilder,
+    /// Bearings and torsional drive springs.
+    support_stiffness: SparseBuilder,
+    shaft_stiffness: SparseBuilder,
+    /// Bearings and drive dampers.
+    support_damping: SparseBuilder,
+    gyroscopic: [SparseBuilder; 2],
 }
 
-/// Adds an element matrix whose rows and columns belong to the consecutive DOFs of `nodes`.
-fn scatter<const N: usize>(target: &mut Mat<f64>, nodes: &[usize], block: &SMatrix<f64, N, N>) {
+/// Adds an element matrix whose rows and columns belong to the consecutive DOFs of `nodes`, placed
+/// by their free index (rows and columns of constrained DOFs are dropped).
+fn scatter<const N: usize>(
+    dofs: &DofMap,
+    target: &mut SparseBuilder,
+    nodes: &[usize],
+    block: &SMatrix<f64, N, N>,
+) {
     debug_assert_eq!(nodes.len() * DOF_PER_NODE, N);
-    let index = |local: usize| nodes[local / DOF_PER_NODE] * DOF_PER_NODE + local % DOF_PER_NODE;
+    let free = |local: usize| dofs.free(nodes[local / DOF_PER_NODE] * DOF_PER_NODE + local % DOF_PER_NODE);
     for r in 0..N {
+        let Some(i) = free(r) else { continue };
         for c in 0..N {
-            let value = block[(r, c)];
-            if value != 0.0 {
-                target[(index(r), index(c))] += value;
+            if let Some(j) = free(c) {
+                target.add(i, j, block[(r, c)]);
             }
         }
     }
-}
-
-/// The free-DOF submatrix of a full matrix.
-fn restrict(full: &Mat<f64>, dofs: &DofMap) -> Mat<f64> {
-    Mat::from_fn(dofs.free_count(), dofs.free_count(), |i, j| full[(dofs.full(i), dofs.full(j))])
 }
 
 fn gyro_slot(rotor: RotorId) -> usize {
@@ -86,13 +89,19 @@ pub(super) fn assemble(config: &RotorConfig, rotors: &[RotorId]) -> Result<Model
         });
     }
 
-    let full = nodes.len() * DOF_PER_NODE;
+    let constrained: Vec<usize> = infos
+        .iter()
+        .filter(|info| info.drive.constrains_twist())
+        .map(|info| Dof::ThetaZ.of_node(info.drive_node))
+        .collect();
+    let dofs = DofMap::new(nodes.len() * DOF_PER_NODE, &constrained);
+    let free_count = dofs.free_count();
     let mut global = Global {
-        mass: Mat::zeros(full, full),
-        stiffness: Mat::zeros(full, full),
-        shaft_stiffness: Mat::zeros(full, full),
-        damping: Mat::zeros(full, full),
-        gyroscopic: [Mat::zeros(full, full), Mat::zeros(full, full)],
+        mass: SparseBuilder::new(free_count),
+        support_stiffness: SparseBuilder::new(free_count),
+        shaft_stiffness: SparseBuilder::new(free_count),
+        support_damping: SparseBuilder::new(free_count),
+        gyroscopic: [SparseBuilder::new(free_count), SparseBuilder::new(free_count)],
     };
     let mut disks = Vec::new();
 
@@ -102,16 +111,11 @@ pub(super) fn assemble(config: &RotorConfig, rotors: &[RotorId]) -> Result<Model
         let node_of = |local: usize| info.first_node + local;
 
         for element in shaft.mesh_elements() {
-            let beam = BeamElement {
-                length_m: element.length_m,
-                outer_diameter_m: element.section.outer_diameter_m,
-                inner_diameter_m: element.section.inner_diameter_m,
-                material: Material::from(&config.materials[&element.section.material]),
-            };
+            let beam = super::beam_element(config, element.length_m, element.section);
             let pair = [node_of(element.first_node), node_of(element.first_node + 1)];
-            scatter(&mut global.mass, &pair, &beam.mass_matrix());
-            scatter(&mut global.shaft_stiffness, &pair, &beam.stiffness_matrix());
-            scatter(&mut global.gyroscopic[gyro], &pair, &beam.gyroscopic_matrix());
+            scatter(&dofs, &mut global.mass, &pair, &beam.mass_matrix());
+            scatter(&dofs, &mut global.shaft_stiffness, &pair, &beam.stiffness_matrix());
+            scatter(&dofs, &mut global.gyroscopic[gyro], &pair, &beam.gyroscopic_matrix());
         }
 
         for (i, disk_config) in shaft.disks.iter().enumerate() {
@@ -121,8 +125,8 @@ pub(super) fn assemble(config: &RotorConfig, rotors: &[RotorId]) -> Result<Model
                 diametral_inertia_kg_m2: disk_config.diametral_inertia_kg_m2,
                 polar_inertia_kg_m2: disk_config.polar_inertia_kg_m2,
             };
-            scatter(&mut global.mass, &[node], &disk.mass_matrix());
-            scatter(&mut global.gyroscopic[gyro], &[node], &disk.gyroscopic_matrix());
+            scatter(&dofs, &mut global.mass, &[node], &disk.mass_matrix());
+            scatter(&dofs, &mut global.gyroscopic[gyro], &[node], &disk.gyroscopic_matrix());
             let name = config.disk_name(info.id, i);
             disks.push(DiskSite {
                 name,
@@ -142,26 +146,27 @@ pub(super) fn assemble(config: &RotorConfig, rotors: &[RotorId]) -> Result<Model
                 damping_xx_n_s_m: bearing_config.damping_xx_n_s_m,
                 damping_yy_n_s_m: bearing_config.damping_yy_n_s_m,
             };
-            scatter(&mut global.stiffness, &[node], &bearing.stiffness_matrix());
-            scatter(&mut global.damping, &[node], &bearing.damping_matrix());
+            scatter(&dofs, &mut global.support_stiffness, &[node], &bearing.stiffness_matrix());
+            scatter(&dofs, &mut global.support_damping, &[node], &bearing.damping_matrix());
         }
 
-        scatter(&mut global.stiffness, &[info.drive_node], &info.drive.stiffness_matrix());
-        scatter(&mut global.damping, &[info.drive_node], &info.drive.damping_matrix());
+        scatter(&dofs, &mut global.support_stiffness, &[info.drive_node], &info.drive.stiffness_matrix());
+        scatter(&dofs, &mut global.support_damping, &[info.drive_node], &info.drive.damping_matrix());
     }
 
-    // Rayleigh damping of the shaft structure, C += α M + β K_shaft.
+    // Rayleigh damping of the shaft structure, C = C_support + α M + β K_shaft.
     let alpha = config.damping.mass_proportional_1_s;
     let beta = config.damping.stiffness_proportional_s;
-    global.damping = &global.damping + alpha * &global.mass + beta * &global.shaft_stiffness;
-    global.stiffness = &global.stiffness + &global.shaft_stiffness;
-
-    let constrained: Vec<usize> = infos
-        .iter()
-        .filter(|info| info.drive.constrains_twist())
-        .map(|info| Dof::ThetaZ.of_node(info.drive_node))
-        .collect();
-    let dofs = DofMap::new(full, &constrained);
+    let mass = global.mass.build();
+    let shaft_stiffness = global.shaft_stiffness.build();
+    let support_damping = global.support_damping.build();
+    let damping = SparseMatrix::linear_combination(&[
+        (1.0, &support_damping),
+        (alpha, &mass),
+        (beta, &shaft_stiffness),
+    ]);
+    let support_stiffness = global.support_stiffness.build();
+    let stiffness = SparseMatrix::linear_combination(&[(1.0, &support_stiffness), (1.0, &shaft_stiffness)]);
 
     let rub = if rotors.contains(&RotorId::Lpr) && rotors.contains(&RotorId::Hpr) {
         let first = |rotor| infos.iter().find(|i| i.id == rotor).expect("present").first_node;
@@ -192,15 +197,15 @@ pub(super) fn assemble(config: &RotorConfig, rotors: &[RotorId]) -> Result<Model
         None
     };
 
-    let [gyro_lpr, gyro_hpr] = &global.gyroscopic;
+    let [gyroscopic_lpr, gyroscopic_hpr] = global.gyroscopic.map(SparseBuilder::build);
     Ok(Model {
         title: config.title.clone(),
         speed_ratio: config.speed_ratio,
-        mass: restrict(&global.mass, &dofs),
-        stiffness: restrict(&global.stiffness, &dofs),
-        damping: restrict(&global.damping, &dofs),
-        gyroscopic_lpr: restrict(gyro_lpr, &dofs),
-        gyroscopic_hpr: restrict(gyro_hpr, &dofs),
+        mass,
+        stiffness,
+        damping,
+        gyroscopic_lpr,
+        gyroscopic_hpr,
         dofs,
         nodes,
         rotors: infos,

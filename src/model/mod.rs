@@ -20,16 +20,27 @@ pub mod drive;
 pub mod forces;
 mod material;
 pub mod rub;
+pub mod sparse;
 pub mod unbalance;
 
 pub use dofs::{Dof, DofMap};
 pub use material::Material;
+pub use sparse::SparseMatrix;
 
-use crate::config::{ConfigError, RotorConfig, RotorId};
+use crate::config::{ConfigError, RotorConfig, RotorId, SectionConfig};
 use disk::RigidDisk;
 use drive::TorsionalDrive;
-use faer::Mat;
 use rub::RubLaw;
+
+/// The Timoshenko element of length `length_m` cut from `section` of a rotor file.
+pub fn beam_element(config: &RotorConfig, length_m: f64, section: &SectionConfig) -> beam::BeamElement {
+    beam::BeamElement {
+        length_m,
+        outer_diameter_m: section.outer_diameter_m,
+        inner_diameter_m: section.inner_diameter_m,
+        material: Material::from(&config.materials[&section.material]),
+    }
+}
 
 /// A mesh node.
 #[derive(Debug, Clone, PartialEq)]
@@ -120,14 +131,14 @@ pub struct Model {
     /// The rotors present, LPR first.
     pub rotors: Vec<RotorInfo>,
     pub dofs: DofMap,
-    pub mass: Mat<f64>,
-    pub stiffness: Mat<f64>,
+    pub mass: SparseMatrix,
+    pub stiffness: SparseMatrix,
     /// Bearings, drive dampers and Rayleigh damping.
-    pub damping: Mat<f64>,
+    pub damping: SparseMatrix,
     /// Gyroscopic matrix of the LPR, multiplied by Ω_L.
-    pub gyroscopic_lpr: Mat<f64>,
+    pub gyroscopic_lpr: SparseMatrix,
     /// Gyroscopic matrix of the HPR, multiplied by Ω_H (signed).
-    pub gyroscopic_hpr: Mat<f64>,
+    pub gyroscopic_hpr: SparseMatrix,
     pub disks: Vec<DiskSite>,
     /// Present only when both rotors are.
     pub rub: Option<RubSite>,
@@ -186,10 +197,10 @@ impl Model {
     /// K plus a linear rub spring of `stiffness_n_m` between the rub nodes in x and y.
     ///
     /// Panics when the model has no rub section (a single-rotor model).
-    pub fn stiffness_with_rub_spring(&self, stiffness_n_m: f64) -> Mat<f64> {
+    pub fn stiffness_with_rub_spring(&self, stiffness_n_m: f64) -> SparseMatrix {
         let rub = self.rub.as_ref().expect("a rub spring needs both rotors");
         let spring = contact::rub_spring_matrix(stiffness_n_m);
-        let mut k = self.stiffness.clone();
+        let mut spring_entries = sparse::SparseBuilder::new(self.dof_count());
         let nodes = [rub.lpr_node, rub.hpr_node];
         for r in 0..10 {
             for c in 0..10 {
@@ -199,9 +210,9 @@ impl Model {
                 ) else {
                     continue;
                 };
-                k[(i, j)] += spring[(r, c)];
+                spring_entries.add(i, j, spring[(r, c)]);
             }
         }
-        k
+        SparseMatrix::linear_combination(&[(1.0, &self.stiffness), (1.0, &spring_entries.build())])
     }
 }

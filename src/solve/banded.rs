@@ -25,6 +25,7 @@
 //! ```
 
 use super::vector::dot;
+use crate::model::SparseMatrix;
 use faer::Mat;
 
 /// A square matrix stored by diagonals within its bands: diagonal d (0 ..= lower + upper) holds the
@@ -103,6 +104,25 @@ impl BandMatrix {
             }
         }
         band
+    }
+
+    /// A sparse matrix in band storage with the given half bandwidths, without a dense intermediate:
+    /// O(n (lower + upper + 1)) memory. Every nonzero must lie inside the bands
+    /// ([`SparseMatrix::bandwidths`] gives ones that cover them); stored zeros outside are ignored.
+    pub fn from_sparse(sparse: &SparseMatrix, lower: usize, upper: usize) -> BandMatrix {
+        let mut band = BandMatrix::zeros(sparse.size(), lower, upper);
+        for (i, j, value) in sparse.iter() {
+            if value != 0.0 {
+                band.add(i, j, value);
+            }
+        }
+        band
+    }
+
+    /// Bytes held by the storage.
+    pub fn memory_bytes(&self) -> usize {
+        self.data.capacity() * std::mem::size_of::<f64>()
+            + self.spans.capacity() * std::mem::size_of::<(usize, usize)>()
     }
 
     pub fn size(&self) -> usize {
@@ -492,10 +512,15 @@ impl BandLu {
         let groups = connected_components(n, coupled.filter(|&(i, j)| matrix.get(i, j) != 0.0));
         let mut blocks = Vec::with_capacity(groups.len());
         let mut offset = 0;
+        // Each DOF's index within its block (set block by block): O(1) lookups, O(n) memory.
+        let mut index_in_block = vec![0; n];
         for dofs in groups {
             let m = dofs.len();
+            for (local, &dof) in dofs.iter().enumerate() {
+                index_in_block[dof] = local;
+            }
             // Local band: how far apart (in the block's own numbering) coupled DOFs lie.
-            let local = |dof: usize| dofs.binary_search(&dof).ok();
+            let local = |dof: usize| Some(index_in_block[dof]).filter(|&local| dofs.get(local) == Some(&dof));
             let (mut lower, mut upper) = (0, 0);
             for (li, &i) in dofs.iter().enumerate() {
                 for j in matrix.columns(i) {

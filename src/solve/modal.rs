@@ -47,7 +47,7 @@
 
 use super::eigen;
 use crate::config::RotorId;
-use crate::model::{Dof, Model};
+use crate::model::{Dof, Model, SparseMatrix};
 use faer::{Mat, Side, c64};
 use std::f64::consts::PI;
 use std::fmt;
@@ -74,6 +74,8 @@ pub enum ModalError {
     EigenSolverFailed(String),
     /// A speed that is not a finite number.
     InvalidSpeed(f64),
+    /// The model is too large for the dense eigenproblem.
+    TooLarge(DenseSizeError),
 }
 
 impl fmt::Display for ModalError {
@@ -90,11 +92,74 @@ impl fmt::Display for ModalError {
             ModalError::NoRubSection => write!(f, "a rub spring needs a model with both rotors"),
             ModalError::EigenSolverFailed(reason) => write!(f, "the eigenvalue solver failed: {reason}"),
             ModalError::InvalidSpeed(speed) => write!(f, "the speed must be finite, got {speed} rad/s"),
+            ModalError::TooLarge(size) => write!(f, "{size}"),
         }
     }
 }
 
 impl std::error::Error for ModalError {}
+
+/// The most free DOFs the modal analysis takes: it is dense, O(n²) memory and O(n³) time.
+///
+/// Measured on refined default rotors, the undamped analysis at one speed peaks at
+/// [`MODAL_DENSE_MATRICES`] real n × n matrices' worth of memory (the 2n × 2n state matrix, its
+/// complex Hermitian form, the complex eigenvectors and the eigensolver's work, on top of the n × n
+/// basis and projections) and takes 36 s on one core at 1688 DOFs: at this limit about 3.5 GB and
+/// 3–4 minutes a speed. The default rotor has 148 DOFs; 3000 DOFs is a rotor of about 600 elements,
+/// finer than a modal analysis of a shaft needs (its frequencies converge with a few tens of
+/// elements a span). The time response of the full model is sparse and has no such limit.
+pub const MODAL_MAX_DOFS: usize = 3000;
+
+/// Peak memory of the modal analysis in real n × n matrices (n² · 8 bytes each): measured 47.5–49
+/// undamped, 39–40 damped, at 568–1688 DOFs.
+pub const MODAL_DENSE_MATRICES: f64 = 48.0;
+
+/// A dense analysis refused because of the size of its model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DenseSizeError {
+    /// "modal analysis", "Craig–Bampton reduction".
+    pub analysis: &'static str,
+    pub dofs: usize,
+    /// The most DOFs the analysis takes.
+    pub limit_dofs: usize,
+    /// Memory the analysis would need, bytes.
+    pub bytes: f64,
+    /// What else to do, appended to "use fewer elements" (empty, or starting with ", ").
+    pub alternative: &'static str,
+}
+
+impl fmt::Display for DenseSizeError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "the {} of {} DOFs needs dense matrices of {:.1} GB; it is limited to {} DOFs (about {} \
+             elements); use fewer elements{}",
+            self.analysis,
+            self.dofs,
+            self.bytes / 1e9,
+            self.limit_dofs,
+            self.limit_dofs / crate::model::dofs::DOF_PER_NODE,
+            self.alternative
+        )
+    }
+}
+
+impl std::error::Error for DenseSizeError {}
+
+/// Refuses, before anything is allocated, a dense analysis of more than `limit_dofs` DOFs; its
+/// memory is `matrices` real n × n matrices.
+pub(crate) fn check_dense_size(
+    analysis: &'static str,
+    dofs: usize,
+    (limit_dofs, matrices): (usize, f64),
+    alternative: &'static str,
+) -> Result<(), DenseSizeError> {
+    if dofs <= limit_dofs {
+        return Ok(());
+    }
+    let bytes = matrices * (dofs as f64).powi(2) * std::mem::size_of::<f64>() as f64;
+    Err(DenseSizeError { analysis, dofs, limit_dofs, bytes, alternative })
+}
 
 /// Whirl of a mode over one rotor, relative to that rotor's spin.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -237,19 +302,23 @@ const NEGLIGIBLE_ENERGY: f64 = 1e-9;
 
 impl<'a> ModalProblem<'a> {
     pub fn new(model: &'a Model, options: &ModalOptions) -> Result<Self, ModalError> {
+        check_dense_size("modal analysis", model.dof_count(), (MODAL_MAX_DOFS, MODAL_DENSE_MATRICES), "")
+            .map_err(ModalError::TooLarge)?;
         let stiffness = if options.rub_spring_n_m != 0.0 {
             if model.rub.is_none() {
                 return Err(ModalError::NoRubSection);
             }
-            model.stiffness_with_rub_spring(options.rub_spring_n_m)
+            model.stiffness_with_rub_spring(options.rub_spring_n_m).to_dense()
         } else {
-            model.stiffness.clone()
+            model.stiffness.to_dense()
         };
-        model.mass.llt(Side::Lower).map_err(|_| ModalError::MassNotPositiveDefinite)?;
+        let mass = model.mass.to_dense();
+        mass.llt(Side::Lower).map_err(|_| ModalError::MassNotPositiveDefinite)?;
         let rigid = rigid_body_modes(&stiffness)?;
-        let (basis, basis_frequencies_rad_s) = undamped_modes(&model.mass, &stiffness, rigid)?;
+        let (basis, basis_frequencies_rad_s) = undamped_modes(&mass, &stiffness, rigid)?;
+        drop((mass, stiffness));
 
-        let project = |matrix: &Mat<f64>| -> Mat<f64> { basis.transpose() * matrix * &basis };
+        let project = |matrix: &SparseMatrix| -> Mat<f64> { basis.transpose() * matrix.to_dense() * &basis };
         Ok(ModalProblem {
             model,
             damping: options.damped.then(|| project(&model.damping)),
@@ -377,7 +446,8 @@ impl<'a> ModalProblem<'a> {
         let mut rotor_energy = [0.0; 2];
         let mut lateral_energy = 0.0;
         for i in 0..n {
-            let m_q: c64 = (0..n).map(|j| free_shape[j] * model.mass[(i, j)]).sum();
+            let (columns, values) = model.mass.row(i);
+            let m_q: c64 = columns.iter().zip(values).map(|(&j, &mass)| free_shape[j] * mass).sum();
             let e = (free_shape[i].conj() * m_q).re;
             rotor_energy[model.rotor_of_dof(i).index()] += e;
             if model.dofs.node_dof(i).1.is_lateral() {

@@ -49,9 +49,8 @@ use super::reduction::{Coordinates, CraigBampton, ReductionError};
 use super::small::{Singular, SmallLu};
 use super::vector::dot;
 use crate::config::{IntegratorConfig, ReductionMethod};
-use crate::model::Model;
 use crate::model::forces::{ForceEvaluation, NonlinearForces, RotorMotion};
-use faer::Mat;
+use crate::model::{Model, SparseMatrix};
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -283,7 +282,7 @@ impl Newmark {
                 physical.sort_unstable();
                 physical.dedup();
                 let cb = CraigBampton::new(model, &physical, cutoff_hz)?;
-                let projected: [Mat<f64>; 5] = full.map(|m| cb.project(m));
+                let projected = full.map(|m| SparseMatrix::from_dense(&cb.project(m)));
                 forces.renumber(|dof| cb.coordinate(dof).expect("the forces act on physical coordinates"));
                 (Coordinates::Reduced(cb), Some(projected))
             }
@@ -292,13 +291,13 @@ impl Newmark {
             Some(projected) => projected.each_ref(),
             None => full,
         };
-        let (mut lower, mut upper) = (0, 0);
-        for matrix in matrices {
-            let (l, u) = BandMatrix::bandwidths(matrix);
-            lower = lower.max(l);
-            upper = upper.max(u);
-        }
-        let band = |m| BandMatrix::from_dense(m, lower, upper);
+        // One band for all five (they are summed into J), from their nonzeros: O(nnz) time and
+        // O(n b) memory on the full model.
+        let (lower, upper) = matrices
+            .iter()
+            .map(|m| m.bandwidths())
+            .fold((0, 0), |(lower, upper), (l, u)| (lower.max(l), upper.max(u)));
+        let band = |m| BandMatrix::from_sparse(m, lower, upper);
         let [mass, stiffness, damping, gyroscopic_lpr, gyroscopic_hpr] = matrices.map(band);
         let n = mass.size();
         let s = forces.dofs().len();

@@ -30,9 +30,9 @@
 //! ```
 
 use super::banded::connected_components;
-use super::modal::undamped_modes;
+use super::modal::{DenseSizeError, check_dense_size, undamped_modes};
 use super::vector::dot;
-use crate::model::{Dof, Model};
+use crate::model::{Dof, Model, SparseMatrix};
 use faer::linalg::solvers::Solve;
 use faer::{Mat, Side};
 use std::f64::consts::PI;
@@ -48,6 +48,8 @@ pub enum ReductionError {
     InteriorSingular { group: usize },
     /// The fixed-interface eigenproblem failed.
     EigenSolverFailed(String),
+    /// The model is too large for the dense reduction.
+    TooLarge(DenseSizeError),
 }
 
 impl fmt::Display for ReductionError {
@@ -64,11 +66,23 @@ impl fmt::Display for ReductionError {
             ReductionError::EigenSolverFailed(reason) => {
                 write!(f, "Craig–Bampton reduction: the fixed-interface modes failed: {reason}")
             }
+            ReductionError::TooLarge(size) => write!(f, "{size}"),
         }
     }
 }
 
 impl std::error::Error for ReductionError {}
+
+/// The most free DOFs the Craig–Bampton reduction takes: it is dense (each group's interior
+/// eigenproblem, the n × r basis, a dense copy of each matrix it projects), O(n²) memory and O(n³)
+/// time. Measured on refined default rotors: 2.4 s on one core at 2808 DOFs, so at this limit about
+/// half a minute and 1.2 GB ([`REDUCTION_DENSE_MATRICES`]); twice the modal analysis's limit, as the
+/// reduction is there to make long time responses of fine meshes fast.
+pub const REDUCTION_MAX_DOFS: usize = 6000;
+
+/// Peak memory of the reduction and its projections in real n × n matrices (n² · 8 bytes each):
+/// measured 3.4–4.0 at 288–2808 DOFs.
+pub const REDUCTION_DENSE_MATRICES: f64 = 4.0;
 
 /// A Craig–Bampton basis T over the free DOFs of a model.
 #[derive(Debug, Clone)]
@@ -105,11 +119,17 @@ impl CraigBampton {
             return Err(ReductionError::InvalidCutoff(cutoff_hz));
         }
         let n = model.dof_count();
+        check_dense_size(
+            "Craig–Bampton reduction",
+            n,
+            (REDUCTION_MAX_DOFS, REDUCTION_DENSE_MATRICES),
+            ", or the full model (integrator.reduction = \"full\"), whose time response has no such limit",
+        )
+        .map_err(ReductionError::TooLarge)?;
         let matrices =
             [&model.mass, &model.stiffness, &model.damping, &model.gyroscopic_lpr, &model.gyroscopic_hpr];
-        let coupled = (0..n).flat_map(|i| (0..n).map(move |j| (i, j)));
-        let edges = coupled.filter(|&(i, j)| matrices.iter().any(|m| m[(i, j)] != 0.0));
-        let groups = connected_components(n, edges);
+        let edges = matrices.into_iter().flat_map(|m| m.iter()).filter(|&(_, _, value)| value != 0.0);
+        let groups = connected_components(n, edges.map(|(i, j, _)| (i, j)));
         let is_boundary = {
             let mut flags = vec![false; n];
             boundary.iter().for_each(|&dof| flags[dof] = true);
@@ -126,7 +146,7 @@ impl CraigBampton {
             group_start.push(columns.len());
             dofs.iter().for_each(|&dof| group_of_dof[dof] = g);
             let (outer, inner): (Vec<usize>, Vec<usize>) = dofs.iter().partition(|&&dof| is_boundary[dof]);
-            let sub = |m: &Mat<f64>, rows: &[usize], cols: &[usize]| {
+            let sub = |m: &SparseMatrix, rows: &[usize], cols: &[usize]| {
                 Mat::from_fn(rows.len(), cols.len(), |r, c| m[(rows[r], cols[c])])
             };
             let (k_ii, m_ii) = (sub(&model.stiffness, &inner, &inner), sub(&model.mass, &inner, &inner));
@@ -191,9 +211,9 @@ impl CraigBampton {
         &self.basis
     }
 
-    /// Tᵀ A T.
-    pub fn project(&self, matrix: &Mat<f64>) -> Mat<f64> {
-        self.basis.transpose() * matrix * &self.basis
+    /// Tᵀ A T (through A dense: the reduction is dense, and its size is checked before).
+    pub fn project(&self, matrix: &SparseMatrix) -> Mat<f64> {
+        self.basis.transpose() * matrix.to_dense() * &self.basis
     }
 
     /// The coordinate of a free DOF kept physical, `None` for an interior DOF.
