@@ -227,8 +227,10 @@ fn a_20000_element_rotor_is_sparse_and_the_dense_analyses_refuse_it() {
     assert!(size.bytes > 1e12, "{} bytes", size.bytes);
     let message = modal.to_string();
     assert!(
-        message.starts_with(&format!("the modal analysis of {n} DOFs needs dense matrices of "))
-            && message.contains(&format!("it is limited to {MODAL_MAX_DOFS} DOFs (about 600 elements)"))
+        message.starts_with(&format!("the model's {n} DOFs need dense matrices of "))
+            && message.contains(&format!(
+                "the modal analysis is limited to {MODAL_MAX_DOFS} DOFs (about 600 elements)"
+            ))
             && message.contains("use fewer elements"),
         "{message}"
     );

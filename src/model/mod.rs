@@ -1,7 +1,8 @@
 //! The physics of the dual rotor, with no I/O: element matrices, their assembly, and the contact law.
 //!
 //! One element kind per module, each giving its matrices; [`assembly`] only places them. The result is a
-//! [`Model`]: global matrices over the free DOFs, the DOF map and where the disks and the rub section are.
+//! [`Model`]: global matrices over the free DOFs (sparse, [`SparseMatrix`]: memory linear in the
+//! mesh), the DOF map and where the disks and the rub section are.
 //!
 //! ```
 //! use rubsim::{config::RotorConfig, model::Model};

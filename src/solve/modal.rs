@@ -132,11 +132,11 @@ impl fmt::Display for DenseSizeError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
             f,
-            "the {} of {} DOFs needs dense matrices of {:.1} GB; it is limited to {} DOFs (about {} \
+            "the model's {} DOFs need dense matrices of {:.1} GB; the {} is limited to {} DOFs (about {} \
              elements); use fewer elements{}",
-            self.analysis,
             self.dofs,
             self.bytes / 1e9,
+            self.analysis,
             self.limit_dofs,
             self.limit_dofs / crate::model::dofs::DOF_PER_NODE,
             self.alternative
