@@ -1,7 +1,8 @@
 //! The physics of the dual rotor, with no I/O: element matrices, their assembly, and the contact law.
 //!
 //! One element kind per module, each giving its matrices; [`assembly`] only places them. The result is a
-//! [`Model`]: global matrices over the free DOFs, the DOF map and where the disks and the rub section are.
+//! [`Model`]: global matrices over the free DOFs (sparse, [`SparseMatrix`]: memory linear in the
+//! mesh), the DOF map and where the disks and the rub section are.
 //!
 //! ```
 //! use rubsim::{config::RotorConfig, model::Model};
@@ -20,16 +21,27 @@ pub mod drive;
 pub mod forces;
 mod material;
 pub mod rub;
+pub mod sparse;
 pub mod unbalance;
 
 pub use dofs::{Dof, DofMap};
 pub use material::Material;
+pub use sparse::SparseMatrix;
 
-use crate::config::{ConfigError, RotorConfig, RotorId};
+use crate::config::{ConfigError, RotorConfig, RotorId, SectionConfig};
 use disk::RigidDisk;
 use drive::TorsionalDrive;
-use faer::Mat;
 use rub::RubLaw;
+
+/// The Timoshenko element of length `length_m` cut from `section` of a rotor file.
+pub fn beam_element(config: &RotorConfig, length_m: f64, section: &SectionConfig) -> beam::BeamElement {
+    beam::BeamElement {
+        length_m,
+        outer_diameter_m: section.outer_diameter_m,
+        inner_diameter_m: section.inner_diameter_m,
+        material: Material::from(&config.materials[&section.material]),
+    }
+}
 
 /// A mesh node.
 #[derive(Debug, Clone, PartialEq)]
@@ -120,14 +132,14 @@ pub struct Model {
     /// The rotors present, LPR first.
     pub rotors: Vec<RotorInfo>,
     pub dofs: DofMap,
-    pub mass: Mat<f64>,
-    pub stiffness: Mat<f64>,
+    pub mass: SparseMatrix,
+    pub stiffness: SparseMatrix,
     /// Bearings, drive dampers and Rayleigh damping.
-    pub damping: Mat<f64>,
+    pub damping: SparseMatrix,
     /// Gyroscopic matrix of the LPR, multiplied by Ω_L.
-    pub gyroscopic_lpr: Mat<f64>,
+    pub gyroscopic_lpr: SparseMatrix,
     /// Gyroscopic matrix of the HPR, multiplied by Ω_H (signed).
-    pub gyroscopic_hpr: Mat<f64>,
+    pub gyroscopic_hpr: SparseMatrix,
     pub disks: Vec<DiskSite>,
     /// Present only when both rotors are.
     pub rub: Option<RubSite>,
@@ -186,10 +198,10 @@ impl Model {
     /// K plus a linear rub spring of `stiffness_n_m` between the rub nodes in x and y.
     ///
     /// Panics when the model has no rub section (a single-rotor model).
-    pub fn stiffness_with_rub_spring(&self, stiffness_n_m: f64) -> Mat<f64> {
+    pub fn stiffness_with_rub_spring(&self, stiffness_n_m: f64) -> SparseMatrix {
         let rub = self.rub.as_ref().expect("a rub spring needs both rotors");
         let spring = contact::rub_spring_matrix(stiffness_n_m);
-        let mut k = self.stiffness.clone();
+        let mut spring_entries = sparse::SparseBuilder::new(self.dof_count());
         let nodes = [rub.lpr_node, rub.hpr_node];
         for r in 0..10 {
             for c in 0..10 {
@@ -199,9 +211,9 @@ impl Model {
                 ) else {
                     continue;
                 };
-                k[(i, j)] += spring[(r, c)];
+                spring_entries.add(i, j, spring[(r, c)]);
             }
         }
-        k
+        SparseMatrix::linear_combination(&[(1.0, &self.stiffness), (1.0, &spring_entries.build())])
     }
 }
