@@ -229,3 +229,19 @@ fn all_problems_are_reported_at_once() {
         other => panic!("expected validation errors, got {other:?}"),
     }
 }
+
+#[test]
+fn an_absurd_mesh_is_refused_before_it_is_built() {
+    // 10⁹ elements would allocate gigabytes in the validation's own walk over the mesh.
+    assert_rejected(
+        &edited("elements = 20", "elements = 1000000000"),
+        "lpr.sections[0].elements",
+        "must be at most 200000",
+    );
+    let mut rotor = RotorConfig::default_rotor();
+    let mut section = rotor.hpr.sections[0].clone();
+    section.elements = 150_000;
+    rotor.hpr.sections = vec![section.clone(), section];
+    let message = rotor.validate().unwrap_err().to_string();
+    assert!(message.contains("hpr.sections: the rotor has 300000 elements in all"), "{message}");
+}

@@ -1,10 +1,10 @@
-//! A 20 000-element rotor initialises its time integration in memory and time linear in the mesh.
-//! Alone in its test binary: the process's peak memory is then this test's.
+//! A 20 000-element rotor initialises its time integration in memory linear in the mesh (the
+//! issue's "well under 1 GB"; its time is for `rubsim bench`, not for a test). Alone in its test
+//! binary: the process's peak memory is then this test's.
 
 use rubsim::config::RotorConfig;
 use rubsim::model::Model;
 use rubsim::solve::newmark::{Newmark, NewmarkSettings};
-use std::time::Instant;
 
 /// The process's peak resident memory, bytes (Linux's VmHWM).
 fn peak_resident_bytes() -> u64 {
@@ -21,15 +21,11 @@ fn a_20000_element_rotor_initialises_in_well_under_1_gb() {
     let mut config = RotorConfig::default_rotor();
     config.lpr.sections[0].elements = 14_280;
     config.hpr.sections[0].elements = 5_720;
-    let start = Instant::now();
     let model = Model::new(&config).unwrap();
     let mut newmark = Newmark::new(&model, NewmarkSettings::from(&config.integrator)).unwrap();
     let state = newmark.state_at_rest(0.0, [500.0, -600.0]).unwrap();
-    let elapsed = start.elapsed();
     assert_eq!(state.q.len(), 100_008);
-    // Measured 120 MB (dense, the matrices alone would take 5 × 80 GB).
+    // Dense, the matrices alone would take 5 × 80 GB; sparse and banded, they take tens of MB.
     let peak = peak_resident_bytes();
     assert!(peak < 400 << 20, "peak resident memory {} MB", peak >> 20);
-    // Measured 0.4 s; anything quadratic in the 10⁵ DOFs would take minutes.
-    assert!(elapsed.as_secs_f64() < 30.0, "initialisation took {elapsed:?}");
 }

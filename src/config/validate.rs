@@ -5,6 +5,13 @@ use super::mesh::NODE_TOLERANCE_M;
 use super::{DriveKind, FieldError, RotorConfig, RotorId, ShaftConfig};
 use std::collections::BTreeMap;
 
+/// The largest mesh of one rotor: far finer than any rotor needs, and small enough that building it
+/// (validation walks the whole mesh) and integrating it (about 10 kB an element) stay within a
+/// machine's memory.
+pub const MAX_ELEMENTS_PER_ROTOR: usize = 200_000;
+const MESH_LIMIT_REASON: &str =
+    "a rotor's mesh is limited to 200000 elements: a time response takes about 10 kB an element";
+
 /// Collects field errors with their dotted paths.
 struct Checker {
     errors: Vec<FieldError>,
@@ -184,6 +191,15 @@ fn check_shaft(c: &mut Checker, config: &RotorConfig, rotor: RotorId) -> bool {
         if section.elements == 0 {
             c.fail(format!("{path}.elements"), "must be at least 1");
         }
+        if section.elements > MAX_ELEMENTS_PER_ROTOR {
+            c.fail(
+                format!("{path}.elements"),
+                format!(
+                    "must be at most {MAX_ELEMENTS_PER_ROTOR} ({MESH_LIMIT_REASON}), got {}",
+                    section.elements
+                ),
+            );
+        }
         if !config.materials.contains_key(&section.material) {
             let known: Vec<&str> = config.materials.keys().map(String::as_str).collect();
             c.fail(
@@ -191,6 +207,13 @@ fn check_shaft(c: &mut Checker, config: &RotorConfig, rotor: RotorId) -> bool {
                 format!("unknown material \"{}\"; defined: {}", section.material, known.join(", ")),
             );
         }
+    }
+    let total: usize = shaft.sections.iter().map(|s| s.elements).fold(0, usize::saturating_add);
+    if total > MAX_ELEMENTS_PER_ROTOR && shaft.sections.iter().all(|s| s.elements <= MAX_ELEMENTS_PER_ROTOR) {
+        c.fail(
+            format!("{key}.sections"),
+            format!("the rotor has {total} elements in all, more than {MAX_ELEMENTS_PER_ROTOR} ({MESH_LIMIT_REASON})"),
+        );
     }
     if c.errors.len() > before {
         return false; // positions cannot be checked on a broken mesh

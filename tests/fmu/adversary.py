@@ -165,6 +165,20 @@ def steps_that_need_shorter_pieces(rotor_file, time_step, stop_time):
     return {"statuses": statuses, "d4": d4, "log": slave.log()}
 
 
+def fine_mesh(rotor_file, reduced_order_model):
+    """A rotor file with a fine mesh: initialize (on the full or the reduced model), take a step; the
+    statuses, the log and the process's peak memory."""
+    import resource
+
+    slave = Slave()
+    slave.fmu.setString([slave.vr["rotor_file"]], [rotor_file])
+    slave.fmu.setBoolean([slave.vr["reduced_order_model"]], [reduced_order_model])
+    status = slave.initialize()
+    step = slave.status(lambda: slave.fmu.doStep(0.0, 1e-3)) if status == 0 else None
+    peak_kib = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    return {"initialize": status, "step": step, "peak_mib": peak_kib / 1024, "log": slave.log()}
+
+
 def speed_beyond_its_range(speed):
     slave = Slave()
     status = slave.status(lambda: slave.real("lpr_speed", speed))

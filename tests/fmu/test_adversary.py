@@ -92,3 +92,21 @@ def test_a_speed_beyond_the_inputs_range_is_refused_with_its_range(adversary):
     outcome = adversary("speed_beyond_its_range", 1e6, timeout=60).value
     assert outcome["status"] == ERROR
     assert "lpr_speed = 1000000 is out of its range" in outcome["log"], outcome["log"]
+
+
+def test_a_rotor_of_20000_elements_initializes_in_linear_memory(adversary, tmp_path):
+    # The default rotor's mesh refined 714 times (100 008 DOFs): dense matrices would need 5 × 80 GB.
+    default = (Path(__file__).parents[2] / "rotors" / "default.toml").read_text()
+    fine = default.replace("elements = 20", "elements = 14280").replace("elements = 8", "elements = 5720")
+    assert fine != default
+    path = tmp_path / "fine.toml"
+    path.write_text(fine)
+    full = adversary("fine_mesh", str(path), False, timeout=300).value
+    assert full["initialize"] == 0 and full["step"] == 0, full["log"]
+    assert "100008 free DOFs" in full["log"], full["log"]
+    assert full["peak_mib"] < 1024, full["peak_mib"]
+    # The Craig–Bampton reduction is dense inside: refused with the reason, nothing allocated.
+    reduced = adversary("fine_mesh", str(path), True, timeout=300).value
+    assert reduced["initialize"] == ERROR
+    assert "limited to" in reduced["log"] and "integrator.reduction" in reduced["log"], reduced["log"]
+    assert reduced["peak_mib"] < 1024, reduced["peak_mib"]
