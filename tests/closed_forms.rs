@@ -44,7 +44,7 @@ fn euler_bernoulli_pinned_hz(shaft: &Shaft, n: usize) -> f64 {
 
 #[test]
 fn pinned_pinned_beam_matches_timoshenko_closed_form() {
-    // design/model.md 8.1: L = 2 m, D = 50 mm, 40 elements: 25.37, 101.25, 226.97 Hz (EB 25.39, 101.56, 228.50).
+    // The specification's numpy reference: L = 2 m, D = 50 mm, 40 elements: 25.37, 101.25, 226.97 Hz (EB 25.39, 101.56, 228.50).
     let shaft = Shaft::steel(2.0, 0.05, 40);
     let lateral = frequencies(&shaft, &pinned_ends(41), ModeKind::Lateral);
     for n in 1..=3 {
@@ -67,7 +67,7 @@ fn pinned_pinned_beam_matches_timoshenko_closed_form() {
 
 #[test]
 fn fixed_free_torsion_matches_closed_form() {
-    // f_n = (2n − 1)/(4L) · sqrt(G/ρ); design/model.md 8.1: FE 400.98 Hz against 401.0 Hz for L = 2 m.
+    // f_n = (2n − 1)/(4L) · sqrt(G/ρ); the specification's numpy reference: FE 400.98 Hz against 401.0 Hz for L = 2 m.
     let shaft = Shaft::steel(2.0, 0.05, 40);
     let torsional = frequencies(&shaft, &pinned_ends(41), ModeKind::Torsional);
     let wave_speed = (shaft.shear_modulus_pa() / shaft.density_kg_m3).sqrt();

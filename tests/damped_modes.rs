@@ -54,8 +54,8 @@ fn mass_proportional_damping_beyond_critical_gives_real_roots_apart_from_the_mod
 
 #[test]
 fn damped_modes_of_the_shipped_rotor_start_with_its_first_vibration_mode() {
-    // The coupled rotor with the 5e7 N/m rub spring at rest (tests/default_rotor.rs, design/model.md
-    // 8.2): first the LPR torsion at 76.1 Hz, first bending 82.4 Hz. Its damping (1.5 % at 53 Hz) moves
+    // The coupled rotor with the 5e7 N/m rub spring at rest (tests/default_rotor.rs, its independent
+    // reference): first the LPR torsion at 76.1 Hz, first bending 82.4 Hz. Its damping (1.5 % at 53 Hz) moves
     // them by ~1e-4. Stiffness-proportional damping β = 9e-5 s makes every shaft mode above 2/β =
     // 22 000 rad/s overdamped; the slow root of s² + βω²s + ω² = 0 decays at σ = 1/β + 1/(β³ω²) + …,
     // down to 1/β as ω grows: no overdamped root decays slower than 1/β = 11 111 1/s.

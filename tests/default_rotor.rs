@@ -1,5 +1,5 @@
-//! The default dual rotor (design/model.md section 7) against the independent reference of section 8
-//! (a numpy implementation written for the design dossier): per-rotor and coupled frequencies, whirl
+//! The default dual rotor (rotors/default.toml) against an independent reference (a numpy
+//! implementation written for the project's specification, its values quoted below): per-rotor and coupled frequencies, whirl
 //! senses in counter-rotation, and the critical speeds without and with the rub spring. The reference
 //! values are printed to 0.1 Hz and 1 rpm; the tolerances allow that rounding (0.2 %), inside the 1 %
 //! the issue asks for.
@@ -66,7 +66,7 @@ fn gyroscopic_splitting_of_each_rotor() {
     use Whirl::{Backward as BW, Forward as FW};
     let rotor = RotorConfig::default_rotor();
     let lpr_model = Model::single_rotor(&rotor, RotorId::Lpr).unwrap();
-    // design/model.md 8.1/8.2: LPR at 5000 rpm 48.1 BW / 57.8 FW, 126.8 / 127.9, 238.2 / 282.5;
+    // The reference: LPR at 5000 rpm 48.1 BW / 57.8 FW, 126.8 / 127.9, 238.2 / 282.5;
     // at 10000 rpm 43.4 BW / 62.3 FW.
     let at_5000 = lateral_with_whirl(&modes(&lpr_model, 0.0, 5000.0), RotorId::Lpr, 6);
     let expected = [(48.1, BW), (57.8, FW), (126.8, BW), (127.9, FW), (238.2, BW), (282.5, FW)];

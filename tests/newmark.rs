@@ -1,6 +1,6 @@
 //! The Newmark-β integrator against independent references: energy conservation of undamped free
 //! vibration, second-order convergence in Δt, the harmonic steady state of the linear system, the
-//! torsion driven by the unbalance torque (design/model.md 4.1), rub-driven torsion, exact replay from
+//! torsion driven by the unbalance torque (docs/physics.md section 4), rub-driven torsion, exact replay from
 //! a saved state, and the band solver against a dense LU.
 
 use faer::{Mat, c64};

@@ -1,4 +1,4 @@
-//! Critical speeds: where a modal frequency meets an unbalance excitation line (design/model.md section 5).
+//! Critical speeds: where a modal frequency meets an unbalance excitation line (docs/physics.md section 6.5).
 //!
 //! An unbalance on rotor r turns with it, so it excites at f = |Ω_r|/2π, in r's spin sense. In terms of
 //! the LPR speed the LPR line is f = Ω_L/2π and the HPR line f = |λ| Ω_L/2π. Crossings are bracketed on

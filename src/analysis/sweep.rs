@@ -41,7 +41,7 @@ impl fmt::Display for Direction {
     }
 }
 
-/// The rub type of a steady window (design/model.md section 4.3, the paper's Fig. 8).
+/// The rub type of a steady window (docs/physics.md section 9, the paper's Fig. 8).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum RubType {
     /// r_max < ΔR.

@@ -5,7 +5,8 @@
 //! reports each problem with the path of the field and the reason. [`RotorConfig::from_toml_str`] and
 //! [`RotorConfig::from_file`] parse *and* validate, so a `RotorConfig` obtained through them is sound.
 //!
-//! The default rotor (design/model.md section 7) is embedded: [`RotorConfig::default_rotor`].
+//! The default rotor (`rotors/default.toml`, the project's PROPOSAL parameter set) is embedded:
+//! [`RotorConfig::default_rotor`].
 //!
 //! ```
 //! let rotor = rubsim::config::RotorConfig::default_rotor();
@@ -39,7 +40,7 @@ pub struct RotorConfig {
     /// Free text shown in reports.
     #[serde(default)]
     pub title: String,
-    /// Signed ratio Ω_H / Ω_L; negative for counter-rotation (design/model.md section 2).
+    /// Signed ratio Ω_H / Ω_L; negative for counter-rotation (docs/physics.md section 1).
     pub speed_ratio: f64,
     /// Materials by name, referred to by the shaft sections.
     pub materials: BTreeMap<String, MaterialConfig>,
@@ -95,7 +96,7 @@ pub struct ShaftConfig {
     pub disks: Vec<DiskConfig>,
     #[serde(default)]
     pub bearings: Vec<BearingConfig>,
-    /// Torsional boundary condition (design/model.md section 3.4).
+    /// Torsional boundary condition (docs/physics.md sections 2.4 and 3).
     pub drive: DriveConfig,
 }
 
@@ -138,7 +139,7 @@ pub struct DiskConfig {
     pub unbalance_phase_deg: f64,
 }
 
-/// A linear, uncoupled spring–damper bearing to ground (design/model.md section 3.3).
+/// A linear, uncoupled spring–damper bearing to ground (docs/physics.md section 2.3).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct BearingConfig {
@@ -185,7 +186,7 @@ pub struct DriveConfig {
     pub damping_n_m_s_rad: Option<f64>,
 }
 
-/// The inter-shaft rub section (design/model.md sections 4.2 and 4.3).
+/// The inter-shaft rub section (docs/physics.md section 5).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RubConfig {
@@ -247,7 +248,7 @@ fn default_penetration_limit() -> f64 {
 #[serde(deny_unknown_fields)]
 pub struct DynamicsConfig {
     /// Include the torque T_z = m e (ẍ sin ψ − ÿ cos ψ) of each unbalance on its disk's twist
-    /// (design/model.md section 4.1): lateral vibration then drives torsion even without rub.
+    /// (docs/physics.md section 4): lateral vibration then drives torsion even without rub.
     #[serde(default = "default_true")]
     pub unbalance_torque: bool,
 }
@@ -262,7 +263,7 @@ impl Default for DynamicsConfig {
     }
 }
 
-/// Newmark-β with Newton iterations (design/model.md section 6).
+/// Newmark-β with Newton iterations (docs/physics.md section 7).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct IntegratorConfig {
@@ -443,7 +444,7 @@ fn read_rotor_file(path: &Path) -> Result<String, ConfigError> {
 }
 
 impl RotorConfig {
-    /// The embedded default rotor (design/model.md section 7).
+    /// The embedded default rotor (`rotors/default.toml`).
     pub fn default_rotor() -> RotorConfig {
         Self::from_toml_str(DEFAULT_ROTOR_TOML).expect("the embedded default rotor is valid")
     }

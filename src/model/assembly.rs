@@ -1,4 +1,4 @@
-//! Assembly: places the element matrices into the global M, K, C, G_L and G_H (design/model.md 3.4).
+//! Assembly: places the element matrices into the global M, K, C, G_L and G_H (docs/physics.md section 3).
 //!
 //! ```text
 //! M = blkdiag(M_LPR, M_HPR)      K = blkdiag(K_LPR, K_HPR) + bearings + torsional drive springs

@@ -2,7 +2,7 @@
 //!
 //! Uniform tubular section. Lateral matrices after Nelson (1980) in the form of Friswell et al., *Dynamics
 //! of Rotating Machines* (2010) ch. 5, identical to the cylindrical limit of ROSS's `ShaftElement`
-//! (design/model.md section 3.1). The 10×10 matrices use the order `[x1, y1, θx1, θy1, θz1, x2, y2, θx2,
+//! (docs/physics.md section 2.1). The 10×10 matrices use the order `[x1, y1, θx1, θy1, θz1, x2, y2, θx2,
 //! θy2, θz2]`; the 8×8 lateral blocks sit at [`LATERAL`] and the 2×2 torsion blocks at [`TORSION`].
 //!
 //! Section properties for outer diameter D, inner diameter d, length l:
@@ -17,7 +17,7 @@
 //! use rubsim::model::{beam::BeamElement, Material};
 //! let steel = Material { youngs_modulus_pa: 2.1e11, density_kg_m3: 7850.0, poisson_ratio: 0.3 };
 //! let element = BeamElement { length_m: 0.05, outer_diameter_m: 0.05, inner_diameter_m: 0.0, material: steel };
-//! // A solid section as long as it is thick has φ = 2.2 (design/model.md section 8.1 gives κ = 0.886).
+//! // A solid section as long as it is thick has φ = 2.2 (κ = 0.886 for ν = 0.3).
 //! assert!((element.shear_parameter() - 2.2).abs() < 1e-12);
 //! // The mass matrix carries the element's mass in each translation direction.
 //! let m = element.mass_matrix();

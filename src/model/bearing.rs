@@ -1,4 +1,4 @@
-//! Linear spring–damper bearing to ground, x and y uncoupled (design/model.md section 3.3).
+//! Linear spring–damper bearing to ground, x and y uncoupled (docs/physics.md section 2.3).
 //!
 //! `K[x,x] += kxx, K[y,y] += kyy, C[x,x] += cxx, C[y,y] += cyy`; no pedestal mass, no cross-coupling.
 

@@ -1,4 +1,4 @@
-//! Inter-shaft contact: Liu et al.'s cylindrical contact law (design/model.md section 4.2) and its
+//! Inter-shaft contact: Liu et al.'s cylindrical contact law (docs/physics.md section 5.2) and its
 //! linearisation as a spring between the rub nodes (section 5).
 //!
 //! Internal contact of the LPR seal (radius R_L) inside the coated HPR bore (R_H = R_L + ΔR), axial
@@ -15,7 +15,7 @@
 //! ```
 //! use rubsim::model::contact::LiuContact;
 //! let contact = LiuContact::new(2.1e11, 0.3, 1.0e10, 0.3, 0.010, 1.2e-4);
-//! // design/model.md section 5: about 4.7e7 N/m at 10 µm for the default rotor.
+//! // docs/physics.md section 5.2: about 4.7e7 N/m at 10 µm for the default rotor.
 //! let k = contact.tangent_stiffness_n_m(1e-5);
 //! assert!((k / 4.72e7 - 1.0).abs() < 0.01);
 //! assert_eq!(contact.normal_force_n(-1e-6), 0.0);

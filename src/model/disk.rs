@@ -1,4 +1,4 @@
-//! Rigid disk lumped at a node (design/model.md section 3.2, as ROSS's `DiskElement`).
+//! Rigid disk lumped at a node (docs/physics.md section 2.2, as ROSS's `DiskElement`).
 //!
 //! ```text
 //! M_d = diag(m, m, Id, Id, Ip)          on [x, y, θx, θy, θz]

@@ -4,7 +4,7 @@
 /// DOFs per node: x, y, θx, θy, θz.
 pub const DOF_PER_NODE: usize = 5;
 
-/// The five DOFs of a node, in their order within the node (design/model.md section 2):
+/// The five DOFs of a node, in their order within the node (docs/physics.md section 1):
 /// translations x, y; rotations θx (about x), θy (about y); torsion θz (about the shaft axis z).
 /// Bending kinematics: dx/dz = +θy, dy/dz = −θx.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]

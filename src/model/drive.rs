@@ -1,4 +1,4 @@
-//! Torsional drive condition of a rotor (design/model.md section 3.4).
+//! Torsional drive condition of a rotor (docs/physics.md sections 2.4 and 3).
 //!
 //! The rotor's rigid spin Ω t is imposed; θz is the twist relative to it. Without a restraint the one-sided
 //! friction torque would make θz drift, so one node is tied to the drive: either rigidly (the θz DOF is

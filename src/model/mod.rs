@@ -53,7 +53,7 @@ pub struct Node {
 }
 
 impl Node {
-    /// Label as in design/model.md: L1 … L21, H1 … H9.
+    /// Label as in docs/physics.md: L1 … L21, H1 … H9.
     pub fn label(&self) -> String {
         format!("{}{}", self.rotor.node_prefix(), self.index_in_rotor + 1)
     }
@@ -115,7 +115,7 @@ pub struct RubSite {
 }
 
 impl RubSite {
-    /// The rub treated as a linear spring (design/model.md section 5): Liu's tangent stiffness at the
+    /// The rub treated as a linear spring (docs/physics.md section 5.5): Liu's tangent stiffness at the
     /// configured penetration, N/m.
     pub fn modal_spring_n_m(&self) -> f64 {
         self.law.contact.tangent_stiffness_n_m(self.modal_penetration_m)

@@ -1,5 +1,5 @@
 //! Inter-shaft rub forces: Liu's normal force, Coulomb friction and the friction torques on both shafts
-//! (design/model.md section 4.3), with their Jacobians for Newton's method.
+//! (docs/physics.md section 5.4), with their Jacobians for Newton's method.
 //!
 //! With p the LPR rub node and h the HPR one:
 //!

@@ -1,4 +1,4 @@
-//! Unbalance forces coupled to torsion (design/model.md section 4.1).
+//! Unbalance forces coupled to torsion (docs/physics.md section 4).
 //!
 //! A point mass m_u at eccentricity e on a disk turns with the disk: its angle is
 //! ψ = Θ(t) + φ + θz, where Θ = ∫Ω dt is the rotor's rigid rotation (signed: the counter-rotating HPR

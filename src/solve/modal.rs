@@ -1,4 +1,4 @@
-//! Complex modal analysis of the first-order form (design/model.md section 5).
+//! Complex modal analysis of the first-order form (docs/physics.md section 6.5).
 //!
 //! The equations `M q̈ + (C + Ω_L G_L + Ω_H G_H) q̇ + K q = 0` are first written in the modes of the
 //! undamped, non-rotating system, `q = T η` with `Tᵀ M T = I` and `Tᵀ K T = W² = diag(ω_i²)`
@@ -42,7 +42,7 @@
 //! let model = Model::single_rotor(&RotorConfig::default_rotor(), rubsim::config::RotorId::Lpr).unwrap();
 //! let problem = ModalProblem::new(&model, &ModalOptions::default()).unwrap();
 //! let first = problem.frequencies_hz(0.0).unwrap()[0];
-//! assert!((first - 53.0).abs() < 0.5); // design/model.md section 8.2: LPR alone, 53.0 Hz at rest
+//! assert!((first - 53.0).abs() < 0.5); // the independent reference: LPR alone, 53.0 Hz at rest
 //! ```
 
 use super::eigen;

@@ -1,4 +1,4 @@
-//! Newmark-β time integration with Newton iterations on the nonlinear forces (design/model.md section 6).
+//! Newmark-β time integration with Newton iterations on the nonlinear forces (docs/physics.md section 7).
 //!
 //! The equations of motion, with the rotor speeds Ω_L(t), Ω_H(t) as inputs:
 //!
