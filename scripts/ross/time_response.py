@@ -114,11 +114,28 @@ class RubParameters:
     friction_coefficient: float
 
     @classmethod
-    def from_file(cls, rub: dict) -> RubParameters:
+    def from_file(cls, config: dict) -> RubParameters:
+        rub = config["rub"]
         compliance = ((1 - rub["seal_poisson_ratio"] ** 2) / rub["seal_youngs_modulus_pa"]
                       + (1 - rub["coating_poisson_ratio"] ** 2) / rub["coating_youngs_modulus_pa"])
-        return cls(rub["clearance_m"], rub["seal_radius_m"], rub["seal_length_m"], 1.0 / compliance,
+        seal_radius_m = rub.get("seal_radius_m", bore_radius_m(config) - rub["clearance_m"])
+        return cls(rub["clearance_m"], seal_radius_m, rub["seal_length_m"], 1.0 / compliance,
                    rub["friction_coefficient"])
+
+
+def bore_radius_m(config: dict) -> float:
+    """R_H: the smallest inner radius of the HPR elements at the rub node (as rubsim takes it when the rotor
+    file gives no seal_radius_m: the seal then follows the clearance inside the bore)."""
+    hpr = config["hpr"]
+    node = compare_campbell.locate(hpr, config["rub"], "hpr_node", "hpr_z_m")
+    inner = []
+    element = 0
+    for section in hpr["sections"]:
+        for _ in range(section["elements"]):
+            if element in (node - 1, node):
+                inner.append(section.get("inner_diameter_m", 0.0) / 2.0)
+            element += 1
+    return min(inner)
 
     def normal_force_n(self, penetration_m: float) -> float:
         """Liu et al. (2007): F = (pi/2) E* L d sqrt(d / (2 (clearance + d))) for a penetration d > 0."""
@@ -463,7 +480,7 @@ def main() -> None:
     rs = compare_campbell.rs = compare_campbell.import_ross()
     config = tomllib.loads(args.rotor.read_text())
     speed_rad_s = args.speed_rpm * compare_campbell.RPM
-    rub = RubParameters.from_file(config["rub"])
+    rub = RubParameters.from_file(config)
     started = time.perf_counter()
     model = build_transient_model(config)
     build_s = time.perf_counter() - started

@@ -180,8 +180,9 @@ impl Slave for RotorSlave {
     }
 
     fn get(&self, values: &Values, vr: ValueRef) -> Option<Value> {
-        if let Some(value) = self.parameter_in_use(vr) {
-            return Some(value);
+        // Outputs (all at NODE_OUTPUTS and above) first: masters read them at every step.
+        if vr < NODE_OUTPUTS {
+            return self.parameter_in_use(vr);
         }
         let runtime = self.runtime();
         let rub = runtime.map(|r| r.dynamics.rub).unwrap_or_default();
