@@ -47,7 +47,7 @@ Paths timed (each printed with its name):
    ROSS's Newmark and through ROSS's default `run_time_response` path (scipy.signal.lsim on the 360-state
    state-space model). These are only references for the issue's "linear lsim" figure.
 
-rubsim's figure comes from `rubsim bench --sweep-points 1 --sweep-revs 1` (binary target/release/rubsim, or
+rubsim's figure comes from `rubsim bench --sweep-points 2 --sweep-revs 1` (binary target/release/rubsim, or
 the RUBSIM environment variable), at the same speed and dt: it starts from rest, steps --rubsim-steps warm-up
 steps into continuous rub, then times as many steps on one thread.
 
@@ -122,6 +122,18 @@ class RubParameters:
         return cls(rub["clearance_m"], seal_radius_m, rub["seal_length_m"], 1.0 / compliance,
                    rub["friction_coefficient"])
 
+    def normal_force_n(self, penetration_m: float) -> float:
+        """Liu et al. (2007): F = (pi/2) E* L d sqrt(d / (2 (clearance + d))) for a penetration d > 0."""
+        d = penetration_m
+        return 0.5 * math.pi * self.effective_modulus_pa * self.seal_length_m * d * math.sqrt(
+            d / (2.0 * (self.clearance_m + d)))
+
+    def tangent_stiffness_n_m(self, penetration_m: float) -> float:
+        """dF/dd = (pi/8) E* L sqrt(2 d (3 c + 2 d)^2 / (c + d)^3), the linear rub spring of the modal analysis."""
+        d, c = penetration_m, self.clearance_m
+        return math.pi / 8.0 * self.effective_modulus_pa * self.seal_length_m * math.sqrt(
+            2.0 * d * (3.0 * c + 2.0 * d) ** 2 / (c + d) ** 3)
+
 
 def bore_radius_m(config: dict) -> float:
     """R_H: the smallest inner radius of the HPR elements at the rub node (as rubsim takes it when the rotor
@@ -136,18 +148,6 @@ def bore_radius_m(config: dict) -> float:
                 inner.append(section.get("inner_diameter_m", 0.0) / 2.0)
             element += 1
     return min(inner)
-
-    def normal_force_n(self, penetration_m: float) -> float:
-        """Liu et al. (2007): F = (pi/2) E* L d sqrt(d / (2 (clearance + d))) for a penetration d > 0."""
-        d = penetration_m
-        return 0.5 * math.pi * self.effective_modulus_pa * self.seal_length_m * d * math.sqrt(
-            d / (2.0 * (self.clearance_m + d)))
-
-    def tangent_stiffness_n_m(self, penetration_m: float) -> float:
-        """dF/dd = (pi/8) E* L sqrt(2 d (3 c + 2 d)^2 / (c + d)^3), the linear rub spring of the modal analysis."""
-        d, c = penetration_m, self.clearance_m
-        return math.pi / 8.0 * self.effective_modulus_pa * self.seal_length_m * math.sqrt(
-            2.0 * d * (3.0 * c + 2.0 * d) ** 2 / (c + d) ** 3)
 
 
 class InterShaftRubForce:
@@ -390,7 +390,7 @@ def run_rubsim_bench(binary: str, rotor_file: Path, speed_rpm: float, dt_s: floa
                      steps: int) -> tuple[RubsimBench, RubsimBench | None]:
     """rubsim bench's stepping figures: the full model's, and the reduced-order model's if printed."""
     command = [binary, "bench", "--config", str(rotor_file), "--speed-rpm", repr(speed_rpm), "--dt", repr(dt_s),
-               "--steps", str(steps), "--sweep-points", "1", "--sweep-revs", "1"]
+               "--steps", str(steps), "--sweep-points", "2", "--sweep-revs", "1"]
     done = subprocess.run(command, capture_output=True, text=True)
     if done.returncode != 0:
         sys.exit(f"rubsim bench failed ({' '.join(command)}):\n{done.stderr}")
