@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="rubsim" guid="{d26268f6-19f5-3365-a4fa-5664ad19dda4}" description="Counter-rotating aero-engine dual rotor with inter-shaft rub-impact: Timoshenko FE, coupled bending-torsion, Liu contact with Coulomb friction, Newmark-beta" author="rubsim" version="0.1.0" generationTool="rubsim 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="rubsim" guid="{107ff010-49cc-4625-e184-ef098b2ca464}" description="Counter-rotating aero-engine dual rotor with inter-shaft rub-impact: Timoshenko FE, coupled bending-torsion, Liu contact with Coulomb friction, Newmark-beta" author="rubsim" version="0.1.0" generationTool="rubsim 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="rubsim" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad/s">
@@ -64,16 +64,16 @@
     <ScalarVariable name="clearance" valueReference="15" description="Radial clearance ΔR of the rub section; the seal follows it inside the HPR bore unless the rotor file fixes rub.seal_radius_m (rotor file: rub.clearance_m)" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.00012" unit="m" min="1e-7" max="0.01"/>
     </ScalarVariable>
-    <ScalarVariable name="unbalance_D1" valueReference="16" description="Unbalance m·e of D1 (rotor file: lpr.disks[D1].unbalance_kg_m)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="unbalance_D1" valueReference="16" description="Unbalance m·e of D1 (rotor file: disks[D1].unbalance_kg_m, the disk named D1 on either rotor)" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.0001" unit="kg.m" min="0.0" max="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="unbalance_D2" valueReference="17" description="Unbalance m·e of D2 (rotor file: hpr.disks[D2].unbalance_kg_m)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="unbalance_D2" valueReference="17" description="Unbalance m·e of D2 (rotor file: disks[D2].unbalance_kg_m, the disk named D2 on either rotor)" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.00015" unit="kg.m" min="0.0" max="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="unbalance_D3" valueReference="18" description="Unbalance m·e of D3 (rotor file: hpr.disks[D3].unbalance_kg_m)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="unbalance_D3" valueReference="18" description="Unbalance m·e of D3 (rotor file: disks[D3].unbalance_kg_m, the disk named D3 on either rotor)" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.00015" unit="kg.m" min="0.0" max="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="unbalance_D4" valueReference="19" description="Unbalance m·e of D4 (rotor file: lpr.disks[D4].unbalance_kg_m)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="unbalance_D4" valueReference="19" description="Unbalance m·e of D4 (rotor file: disks[D4].unbalance_kg_m, the disk named D4 on either rotor)" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.0001" unit="kg.m" min="0.0" max="1.0"/>
     </ScalarVariable>
     <ScalarVariable name="shaft_damping" valueReference="20" description="Stiffness-proportional Rayleigh damping β of the shafts (rotor file: damping.stiffness_proportional_s)" causality="parameter" variability="fixed" initial="exact">
@@ -86,7 +86,7 @@
       <Real start="0.5" min="0.5" max="1.0"/>
     </ScalarVariable>
     <ScalarVariable name="newmark_beta" valueReference="23" description="Newmark β (rotor file: integrator.newmark_beta)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.25" min="1e-6" max="0.5"/>
+      <Real start="0.25" min="0.25" max="0.5"/>
     </ScalarVariable>
     <ScalarVariable name="rub_window" valueReference="24" description="Window over which rub_state judges the rub type" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.05" unit="s" min="1e-5" max="10.0"/>

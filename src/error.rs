@@ -46,7 +46,7 @@ fn step_advice(error: &StepError) -> &'static str {
             "; a smaller time step (--dt, --steps-per-rev) may help; if the failure stays at smaller steps, the \
              response has left what the model can follow (check the speeds, unbalances and friction)"
         }
-        StepError::BeyondContactLaw { .. } => {
+        StepError::BeyondContactLaw { .. } | StepError::BeyondSmallDeflections { .. } => {
             "; the speeds, the unbalances or the friction coefficient are beyond what this rotor can run at"
         }
         StepError::InvalidStep { .. } => "",

@@ -245,3 +245,35 @@ fn an_absurd_mesh_is_refused_before_it_is_built() {
     let message = rotor.validate().unwrap_err().to_string();
     assert!(message.contains("hpr.sections: the rotor has 300000 elements in all"), "{message}");
 }
+
+#[test]
+fn newmark_settings_must_be_unconditionally_stable() {
+    // 2β ≥ γ ≥ 1/2: β = 0.01 would run, with most steps through the contact diverging.
+    assert_rejected(
+        &edited("# [integrator]", "[integrator]\nnewmark_beta = 0.01"),
+        "integrator.newmark_beta",
+        "must lie in [0.25, 0.5]",
+    );
+    assert_rejected(
+        &edited("# [integrator]", "[integrator]\nnewmark_gamma = 0.8\nnewmark_beta = 0.3"),
+        "integrator.newmark_beta",
+        "must be at least newmark_gamma / 2 = 0.4",
+    );
+    RotorConfig::from_toml_str(&edited(
+        "# [integrator]",
+        "[integrator]\nnewmark_gamma = 0.6\nnewmark_beta = 0.3025",
+    ))
+    .unwrap();
+}
+
+#[test]
+fn a_disk_can_be_named_on_either_rotor() {
+    let rotor = RotorConfig::default_rotor().with_overrides(&["disks[D3].unbalance_kg_m=4e-4"]).unwrap();
+    assert_eq!(rotor.hpr.disks[1].unbalance_kg_m, 4e-4);
+    assert_eq!(rotor.value_at("disks[D1].mass_kg").unwrap().as_float(), Some(10.0));
+    let message = RotorConfig::default_rotor()
+        .with_overrides(&["disks[D9].unbalance_kg_m=1e-4"])
+        .unwrap_err()
+        .to_string();
+    assert!(message.contains("neither rotor has a disk named \"D9\""), "{message}");
+}

@@ -6,6 +6,7 @@
 mod c_abi;
 
 use c_abi::*;
+use rubsim::config::RotorConfig;
 use rubsim::fmi::Slave;
 use rubsim::fmi::model_description::{guid, model_description};
 use rubsim::fmi::types::*;
@@ -38,24 +39,74 @@ fn checked_in_model_description_is_the_generated_one() {
     }
 }
 
+/// A rotor file in a fresh folder of the temporary directory; returns its absolute path.
+fn rotor_file(name: &str, rotor: &RotorConfig) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("rubsim-fmi-abi-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("rotor.toml");
+    std::fs::write(&path, rotor.to_toml_string()).unwrap();
+    path
+}
+
+fn set_rotor_file(c: fmi2Component, path: &std::path::Path) {
+    let text = CString::new(path.to_str().unwrap()).unwrap();
+    let value = text.as_ptr();
+    assert_eq!(unsafe { fmi2SetString(c, &ROTOR_FILE, 1, &value) }, OK);
+}
+
 #[test]
-fn parameter_start_values_are_the_default_rotors() {
-    // The model description advertises the default rotor's values as the parameters' starts; after
-    // initialization with no parameter set, every Real parameter reads back what the rotor file gave.
-    // A change of rotors/default.toml that forgets the variable table fails here.
+fn parameters_read_back_the_rotor_file_in_use() {
+    // A rotor file whose values all differ from the default rotor's (the model description's start
+    // values), with D1 and D2 swapped between the rotors: after initialization every parameter bound
+    // to a rotor-file key reads the file's value, the unbalances by disk name on either rotor.
+    let mut rotor = RotorConfig::default_rotor();
+    rotor.speed_ratio = -1.3;
+    rotor.rub.friction_coefficient = 0.3;
+    rotor.rub.coating_youngs_modulus_pa = 2e10;
+    rotor.rub.clearance_m = 2e-4;
+    rotor.rub.hysteresis_restitution = 0.7;
+    rotor.damping.stiffness_proportional_s = 5e-5;
+    rotor.integrator.reduction_cutoff_hz = 1500.0;
+    rotor.lpr.disks[0].name = "D2".into();
+    rotor.hpr.disks[0].name = "D1".into();
+    rotor.lpr.disks[0].unbalance_kg_m = 2e-4;
+    rotor.hpr.disks[0].unbalance_kg_m = 3e-4;
+    rotor.hpr.disks[1].unbalance_kg_m = 2.5e-4;
+    rotor.lpr.disks[1].unbalance_kg_m = 0.5e-4;
+    rotor.validate().unwrap();
+    let path = rotor_file("read-back", &rotor);
     let c = instantiate();
+    set_rotor_file(c, &path);
     start(c, None);
-    for v in VARIABLES.iter().filter(|v| v.causality == rubsim::fmi::variables::Causality::Parameter) {
-        if let rubsim::fmi::variables::Kind::Real { start: Some(advertised), .. } = v.kind {
-            let actual = get_real(c, v.value_reference);
-            assert!(
-                (actual - advertised).abs() <= 1e-12 * advertised.abs(),
-                "{}: the model description says {advertised}, the default rotor gives {actual}",
-                v.name
+    for entry in ENTRIES.iter() {
+        if let Binding::Key(key) = entry.binding {
+            let expected = rotor.value_at(key).unwrap().as_float().unwrap();
+            let advertised = match entry.variable.kind {
+                rubsim::fmi::variables::Kind::Real { start, .. } => start.unwrap(),
+                _ => unreachable!("keys are Real parameters"),
+            };
+            assert_eq!(get_real(c, entry.variable.value_reference), expected, "{}", entry.variable.name);
+            if ["newmark_gamma", "newmark_beta"].contains(&entry.variable.name) {
+                continue; // the same in both files
+            }
+            assert_ne!(
+                expected, advertised,
+                "{}: the file must differ from the start value",
+                entry.variable.name
             );
         }
     }
+    assert_eq!(get_real(c, UNBALANCE), 3e-4, "D1, on the HPR in this file");
+    assert_eq!(get_real(c, UNBALANCE + 1), 2e-4, "D2, on the LPR in this file");
     unsafe { fmi2FreeInstance(c) };
+    // Setting D1's unbalance reaches the HPR disk named D1.
+    let c = instantiate();
+    set_rotor_file(c, &path);
+    assert_eq!(set_real(c, UNBALANCE, 7e-4), OK);
+    start(c, None);
+    assert_eq!(get_real(c, UNBALANCE), 7e-4);
+    unsafe { fmi2FreeInstance(c) };
+    let _ = std::fs::remove_dir_all(path.parent().unwrap());
 }
 
 #[test]

@@ -1,7 +1,7 @@
 //! What real masters and careless users do to the FMU, through its C functions: speeds and
 //! parameters at the ends of their advertised ranges and beyond, a response that leaves the model, a
-//! state freed twice, and the outputs at the start. (The cases that could hang or need a real logger
-//! run through fmpy in tests/fmu/test_hardening.py.)
+//! state freed twice, states saved and restored at every step, and the outputs at the start. (The
+//! cases that could hang or need a real logger run through fmpy in tests/fmu/test_adversary.py.)
 
 mod c_abi;
 
@@ -26,7 +26,7 @@ fn step_until_trouble(c: fmi2Component, h: f64, steps: usize) -> (fmi2Status, f6
 
 #[test]
 fn the_speed_inputs_have_a_physical_range() {
-    // 1e6 rad/s (ten million rpm) used to run and report a 31 mm orbit in a 0.12 mm clearance.
+    // 1e6 rad/s is ten million rpm: no rotor, and no orbit the 0.12 mm clearance could hold.
     let c = instantiate();
     expect_error_and_reset(c, set_real(c, LPR_SPEED, 1e6), "lpr_speed = 1e6 rad/s");
     expect_error_and_reset(c, set_real(c, HPR_SPEED, -2.0 * MAX_SPEED_RAD_S), "hpr_speed beyond the range");
@@ -137,7 +137,7 @@ fn a_state_freed_twice_by_handle_is_recognised_without_reading_it() {
         assert_eq!(fmi2FreeFMUstate(c, &mut state), OK);
         assert!(state.is_null());
         assert_eq!(fmi2FreeFMUstate(c, &mut state), OK);
-        // Many states saved and freed: the handles stay recognisable, the memory bounded.
+        // Many states saved and freed twice: every handle stays recognisable.
         for _ in 0..1000 {
             let mut s: fmi2FMUstate = null_mut();
             assert_eq!(fmi2GetFMUstate(c, &mut s), OK);
@@ -157,8 +157,72 @@ fn a_long_communication_step_is_refused_at_once() {
     let started = std::time::Instant::now();
     expect_error_and_reset(c, unsafe { fmi2DoStep(c, 0.0, 1e9, 0) }, "DoStep(0, 1e9)");
     assert!(started.elapsed().as_secs_f64() < 1.0);
-    // What MAX_SUBSTEPS allows still runs: 2 s in one DoStep is 1e5 internal steps.
+    // What MAX_SUBSTEPS allows still runs: 0.2 s in one DoStep is 1e4 internal steps.
     start(c, None);
     assert_eq!(unsafe { fmi2DoStep(c, 0.0, 0.2, 0) }, OK);
     unsafe { fmi2FreeInstance(c) };
+}
+
+#[test]
+fn states_saved_and_restored_at_every_step_are_taken_back() {
+    // fmusim adds h to its clock (t += h), fmpy computes t = k h; either way, with a time_step that
+    // does not divide h, a state saved after any step restores (directly, and every tenth step
+    // through its serialized bytes) and the run goes on as if nothing happened.
+    let h = 1e-4;
+    let reference = {
+        let c = instantiate();
+        assert_eq!(set_real(c, TIME_STEP, 3e-5), OK);
+        start(c, None);
+        let out = run(c, 0.0, h, 150);
+        unsafe { fmi2FreeInstance(c) };
+        out
+    };
+    for accumulate in [true, false] {
+        let c = instantiate();
+        assert_eq!(set_real(c, TIME_STEP, 3e-5), OK);
+        start(c, None);
+        let mut t = 0.0;
+        for (k, expected) in reference.iter().enumerate() {
+            unsafe {
+                let mut state: fmi2FMUstate = null_mut();
+                assert_eq!(fmi2GetFMUstate(c, &mut state), OK, "save at step {k}");
+                if k % 10 == 0 {
+                    let mut size = 0;
+                    assert_eq!(fmi2SerializedFMUstateSize(c, state, &mut size), OK);
+                    let mut bytes = vec![0 as fmi2Byte; size];
+                    assert_eq!(fmi2SerializeFMUstate(c, state, bytes.as_mut_ptr(), size), OK);
+                    assert_eq!(fmi2DeSerializeFMUstate(c, bytes.as_ptr(), size, &mut state), OK, "step {k}");
+                }
+                assert_eq!(
+                    fmi2SetFMUstate(c, state),
+                    OK,
+                    "restore at step {k} (accumulated clock: {accumulate})"
+                );
+                assert_eq!(fmi2FreeFMUstate(c, &mut state), OK);
+                assert_eq!(fmi2DoStep(c, t, h, 0), OK, "step {k}");
+            }
+            t = if accumulate { t + h } else { (k + 1) as f64 * h };
+            if !accumulate {
+                assert_eq!(&outputs(c), expected, "step {k}");
+            }
+        }
+        unsafe { fmi2FreeInstance(c) };
+    }
+}
+
+#[test]
+fn a_status_the_fmu_does_not_keep_is_discard_and_harmless() {
+    // FMI 2.0, section 2.1.3: a co-simulation slave "not able to return the required status
+    // information" returns fmi2Discard; the instance steps on.
+    let c = instantiate();
+    start(c, None);
+    unsafe {
+        let mut status = 0;
+        assert_eq!(fmi2GetStatus(c, FMI2_DO_STEP_STATUS, &mut status), DISCARD);
+        let mut real = 0.0;
+        assert_eq!(fmi2GetRealStatus(c, FMI2_DO_STEP_STATUS, &mut real), DISCARD);
+        assert_eq!(fmi2GetRealStatus(c, FMI2_LAST_SUCCESSFUL_TIME, &mut real), OK);
+        assert_eq!(fmi2DoStep(c, 0.0, 1e-3, 0), OK, "still stepping");
+        fmi2FreeInstance(c);
+    }
 }

@@ -60,6 +60,9 @@ impl Slave for Panicky {
         None
     }
     fn save(&self) {}
+    fn started(_: &()) -> bool {
+        true
+    }
     fn restore(&mut self, _: &Values, _: f64, _: &(), _: &mut dyn Log) -> Result<(), String> {
         Ok(())
     }

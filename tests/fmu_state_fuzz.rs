@@ -40,7 +40,7 @@ fn reseal(bytes: &mut [u8]) {
 fn mutate(original: &[u8], random: &mut Random) -> Vec<u8> {
     let mut bytes = original.to_vec();
     let payload = PAYLOAD_OFFSET..bytes.len();
-    match random.below(10) {
+    match random.below(12) {
         // Bit flips in the payload, resealed.
         0..=2 => {
             for _ in 0..1 + random.below(4) {
@@ -74,6 +74,13 @@ fn mutate(original: &[u8], random: &mut Random) -> Vec<u8> {
         8 => {
             let at = payload.start + random.below(payload.len());
             bytes[at] ^= 1 << random.below(8);
+        }
+        // The instance's part of the saved state, at the front of the payload: its state, clock,
+        // stop time and terminated flag.
+        10 => {
+            let at = payload.start + random.below(40.min(payload.len()));
+            bytes[at] = random.next() as u8;
+            reseal(&mut bytes);
         }
         // The header itself.
         _ => {

@@ -108,8 +108,8 @@ const RANGES: &[(&str, Range)] = &[
     ("rub.penetration_limit_m", Range::new(1.0e-6, 1.0e-2)),
     // Below 1/2 the scheme is unstable.
     ("integrator.newmark_gamma", Range::new(0.5, 1.0)),
-    // Positive: an implicit scheme; 1/2 the largest that is unconditionally stable with γ = 1/2.
-    ("integrator.newmark_beta", Range::new(1.0e-6, 0.5)),
+    // Unconditionally stable needs 2β ≥ γ ≥ 1/2 (checked as a pair): β ≥ 1/4.
+    ("integrator.newmark_beta", Range::new(0.25, 0.5)),
     ("integrator.newton_tolerance", Range::new(1.0e-15, 0.1)),
     ("integrator.newton_max_iterations", Range::new(1.0, 1000.0)),
     // inf keeps every mode.

@@ -435,6 +435,10 @@ fn read_rotor_file(path: &Path) -> Result<String, ConfigError> {
         return Err(fail("not a regular file".into()));
     }
     let file = std::fs::File::open(path).map_err(|e| fail(e.to_string()))?;
+    // What was opened (a path can change between the two looks).
+    if !file.metadata().is_ok_and(|m| m.is_file()) {
+        return Err(fail("not a regular file".into()));
+    }
     let mut bytes = Vec::new();
     file.take(MAX_ROTOR_FILE_BYTES + 1).read_to_end(&mut bytes).map_err(|e| fail(e.to_string()))?;
     if bytes.len() as u64 > MAX_ROTOR_FILE_BYTES {

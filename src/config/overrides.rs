@@ -2,8 +2,8 @@
 //! command line and the FMU's parameters both come here, so both are applied and validated alike.
 //!
 //! A path is a chain of keys, each optionally indexed: `rub.friction_coefficient`,
-//! `lpr.disks[1].unbalance_kg_m` (by position, 0-based) or `lpr.disks[D1].unbalance_kg_m` (the entry
-//! whose `name` is D1). On the command line the value is read as TOML (a number, a boolean, a quoted
+//! `lpr.disks[1].unbalance_kg_m` (by position, 0-based), `lpr.disks[D1].unbalance_kg_m` (the entry
+//! whose `name` is D1) or `disks[D1].unbalance_kg_m` (the disk named D1, on whichever rotor). On the command line the value is read as TOML (a number, a boolean, a quoted
 //! string; a bare word is taken as a string). The result is validated like a file.
 //!
 //! ```
@@ -14,6 +14,7 @@
 //! assert_eq!(rotor.rub.friction_coefficient, 0.2);
 //! assert_eq!(rotor.lpr.disks[1].unbalance_kg_m, 2e-4);
 //! assert_eq!(rotor.value_at("lpr.disks[D4].unbalance_kg_m").unwrap().as_float(), Some(2e-4));
+//! assert_eq!(rotor.value_at("disks[D4].unbalance_kg_m").unwrap().as_float(), Some(2e-4));
 //! let error = RotorConfig::default_rotor().with_overrides(&["rub.clearance_m=-1"]).unwrap_err();
 //! assert!(error.to_string().contains("rub.clearance_m"));
 //! ```
@@ -61,9 +62,27 @@ fn entry<'a>(list: &'a mut [Value], key: &str, index: &Index) -> Result<&'a mut 
     }
 }
 
+/// A path that starts `disks[<name>]` names the disk by its name on whichever rotor carries it:
+/// the path from that rotor (`lpr.disks[<name>]…`).
+fn on_its_rotor(root: &Value, path: &str) -> Result<String, ConfigError> {
+    let Some(rest) = path.strip_prefix("disks[") else { return Ok(path.to_string()) };
+    let name = rest.split(']').next().unwrap_or_default();
+    let carries = |rotor: &str| {
+        root.get(rotor)
+            .and_then(|r| r.get("disks"))
+            .and_then(Value::as_array)
+            .is_some_and(|disks| disks.iter().any(|d| d.get("name").and_then(Value::as_str) == Some(name)))
+    };
+    match ["lpr", "hpr"].into_iter().find(|rotor| carries(rotor)) {
+        Some(rotor) => Ok(format!("{rotor}.{path}")),
+        None => Err(invalid(path, format!("neither rotor has a disk named \"{name}\""))),
+    }
+}
+
 /// The value at `path` in a configuration tree, created (with `value`) when `value` is given and the
 /// last key is absent.
 fn walk<'a>(root: &'a mut Value, path: &str, value: Option<&Value>) -> Result<&'a mut Value, ConfigError> {
+    let path = &on_its_rotor(root, path)?;
     let parts = segments(path).map_err(|reason| invalid(path, reason))?;
     let mut node = root;
     for (i, (key, index)) in parts.iter().enumerate() {

@@ -6,11 +6,11 @@ use super::{DriveKind, FieldError, RotorConfig, RotorId, ShaftConfig};
 use std::collections::BTreeMap;
 
 /// The largest mesh of one rotor: far finer than any rotor needs, and small enough that building it
-/// (validation walks the whole mesh) and integrating it (about 10 kB an element) stay within a
-/// machine's memory.
+/// (validation walks the whole mesh) and integrating it (the integrator keeps several band copies
+/// of the matrices, each some hundred bytes an element) stay within a machine's memory.
 pub const MAX_ELEMENTS_PER_ROTOR: usize = 200_000;
 const MESH_LIMIT_REASON: &str =
-    "a rotor's mesh is limited to 200000 elements: a time response takes about 10 kB an element";
+    "a rotor's mesh is limited to 200000 elements, since a time response's memory grows with it";
 
 /// Collects field errors with their dotted paths.
 struct Checker {
@@ -34,12 +34,11 @@ impl Checker {
 
     /// Finite and within the accepted range of its key ([`limits::range_of`]).
     fn bounded(&mut self, field: &str, value: f64) {
-        let range = limits::range_of(field);
-        debug_assert!(range.is_some(), "no range declared for {field}");
-        if self.finite(field, value)
-            && let Some(range) = range
-            && !range.contains(value)
-        {
+        let Some(range) = limits::range_of(field) else {
+            // A key this code bounds must have a range: a missing one fails every validation.
+            return self.fail(field, "no accepted range is declared for this key (a bug in rubsim)");
+        };
+        if self.finite(field, value) && !range.contains(value) {
             self.fail(field, format!("must lie in {range}, got {value}"));
         }
     }
@@ -351,6 +350,21 @@ fn check_integrator(c: &mut Checker, config: &RotorConfig) {
     let integrator = &config.integrator;
     c.bounded("integrator.newmark_gamma", integrator.newmark_gamma);
     c.bounded("integrator.newmark_beta", integrator.newmark_beta);
+    // Newmark's scheme is unconditionally stable for 2β ≥ γ ≥ 1/2; below it a step longer than the
+    // stable limit of the contact's stiff mode diverges, at any Newton tolerance.
+    if integrator.newmark_beta.is_finite()
+        && integrator.newmark_gamma.is_finite()
+        && 2.0 * integrator.newmark_beta < integrator.newmark_gamma
+    {
+        c.fail(
+            "integrator.newmark_beta",
+            format!(
+                "must be at least newmark_gamma / 2 = {} for an unconditionally stable scheme, got {}",
+                integrator.newmark_gamma / 2.0,
+                integrator.newmark_beta
+            ),
+        );
+    }
     c.bounded("integrator.newton_tolerance", integrator.newton_tolerance);
     c.bounded("integrator.newton_max_iterations", integrator.newton_max_iterations as f64);
     let cutoff = integrator.reduction_cutoff_hz;

@@ -5,7 +5,7 @@
 //! of the [`Instance`] through [`Instance::call`], which checks the state, catches panics (a panic
 //! never crosses the C ABI: it would abort the host) and applies the error policy.
 
-use super::instance::{Instance, Mask, Outcome, error, masks};
+use super::instance::{Instance, Mask, Outcome, Problem, error, masks};
 use super::logger::{Logger, capture_panics};
 use super::model_description::guid;
 use super::types::*;
@@ -17,7 +17,9 @@ use std::path::PathBuf;
 /// Runs `body` on the instance behind `c` as `function`, allowed in the states of `mask`.
 ///
 /// # Safety
-/// `c` must be null or a pointer returned by [`instantiate`] for the same `S` and not yet freed.
+/// `c` must be null or a pointer returned by [`instantiate`] for the same `S` and not yet freed, and
+/// no other call may run on the same instance meanwhile: not from another thread (FMI 2.0, section
+/// 2.1.4) and not from the master's logger callback while the instance logs.
 unsafe fn call<S: Slave>(
     c: fmi2Component,
     function: &str,
@@ -28,7 +30,7 @@ unsafe fn call<S: Slave>(
         return Status::Error.code();
     }
     // SAFETY: per this function's contract, c is a live Box<Instance<S>> handed out by instantiate,
-    // and the master does not call into one instance from two threads at once (FMI 2.0, 2.1.4).
+    // and no other reference to it exists while this call runs.
     let instance = unsafe { &mut *(c as *mut Instance<S>) };
     instance.call(function, mask, body).code()
 }
@@ -125,15 +127,10 @@ pub unsafe fn instantiate<S: Slave>(
                 ),
             );
         }
-        Ok(resources)
+        Ok(Box::into_raw(Box::new(Instance::<S>::new(logger.clone(), resources))))
     });
     match made {
-        Ok(Ok(resources)) => {
-            match capture_panics(|| Box::into_raw(Box::new(Instance::<S>::new(logger, resources)))) {
-                Ok(instance) => instance as fmi2Component,
-                Err(_) => std::ptr::null_mut(),
-            }
-        }
+        Ok(Ok(instance)) => instance as fmi2Component,
         Ok(Err(message)) => {
             logger.send(Status::Error, LogCategory::Error, &format!("fmi2Instantiate: {message}"));
             std::ptr::null_mut()
@@ -166,23 +163,23 @@ pub unsafe fn free_instance<S: Slave>(c: fmi2Component) {
 /// fmi2SetDebugLogging.
 ///
 /// # Safety
-/// Pointers as the FMI standard requires.
+/// `c` as in [`call`]; `categories` null or `count` NUL-terminated strings.
 pub unsafe fn set_debug_logging<S: Slave>(
     c: fmi2Component,
     logging_on: fmi2Boolean,
     count: usize,
     categories: *const fmi2String,
 ) -> fmi2Status {
-    unsafe {
-        call::<S>(c, "fmi2SetDebugLogging", masks::SET_DEBUG_LOGGING, |instance| {
-            if count > 0 && categories.is_null() {
-                return Err(error("fmi2SetDebugLogging: categories is NULL"));
-            }
-            // SAFETY: `count` category strings, per the standard.
-            let names: Vec<&str> = (0..count).map(|k| text(*categories.add(k)).unwrap_or("")).collect();
-            instance.set_debug_logging(logging_on != FMI2_FALSE, &names)
-        })
-    }
+    let body = |instance: &mut Instance<S>| {
+        if count > 0 && categories.is_null() {
+            return Err(error("fmi2SetDebugLogging: categories is NULL"));
+        }
+        // SAFETY: `count` category strings, per this function's contract.
+        let names: Vec<&str> =
+            (0..count).map(|k| unsafe { text(*categories.add(k)) }.unwrap_or("")).collect();
+        instance.set_debug_logging(logging_on != FMI2_FALSE, &names)
+    };
+    unsafe { call::<S>(c, "fmi2SetDebugLogging", masks::SET_DEBUG_LOGGING, body) }
 }
 
 /// fmi2SetupExperiment.
@@ -267,22 +264,22 @@ unsafe fn arrays<'a, T>(
 macro_rules! setter {
     ($name:ident, $c_name:literal, $c_type:ty, $convert:expr) => {
         /// # Safety
-        /// Pointers as the FMI standard requires (`n` elements each).
+        /// `c` as in [`call`]; `vr` and `value` null (with `n` = 0) or `n` elements each.
         pub unsafe fn $name<S: Slave>(
             c: fmi2Component,
             vr: *const fmi2ValueReference,
             n: usize,
             value: *const $c_type,
         ) -> fmi2Status {
-            unsafe {
-                call::<S>(c, $c_name, masks::SET, |instance| {
-                    let (refs, values) = arrays($c_name, vr, n, value)?;
-                    for (r, v) in refs.iter().zip(values) {
-                        instance.set(*r, $convert(v)?)?;
-                    }
-                    Ok(())
-                })
-            }
+            let body = |instance: &mut Instance<S>| {
+                // SAFETY: `n` elements each, per this function's contract.
+                let (refs, values) = unsafe { arrays($c_name, vr, n, value) }?;
+                for (r, v) in refs.iter().zip(values) {
+                    instance.set(*r, $convert(v)?)?;
+                }
+                Ok(())
+            };
+            unsafe { call::<S>(c, $c_name, masks::SET, body) }
         }
     };
 }
@@ -292,31 +289,34 @@ setter!(set_integer, "fmi2SetInteger", fmi2Integer, |v: &i32| Outcome::Ok(Value:
 setter!(set_boolean, "fmi2SetBoolean", fmi2Boolean, |v: &c_int| Outcome::Ok(Value::Boolean(
     *v != FMI2_FALSE
 )));
-setter!(set_string, "fmi2SetString", fmi2String, |v: &fmi2String| text(*v)
-    .map(|s| Value::String(s.to_owned()))
-    .ok_or_else(|| error("fmi2SetString: NULL or non-UTF-8 string")));
+setter!(set_string, "fmi2SetString", fmi2String, |v: &fmi2String| {
+    // SAFETY: each string is null or NUL-terminated, per the standard.
+    unsafe { text(*v) }
+        .map(|s| Value::String(s.to_owned()))
+        .ok_or_else(|| error("fmi2SetString: NULL or non-UTF-8 string"))
+});
 
 macro_rules! getter {
     ($name:ident, $c_name:literal, $c_type:ty, $type_name:literal, $convert:expr) => {
         /// # Safety
-        /// Pointers as the FMI standard requires (`n` elements each).
+        /// `c` as in [`call`]; `vr` and `value` null (with `n` = 0) or `n` elements each.
         pub unsafe fn $name<S: Slave>(
             c: fmi2Component,
             vr: *const fmi2ValueReference,
             n: usize,
             value: *mut $c_type,
         ) -> fmi2Status {
-            unsafe {
-                call::<S>(c, $c_name, masks::GET, |instance| {
-                    let (refs, _) = arrays($c_name, vr, n, value as *const $c_type)?;
-                    for (k, r) in refs.iter().enumerate() {
-                        let got = instance.get(*r, $type_name)?;
-                        // SAFETY: `value` holds `n` elements (checked non-null by `arrays`).
-                        *value.add(k) = $convert(got);
-                    }
-                    Ok(())
-                })
-            }
+            let body = |instance: &mut Instance<S>| {
+                // SAFETY: `n` elements each, per this function's contract.
+                let (refs, _) = unsafe { arrays($c_name, vr, n, value as *const $c_type) }?;
+                for (k, r) in refs.iter().enumerate() {
+                    let got = instance.get(*r, $type_name)?;
+                    // SAFETY: `value` holds `n` writable elements (non-null: `arrays` checked it).
+                    unsafe { *value.add(k) = $convert(got) };
+                }
+                Ok(())
+            };
+            unsafe { call::<S>(c, $c_name, masks::GET, body) }
         }
     };
 }
@@ -330,29 +330,29 @@ getter!(get_boolean, "fmi2GetBoolean", fmi2Boolean, "Boolean", |v: Value| {
 /// fmi2GetString: the strings stay valid until the next call.
 ///
 /// # Safety
-/// Pointers as the FMI standard requires.
+/// `c` as in [`call`]; `vr` and `value` null (with `n` = 0) or `n` elements each.
 pub unsafe fn get_string<S: Slave>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     n: usize,
     value: *mut fmi2String,
 ) -> fmi2Status {
-    unsafe {
-        call::<S>(c, "fmi2GetString", masks::GET, |instance| {
-            let (refs, _) = arrays("fmi2GetString", vr, n, value as *const fmi2String)?;
-            let mut strings = Vec::with_capacity(n);
-            for r in refs {
-                let got = instance.get(*r, "String")?;
-                strings.push(CString::new(got.as_str().unwrap_or("").replace('\0', " ")).unwrap_or_default());
-            }
-            for (k, s) in instance.hand_out_strings(strings).iter().enumerate() {
-                // SAFETY: `value` holds `n` elements; the strings live in the instance until the next
-                // fmi2GetString.
-                *value.add(k) = s.as_ptr();
-            }
-            Ok(())
-        })
-    }
+    let body = |instance: &mut Instance<S>| {
+        // SAFETY: `n` elements each, per this function's contract.
+        let (refs, _) = unsafe { arrays("fmi2GetString", vr, n, value as *const fmi2String) }?;
+        let mut strings = Vec::with_capacity(n);
+        for r in refs {
+            let got = instance.get(*r, "String")?;
+            strings.push(CString::new(got.as_str().unwrap_or("").replace('\0', " ")).unwrap_or_default());
+        }
+        for (k, s) in instance.hand_out_strings(strings).iter().enumerate() {
+            // SAFETY: `value` holds `n` writable elements (non-null: `arrays` checked it); the strings
+            // live in the instance until the next fmi2GetString.
+            unsafe { *value.add(k) = s.as_ptr() };
+        }
+        Ok(())
+    };
+    unsafe { call::<S>(c, "fmi2GetString", masks::GET, body) }
 }
 
 /// # Safety
@@ -376,10 +376,19 @@ fn unsupported(function: &str) -> Outcome {
     Err(error(format!("{function} is not supported by this FMU")))
 }
 
+/// A status this FMU does not keep: fmi2Discard, as FMI 2.0 (section 2.1.3) asks of a slave "not able
+/// to return the required status information"; the instance's state is unchanged.
+fn no_such_status(function: &str, kind: c_int) -> Outcome {
+    Err(Problem {
+        status: Status::Discard,
+        message: format!("{function}: this FMU keeps no status of kind {kind} (its steps are synchronous)"),
+    })
+}
+
 /// # Safety
 /// `c` as in [`call`].
-pub unsafe fn get_status<S: Slave>(c: fmi2Component, _kind: c_int, _value: *mut fmi2Status) -> fmi2Status {
-    unsafe { call::<S>(c, "fmi2GetStatus", masks::GET_STATUS, |_| unsupported("fmi2GetStatus")) }
+pub unsafe fn get_status<S: Slave>(c: fmi2Component, kind: c_int, _value: *mut fmi2Status) -> fmi2Status {
+    unsafe { call::<S>(c, "fmi2GetStatus", masks::GET_STATUS, |_| no_such_status("fmi2GetStatus", kind)) }
 }
 
 /// fmi2GetRealStatus(fmi2LastSuccessfulTime).
@@ -387,23 +396,27 @@ pub unsafe fn get_status<S: Slave>(c: fmi2Component, _kind: c_int, _value: *mut 
 /// # Safety
 /// `value` must be null or writable.
 pub unsafe fn get_real_status<S: Slave>(c: fmi2Component, kind: c_int, value: *mut f64) -> fmi2Status {
-    unsafe {
-        call::<S>(c, "fmi2GetRealStatus", masks::GET_STATUS, |instance| {
-            if kind != FMI2_LAST_SUCCESSFUL_TIME || value.is_null() {
-                return unsupported("fmi2GetRealStatus with this status kind");
-            }
-            // SAFETY: non-null and writable per the contract.
-            *value = instance.last_successful_time();
-            Ok(())
-        })
-    }
+    let body = |instance: &mut Instance<S>| {
+        if kind != FMI2_LAST_SUCCESSFUL_TIME {
+            return no_such_status("fmi2GetRealStatus", kind);
+        }
+        if value.is_null() {
+            return Err(error("fmi2GetRealStatus: value is NULL"));
+        }
+        // SAFETY: non-null, and writable per this function's contract.
+        unsafe { *value = instance.last_successful_time() };
+        Ok(())
+    };
+    unsafe { call::<S>(c, "fmi2GetRealStatus", masks::GET_STATUS, body) }
 }
 
 /// # Safety
 /// `c` as in [`call`].
-pub unsafe fn get_integer_status<S: Slave>(c: fmi2Component, _kind: c_int, _value: *mut c_int) -> fmi2Status {
+pub unsafe fn get_integer_status<S: Slave>(c: fmi2Component, kind: c_int, _value: *mut c_int) -> fmi2Status {
     unsafe {
-        call::<S>(c, "fmi2GetIntegerStatus", masks::GET_STATUS, |_| unsupported("fmi2GetIntegerStatus"))
+        call::<S>(c, "fmi2GetIntegerStatus", masks::GET_STATUS, |_| {
+            no_such_status("fmi2GetIntegerStatus", kind)
+        })
     }
 }
 
@@ -416,26 +429,32 @@ pub unsafe fn get_boolean_status<S: Slave>(
     kind: c_int,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
-    unsafe {
-        call::<S>(c, "fmi2GetBooleanStatus", masks::GET_STATUS, |instance| {
-            if kind != FMI2_TERMINATED || value.is_null() {
-                return unsupported("fmi2GetBooleanStatus with this status kind");
-            }
-            // SAFETY: non-null and writable per the contract.
-            *value = if instance.terminated() { FMI2_TRUE } else { FMI2_FALSE };
-            Ok(())
-        })
-    }
+    let body = |instance: &mut Instance<S>| {
+        if kind != FMI2_TERMINATED {
+            return no_such_status("fmi2GetBooleanStatus", kind);
+        }
+        if value.is_null() {
+            return Err(error("fmi2GetBooleanStatus: value is NULL"));
+        }
+        // SAFETY: non-null, and writable per this function's contract.
+        unsafe { *value = if instance.terminated() { FMI2_TRUE } else { FMI2_FALSE } };
+        Ok(())
+    };
+    unsafe { call::<S>(c, "fmi2GetBooleanStatus", masks::GET_STATUS, body) }
 }
 
 /// # Safety
 /// `c` as in [`call`].
 pub unsafe fn get_string_status<S: Slave>(
     c: fmi2Component,
-    _kind: c_int,
+    kind: c_int,
     _value: *mut fmi2String,
 ) -> fmi2Status {
-    unsafe { call::<S>(c, "fmi2GetStringStatus", masks::GET_STATUS, |_| unsupported("fmi2GetStringStatus")) }
+    unsafe {
+        call::<S>(c, "fmi2GetStringStatus", masks::GET_STATUS, |_| {
+            no_such_status("fmi2GetStringStatus", kind)
+        })
+    }
 }
 
 /// # Safety
@@ -471,18 +490,21 @@ pub unsafe fn get_directional_derivative<S: Slave>(c: fmi2Component) -> fmi2Stat
 /// fmi2GetFMUstate: reuses `*state` when it is a live state of this instance (as the standard asks).
 ///
 /// # Safety
-/// `state` must be null or point to an fmi2FMUstate.
+/// `c` as in [`call`]; `state` null or pointing to an fmi2FMUstate.
 pub unsafe fn get_fmu_state<S: Slave>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    unsafe {
-        call::<S>(c, "fmi2GetFMUstate", masks::FMU_STATE, |instance| {
-            if state.is_null() {
-                return Err(error("fmi2GetFMUstate: FMUstate is NULL"));
-            }
-            // SAFETY: non-null, points to the master's fmi2FMUstate; its value is only compared.
-            *state = instance.get_fmu_state(*state);
-            Ok(())
-        })
-    }
+    let body = |instance: &mut Instance<S>| {
+        if state.is_null() {
+            return Err(error("fmi2GetFMUstate: FMUstate is NULL"));
+        }
+        // SAFETY: non-null, the master's fmi2FMUstate per this function's contract; its value is only
+        // compared with the handles this instance owns.
+        let reuse = unsafe { *state };
+        let handle = instance.get_fmu_state(reuse);
+        // SAFETY: as above, writable.
+        unsafe { *state = handle };
+        Ok(())
+    };
+    unsafe { call::<S>(c, "fmi2GetFMUstate", masks::FMU_STATE, body) }
 }
 
 /// fmi2SetFMUstate: the handle is looked up among this instance's states before it is used.
@@ -498,100 +520,104 @@ pub unsafe fn set_fmu_state<S: Slave>(c: fmi2Component, state: fmi2FMUstate) -> 
 /// pointers are read as the master's fmi2FMUstate variable.
 ///
 /// # Safety
-/// `state` must be null, a state of this instance, or point to readable memory of pointer size.
+/// `c` as in [`call`]; `state` null, a state of this instance, or pointing to an fmi2FMUstate.
 pub unsafe fn free_fmu_state<S: Slave>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    unsafe {
-        call::<S>(c, "fmi2FreeFMUstate", masks::FMU_STATE, |instance| {
-            if state.is_null() {
-                return Ok(());
-            }
-            if instance.is_fmu_state(state as *const c_void) {
-                return instance.free_fmu_state(state as *const c_void);
-            }
-            // SAFETY: not one of ours, so per the contract the master's fmi2FMUstate variable.
-            let handle = *state;
-            if handle.is_null() {
-                return Ok(());
-            }
-            instance.free_fmu_state(handle)?;
-            // SAFETY: as above, writable.
-            *state = std::ptr::null_mut();
-            Ok(())
-        })
-    }
+    let body = |instance: &mut Instance<S>| {
+        if state.is_null() {
+            return Ok(());
+        }
+        if instance.is_fmu_state(state as *const c_void) {
+            return instance.free_fmu_state(state as *const c_void);
+        }
+        // SAFETY: not one of this instance's states, so the master's fmi2FMUstate variable per this
+        // function's contract.
+        let handle = unsafe { *state };
+        if handle.is_null() {
+            return Ok(());
+        }
+        instance.free_fmu_state(handle)?;
+        // SAFETY: as above, writable.
+        unsafe { *state = std::ptr::null_mut() };
+        Ok(())
+    };
+    unsafe { call::<S>(c, "fmi2FreeFMUstate", masks::FMU_STATE, body) }
 }
 
 /// # Safety
-/// `size` must be null or writable.
+/// `c` as in [`call`]; `size` null or writable; `state` is only compared as an address.
 pub unsafe fn serialized_fmu_state_size<S: Slave>(
     c: fmi2Component,
     state: fmi2FMUstate,
     size: *mut usize,
 ) -> fmi2Status {
-    unsafe {
-        call::<S>(c, "fmi2SerializedFMUstateSize", masks::FMU_STATE, |instance| {
-            if size.is_null() {
-                return Err(error("fmi2SerializedFMUstateSize: size is NULL"));
-            }
-            let bytes = instance
-                .serialize_fmu_state(state)
-                .map_err(|p| error(format!("fmi2SerializedFMUstateSize: {}", p.message)))?;
-            // SAFETY: non-null and writable per the contract.
-            *size = bytes.len();
-            Ok(())
-        })
-    }
+    let body = |instance: &mut Instance<S>| {
+        if size.is_null() {
+            return Err(error("fmi2SerializedFMUstateSize: size is NULL"));
+        }
+        let bytes = instance
+            .serialize_fmu_state(state)
+            .map_err(|p| error(format!("fmi2SerializedFMUstateSize: {}", p.message)))?;
+        // SAFETY: non-null, and writable per this function's contract.
+        unsafe { *size = bytes.len() };
+        Ok(())
+    };
+    unsafe { call::<S>(c, "fmi2SerializedFMUstateSize", masks::FMU_STATE, body) }
 }
 
 /// # Safety
-/// `bytes` must be null or writable for `size` bytes.
+/// `c` as in [`call`]; `bytes` null or writable for `size` bytes; `state` is only compared as an
+/// address.
 pub unsafe fn serialize_fmu_state<S: Slave>(
     c: fmi2Component,
     state: fmi2FMUstate,
     bytes: *mut fmi2Byte,
     size: usize,
 ) -> fmi2Status {
-    unsafe {
-        call::<S>(c, "fmi2SerializeFMUstate", masks::FMU_STATE, |instance| {
-            if bytes.is_null() {
-                return Err(error("fmi2SerializeFMUstate: NULL buffer"));
-            }
-            let data = instance
-                .serialize_fmu_state(state)
-                .map_err(|p| error(format!("fmi2SerializeFMUstate: {}", p.message)))?;
-            if data.len() != size {
-                return Err(error(format!(
-                    "fmi2SerializeFMUstate: buffer of {size} bytes, the state has {}",
-                    data.len()
-                )));
-            }
-            // SAFETY: `bytes` is writable for `size` = data.len() bytes, and does not overlap our Vec.
-            std::ptr::copy_nonoverlapping(data.as_ptr() as *const c_char, bytes, size);
-            Ok(())
-        })
-    }
+    let body = |instance: &mut Instance<S>| {
+        if bytes.is_null() {
+            return Err(error("fmi2SerializeFMUstate: NULL buffer"));
+        }
+        let data = instance
+            .serialize_fmu_state(state)
+            .map_err(|p| error(format!("fmi2SerializeFMUstate: {}", p.message)))?;
+        if data.len() != size {
+            return Err(error(format!(
+                "fmi2SerializeFMUstate: buffer of {size} bytes, the state has {}",
+                data.len()
+            )));
+        }
+        // SAFETY: `bytes` is writable for `size` = data.len() bytes per this function's contract, and
+        // cannot overlap the Vec just allocated.
+        unsafe { std::ptr::copy_nonoverlapping(data.as_ptr() as *const c_char, bytes, size) };
+        Ok(())
+    };
+    unsafe { call::<S>(c, "fmi2SerializeFMUstate", masks::FMU_STATE, body) }
 }
 
 /// # Safety
-/// `bytes` must be readable for `size` bytes; `state` null or pointing to an fmi2FMUstate.
+/// `c` as in [`call`]; `bytes` null or readable for `size` bytes; `state` null or pointing to an
+/// fmi2FMUstate.
 pub unsafe fn deserialize_fmu_state<S: Slave>(
     c: fmi2Component,
     bytes: *const fmi2Byte,
     size: usize,
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    unsafe {
-        call::<S>(c, "fmi2DeSerializeFMUstate", masks::FMU_STATE, |instance| {
-            if bytes.is_null() || state.is_null() {
-                return Err(error("fmi2DeSerializeFMUstate: NULL argument"));
-            }
-            // SAFETY: readable for `size` bytes per the contract.
-            let data = std::slice::from_raw_parts(bytes as *const u8, size);
-            // SAFETY: `state` points to the master's fmi2FMUstate; its value is only compared.
-            *state = instance.deserialize_fmu_state(data, *state)?;
-            Ok(())
-        })
-    }
+    let body = |instance: &mut Instance<S>| {
+        if bytes.is_null() || state.is_null() {
+            return Err(error("fmi2DeSerializeFMUstate: NULL argument"));
+        }
+        // SAFETY: non-null and readable for `size` bytes per this function's contract.
+        let data = unsafe { std::slice::from_raw_parts(bytes as *const u8, size) };
+        // SAFETY: non-null, the master's fmi2FMUstate; its value is only compared with the handles
+        // this instance owns.
+        let reuse = unsafe { *state };
+        let handle = instance.deserialize_fmu_state(data, reuse)?;
+        // SAFETY: as above, writable.
+        unsafe { *state = handle };
+        Ok(())
+    };
+    unsafe { call::<S>(c, "fmi2DeSerializeFMUstate", masks::FMU_STATE, body) }
 }
 
 /// Exports the 34 FMI 2.0 co-simulation functions for the [`Slave`] type given.

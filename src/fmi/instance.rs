@@ -9,8 +9,9 @@
 //! - fmi2Error (from any function) moves the instance to the Error state, from which only
 //!   fmi2Reset, fmi2SetFMUstate, fmi2FreeInstance and the getters help (fmi2Terminate there returns
 //!   fmi2Error quietly, for the masters that call it anyway);
-//! - fmi2Discard comes only from fmi2DoStep, when the model cannot go on: the instance is then in
-//!   StepFailed with fmi2Terminated true and fmi2LastSuccessfulTime where the model stopped;
+//! - fmi2Discard comes from fmi2DoStep, when the model cannot go on (the instance is then in
+//!   StepFailed with fmi2Terminated true and fmi2LastSuccessfulTime where the model stopped), and
+//!   from the status getters asked for a status the FMU does not keep (the state unchanged);
 //! - a panic is caught and moves the instance to Fatal (only fmi2FreeInstance is left).
 //!
 //! Every problem's message goes to the master's logger. The asynchronous states of the standard
@@ -75,6 +76,11 @@ pub mod masks {
     /// Only in StepInProgress, which a synchronous step never leaves the instance in.
     pub const CANCEL_STEP: Mask = 0;
     pub const GET_STATUS: Mask = mask(&[StepComplete, StepFailed, Terminated]);
+}
+
+/// Whether `time` is past the stop time, beyond round-off.
+fn past_stop(time: f64, stop: f64) -> bool {
+    time > stop * (1.0 + 1e-12) + 1e-12
 }
 
 /// Why a call did not return fmi2OK: its status and the message for the master's logger.
@@ -295,14 +301,20 @@ impl<S: Slave> Instance<S> {
             return Err(error(format!("fmi2DoStep: the step size must be positive and finite, got {step}")));
         }
         if let Some(stop) = self.stop_time
-            && current + step > stop * (1.0 + 1e-12) + 1e-12
+            && past_stop(current + step, stop)
         {
             return Err(error(format!(
                 "fmi2DoStep: t + h = {} is past the stop time {stop}",
                 current + step
             )));
         }
-        match self.slave.do_step(&self.values, self.time, step, &mut self.logger) {
+        if current + step == current {
+            return Err(error(format!(
+                "fmi2DoStep: the step size {step} is below the resolution of the clock at t = {current}"
+            )));
+        }
+        // The model steps from the master's communication point, so that both clocks end at tc + h.
+        match self.slave.do_step(&self.values, current, step, &mut self.logger) {
             Ok(()) => {
                 // t = tc + h, not an accumulated sum.
                 self.time = current + step;
@@ -348,21 +360,41 @@ impl<S: Slave> Instance<S> {
         }
     }
 
-    /// The clock and values of a saved state, checked by the rules that setting them obeys.
+    /// The clock, instance state and values of a saved state, checked: the values by the rules
+    /// that setting them obeys, the instance state against the model's (a state before
+    /// initialization has no model, a stepping one has; a failed or terminated one is terminated).
     fn checked_values(saved: &SavedState<S::State>) -> Result<Values, String> {
         if !saved.time.is_finite()
             || !saved.start_time.is_finite()
             || saved.stop_time.is_some_and(|stop| !stop.is_finite() || stop < saved.start_time)
             || saved.time < saved.start_time
-            || saved.stop_time.is_some_and(|stop| saved.time > stop * (1.0 + 1e-12) + 1e-12)
+            || saved.stop_time.is_some_and(|stop| past_stop(saved.time, stop))
         {
             return Err(format!(
                 "the saved clock is not valid (time {}, start {}, stop {:?})",
                 saved.time, saved.start_time, saved.stop_time
             ));
         }
-        if saved.state == State::Fatal {
-            return Err("the saved instance state is Fatal".into());
+        let started = S::started(&saved.model);
+        let consistent = match saved.state {
+            State::Instantiated | State::InitializationMode => {
+                !started && !saved.terminated && saved.time == saved.start_time
+            }
+            State::StepComplete => started && !saved.terminated,
+            State::StepFailed | State::Terminated => started && saved.terminated,
+            State::Error => true,
+            State::Fatal => false,
+        };
+        if !consistent {
+            return Err(format!(
+                "the saved instance state {:?} does not fit the rest of the state (model {}, terminated {}, time {} \
+                 from {})",
+                saved.state,
+                if started { "started" } else { "not started" },
+                saved.terminated,
+                saved.time,
+                saved.start_time
+            ));
         }
         Values::restored(S::variables(), saved.values.clone(), S::check)
     }
@@ -374,8 +406,9 @@ impl<S: Slave> Instance<S> {
         self.fmu_states.store(reuse, saved)
     }
 
-    /// fmi2SetFMUstate. All or nothing: a state that does not pass its checks leaves the instance as
-    /// it was.
+    /// fmi2SetFMUstate. All or nothing: a state that does not pass its checks leaves the model, the
+    /// values and the clock as they were (and, by the error policy, the instance in the Error state,
+    /// from which a good state or fmi2Reset recovers it).
     pub fn set_fmu_state(&mut self, handle: *const c_void) -> Outcome {
         let saved = self
             .fmu_states
@@ -424,8 +457,8 @@ impl<S: Slave> Instance<S> {
     }
 
     /// fmi2DeSerializeFMUstate: into `reuse` when it is a live state of this instance, else a new
-    /// one; returns its handle. The clock and values are checked here already; the model's state
-    /// when it is restored.
+    /// one; returns its handle. The clock, instance state and values are checked here already; the
+    /// model's state when it is restored.
     pub fn deserialize_fmu_state(&mut self, bytes: &[u8], reuse: *const c_void) -> Outcome<*mut c_void> {
         let fail = |m: String| error(format!("fmi2DeSerializeFMUstate: {m}"));
         let saved: SavedState<S::State> = fmu_states::deserialize(bytes).map_err(fail)?;

@@ -4,7 +4,10 @@
 //! The hook is process-wide but acts only on the thread of an FMI call while the call runs
 //! ([`capture_panics`]); any other panic (a Rust host's own) goes to the hook that was there before.
 //! Its thread-local state is plain data without a destructor, so it registers nothing that would keep
-//! the library mapped after dlclose.
+//! the library mapped after dlclose. "Process-wide" means the std this library is linked with: the
+//! cdylib carries its own, whose hook goes away with it. A Rust host that links std dynamically
+//! (`-C prefer-dynamic`) and shares it with the FMU would keep this hook after the FMU is unloaded,
+//! so such a host must not unload the FMU while it may still panic.
 
 use super::types::{Status, fmi2CallbackFunctions};
 use super::{Log, LogCategory};
@@ -15,6 +18,7 @@ use std::panic::PanicHookInfo;
 use std::sync::OnceLock;
 
 /// The master's logger, behind [`Log`].
+#[derive(Clone)]
 pub struct Logger {
     instance_name: CString,
     callbacks: fmi2CallbackFunctions,

@@ -141,6 +141,9 @@ pub trait Slave: Sized + Send {
 
     fn save(&self) -> Self::State;
 
+    /// Whether a saved state is one of a started model (saved after fmi2ExitInitializationMode).
+    fn started(state: &Self::State) -> bool;
+
     /// Restores a saved state that came with `values` at `time` (both already checked). All or
     /// nothing: on an error the model is as it was.
     fn restore(

@@ -20,6 +20,7 @@ use crate::config::{RotorConfig, RotorId, limits};
 use crate::fmi::values::{Value, Values};
 use crate::fmi::variables::{Causality, Unit, ValueRef, Variable};
 use crate::fmi::{Log, LogCategory, ModelInfo, Slave, StepFailure};
+use crate::model::rub::RubResponse;
 use runtime::{Dynamics, Runtime};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -185,30 +186,35 @@ impl Slave for RotorSlave {
             return self.parameter_in_use(vr);
         }
         let runtime = self.runtime();
-        let rub = runtime.map(|r| r.dynamics.rub).unwrap_or_default();
+        let rub = runtime.and_then(|r| r.rub());
+        let rub_real = |f: fn(&RubResponse) -> f64| Some(Value::Real(rub.map_or(0.0, f)));
         let real = |v: f64| Some(Value::Real(v));
         match vr {
             v if (NODE_OUTPUTS..NODE_OUTPUTS + 18).contains(&v) => {
                 let k = (v - NODE_OUTPUTS) as usize;
                 real(runtime.map_or(0.0, |r| r.node_output(k / 3, k % 3)))
             }
-            RUB_NORMAL_FORCE => real(rub.normal_force_n),
-            RUB_FRICTION_FORCE => real(rub.friction_force_n),
-            RUB_LPR_TORQUE => real(rub.lpr_torque_n_m),
-            RUB_HPR_TORQUE => real(rub.hpr_torque_n_m),
-            RUB_PENETRATION => real(rub.penetration_m),
-            RUB_RADIAL_DISPLACEMENT => real(rub.radial_displacement_m),
+            RUB_NORMAL_FORCE => rub_real(|r| r.normal_force_n),
+            RUB_FRICTION_FORCE => rub_real(|r| r.friction_force_n),
+            RUB_LPR_TORQUE => rub_real(|r| r.torque_on_lpr_n_m),
+            RUB_HPR_TORQUE => rub_real(|r| r.torque_on_hpr_n_m),
+            RUB_PENETRATION => rub_real(|r| r.penetration_m),
+            RUB_RADIAL_DISPLACEMENT => rub_real(|r| r.radial_displacement_m),
             LPR_ANGLE => real(runtime.map_or(0.0, |r| r.angle_rad(RotorId::Lpr))),
             HPR_ANGLE => real(runtime.map_or(0.0, |r| r.angle_rad(RotorId::Hpr))),
             RUB_STATE => Some(Value::Integer(runtime.map_or(0, |r| r.rub_state(values.real(RUB_WINDOW))))),
             NEWTON_ITERATIONS => Some(Value::Integer(runtime.map_or(0, |r| r.dynamics.newton_iterations))),
-            RUB_CONTACT => Some(Value::Boolean(rub.in_contact)),
+            RUB_CONTACT => Some(Value::Boolean(rub.is_some_and(|r| r.in_contact))),
             _ => None,
         }
     }
 
     fn save(&self) -> Option<Dynamics> {
         self.runtime().map(|r| r.dynamics.clone())
+    }
+
+    fn started(state: &Option<Dynamics>) -> bool {
+        state.is_some()
     }
 
     /// All or nothing: on an error the instance keeps its model.

@@ -10,6 +10,7 @@
 use super::variables::WATCHED;
 use crate::config::{RotorConfig, RotorId};
 use crate::fmi::{Log, LogCategory};
+use crate::model::rub::RubResponse;
 use crate::model::{Dof, Model};
 use crate::solve::newmark::{Newmark, NewmarkSettings, State, StepError};
 use serde::{Deserialize, Serialize};
@@ -17,23 +18,11 @@ use serde::{Deserialize, Serialize};
 /// How many times a failing substep is halved before the simulation ends (down to 1/16 of it).
 pub const MAX_HALVINGS: u32 = 4;
 
-/// The rub quantities reported as outputs, from the last internal step.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-pub struct RubOutputs {
-    pub normal_force_n: f64,
-    pub friction_force_n: f64,
-    pub lpr_torque_n_m: f64,
-    pub hpr_torque_n_m: f64,
-    pub penetration_m: f64,
-    pub radial_displacement_m: f64,
-    pub in_contact: bool,
-}
-
-/// What evolves once the model is built; the model's part of a saved FMU state.
+/// What evolves once the model is built; the model's part of a saved FMU state. (The rub's
+/// outputs are not part of it: they are the forces at the state, evaluated again on restore.)
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Dynamics {
     pub state: State,
-    pub rub: RubOutputs,
     /// Time of the last internal step in contact (−∞ before the first) and out of contact, s.
     pub last_contact_s: f64,
     pub last_gap_s: f64,
@@ -44,7 +33,6 @@ impl Dynamics {
     /// Whether every number is finite where it must be (a restored state may come from anywhere).
     fn is_sound(&self) -> bool {
         let s = &self.state;
-        let r = &self.rub;
         let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
         s.time_s.is_finite()
             && finite(&s.q)
@@ -57,19 +45,19 @@ impl Dynamics {
             && finite(&s.nonlinear_forces)
             && finite(&s.newton_jacobian)
             && s.force_history.iter().all(|(_, forces)| finite(forces))
-            && finite(&[
-                r.normal_force_n,
-                r.friction_force_n,
-                r.lpr_torque_n_m,
-                r.hpr_torque_n_m,
-                r.penetration_m,
-                r.radial_displacement_m,
-            ])
             && !self.last_contact_s.is_nan()
             && self.last_contact_s < f64::INFINITY
             && self.last_gap_s.is_finite()
             && self.newton_iterations >= 0
     }
+}
+
+/// The internal steps of a communication step that failed and were retried in halves.
+#[derive(Default)]
+struct Retried {
+    count: usize,
+    /// Why the first one failed.
+    first: Option<String>,
 }
 
 /// Why a communication step stopped short.
@@ -121,7 +109,6 @@ impl Runtime {
             watched,
             dynamics: Dynamics {
                 state,
-                rub: RubOutputs::default(),
                 last_contact_s: f64::NEG_INFINITY,
                 last_gap_s: time_s,
                 newton_iterations: 0,
@@ -143,7 +130,7 @@ impl Runtime {
     }
 
     /// Takes `dynamics` as the state, if it fits this model, every number in it is finite, and it lies
-    /// where the model holds (see [`Self::check_validity`]).
+    /// where the model holds (by the rule every step obeys: [`Newmark::evaluate_at`]).
     pub fn adopt(&mut self, dynamics: &Dynamics) -> Result<(), String> {
         self.newmark.check_state(&dynamics.state)?;
         if !dynamics.is_sound() {
@@ -156,50 +143,15 @@ impl Runtime {
                 dynamics.last_contact_s, dynamics.last_gap_s
             ));
         }
-        self.check_validity(&dynamics.state.q)?;
+        if dynamics.newton_iterations > self.config.integrator.newton_max_iterations as i32 {
+            return Err(format!(
+                "the saved Newton iteration count {} is beyond the limit",
+                dynamics.newton_iterations
+            ));
+        }
+        // The outputs are the forces at the restored state.
+        self.newmark.evaluate_at(&dynamics.state).map_err(|e| e.to_string())?;
         self.dynamics = dynamics.clone();
-        Ok(())
-    }
-
-    /// Whether displacements `q` lie where the model holds: the rub penetration within the contact
-    /// law's limit (the rule every step obeys), lateral displacements below a tenth of the shortest
-    /// rotor's length and bending rotations below 0.1 rad (the small-deflection beam model).
-    fn check_validity(&self, q: &[f64]) -> Result<(), String> {
-        let coordinates = self.newmark.coordinates();
-        let value =
-            |node: usize, dof: Dof| self.model.free_dof(node, dof).map_or(0.0, |i| coordinates.value(q, i));
-        if let Some(rub) = &self.model.rub {
-            let d = [Dof::X, Dof::Y].map(|dof| value(rub.lpr_node, dof) - value(rub.hpr_node, dof));
-            let penetration = d[0].hypot(d[1]) - rub.law.contact.clearance_m;
-            if penetration > rub.law.penetration_limit_m {
-                return Err(format!(
-                    "its rub penetration {penetration:.3e} m is beyond the {:.3e} m the contact law holds to",
-                    rub.law.penetration_limit_m
-                ));
-            }
-        }
-        let shortest_rotor_m = self
-            .model
-            .rotors
-            .iter()
-            .map(|r| self.model.nodes[r.nodes().end - 1].z_m - self.model.nodes[r.first_node].z_m)
-            .fold(f64::INFINITY, f64::min);
-        for node in 0..self.model.nodes.len() {
-            // The twist is not bounded: a rotor with a free drive turns away from Θ at will.
-            for dof in [Dof::X, Dof::Y, Dof::ThetaX, Dof::ThetaY] {
-                let (x, limit, what) = match dof {
-                    Dof::X | Dof::Y => (value(node, dof), 0.1 * shortest_rotor_m, "m"),
-                    _ => (value(node, dof), 0.1, "rad"),
-                };
-                if x.abs() > limit {
-                    return Err(format!(
-                        "{dof:?} of node {} is {x:.3e} {what}, beyond the small deflections of the beam model \
-                         ({limit:.3e} {what})",
-                        self.model.nodes[node].label()
-                    ));
-                }
-            }
-        }
         Ok(())
     }
 
@@ -225,8 +177,9 @@ impl Runtime {
         }
     }
 
-    /// Advances from `time_s` by `step_s` in `substeps` equal substeps at the constant `speeds`.
-    /// On an error the state is where the last successful internal step left it.
+    /// Advances from `time_s` by `step_s` in `substeps` equal substeps at the constant `speeds`,
+    /// ending exactly at `time_s + step_s`. On an error the state and the outputs are where the last
+    /// successful internal step left them.
     pub fn advance(
         &mut self,
         time_s: f64,
@@ -248,44 +201,72 @@ impl Runtime {
             }
         }
         let h = step_s / substeps as f64;
+        // Once a substep needed shorter pieces, the rest of this communication step takes them from
+        // the start (each change of length costs a factorisation).
+        let mut depth = 0;
+        let mut retried = Retried::default();
         for k in 1..=substeps {
-            self.substep(h, speeds, 0, log)?;
-            // The substep times are t + k h, not a running sum.
-            self.dynamics.state.time_s = time_s + step_s * k as f64 / substeps as f64;
+            let pieces = 1u32 << depth;
+            let mut needed = depth;
+            for _ in 0..pieces {
+                match self.piece(h / f64::from(pieces), speeds, depth, &mut retried) {
+                    Ok(d) => needed = needed.max(d),
+                    Err(stopped) => {
+                        self.record_rub();
+                        return Err(stopped);
+                    }
+                }
+            }
+            depth = needed;
+            // The substep times are t + k h, not a running sum, and the last is exactly t + step.
+            self.dynamics.state.time_s =
+                if k == substeps { time_s + step_s } else { time_s + step_s * k as f64 / substeps as f64 };
+            self.record_rub();
+        }
+        if let Some(first) = retried.first {
+            log.log(
+                LogCategory::Warning,
+                &format!(
+                    "{} internal steps between t = {time_s} s and {} s failed and were retried in halves (the \
+                     first: {first}); the rest of the communication step took pieces of {:.3e} s (1/{} of the \
+                     internal step)",
+                    retried.count,
+                    time_s + step_s,
+                    h / f64::from(1u32 << depth),
+                    1u32 << depth
+                ),
+            );
         }
         Ok(())
     }
 
-    /// One internal step of `h`, halved where it fails (`depth` halvings so far).
-    fn substep(&mut self, h: f64, speeds: [f64; 2], depth: u32, log: &mut dyn Log) -> Result<(), Stopped> {
+    /// One internal step of `h` at `depth` halvings, halved again where it fails; returns the
+    /// deepest level it needed and notes the failed attempts in `retried`.
+    fn piece(&mut self, h: f64, speeds: [f64; 2], depth: u32, retried: &mut Retried) -> Result<u32, Stopped> {
         match self.newmark.step(&mut self.dynamics.state, h, speeds) {
             Ok(report) => {
                 self.dynamics.newton_iterations = report.iterations as i32;
-                self.record_rub();
-                Ok(())
+                Ok(depth)
             }
             Err(e) if e.is_numerical() && depth < MAX_HALVINGS => {
-                if depth == 0 {
-                    log.log(
-                        LogCategory::Events,
-                        &format!("{e}; retrying the internal step of {h:.3e} s in shorter pieces"),
-                    );
-                }
-                self.substep(h / 2.0, speeds, depth + 1, log)?;
-                self.substep(h / 2.0, speeds, depth + 1, log)
+                retried.count += 1;
+                retried.first.get_or_insert_with(|| e.to_string());
+                let first = self.piece(h / 2.0, speeds, depth + 1, retried)?;
+                let second = self.piece(h / 2.0, speeds, depth + 1, retried)?;
+                Ok(first.max(second))
             }
             Err(e) => Err(Stopped { reason: self.explain(&e, h) }),
         }
     }
 
-    /// What happened, and what to change, after the internal step failed down to pieces of `h`.
+    /// What happened, and what to change, after a piece of `h`, the shortest tried, failed.
     fn explain(&self, error: &StepError, h: f64) -> String {
         let speeds = self.dynamics.state.rotors.speed_rad_s;
         let rub = &self.config.rub;
         let cause = match error {
             StepError::InvalidStep { .. } => return format!("{error}; this is a bug, please report it"),
-            StepError::BeyondContactLaw { .. } => format!(
-                "the rub drove the seal deeper than its contact law holds: the speeds ({:.1}, {:.1} rad/s), the \
+            StepError::BeyondContactLaw { .. } | StepError::BeyondSmallDeflections { .. } => format!(
+                "the response left what the model holds: the speeds ({:.1}, {:.1} rad/s), the \
                  unbalances or the friction coefficient ({}) are beyond what this rotor can run at",
                 speeds[0], speeds[1], rub.friction_coefficient
             ),
@@ -296,23 +277,21 @@ impl Runtime {
             ),
         };
         format!(
-            "{error}; it failed at every internal step down to {h:.3e} s, so a smaller time_step will not help: {cause}"
+            "{error}; it failed even in pieces of {h:.3e} s, 1/{} of the internal step, so a smaller time_step \
+             will not help: {cause}",
+            1u32 << MAX_HALVINGS
         )
     }
 
-    /// The rub outputs and contact times of the state just reached.
+    /// The rub (forces, penetration, contact) at the state reached.
+    pub fn rub(&self) -> Option<&RubResponse> {
+        self.newmark.forces().rub.as_ref()
+    }
+
+    /// The contact times of the state just reached.
     fn record_rub(&mut self) {
         let d = &mut self.dynamics;
         if let Some(rub) = &self.newmark.forces().rub {
-            d.rub = RubOutputs {
-                normal_force_n: rub.normal_force_n,
-                friction_force_n: rub.friction_force_n,
-                lpr_torque_n_m: rub.torque_on_lpr_n_m,
-                hpr_torque_n_m: rub.torque_on_hpr_n_m,
-                penetration_m: rub.penetration_m,
-                radial_displacement_m: rub.radial_displacement_m,
-                in_contact: rub.in_contact,
-            };
             if rub.in_contact {
                 d.last_contact_s = d.state.time_s;
             } else {

@@ -51,12 +51,21 @@ pub const WATCHED: [&str; 6] = ["D1", "D2", "D3", "D4", "rub_lpr", "rub_hpr"];
 /// The default LPR speed: 5600 rpm (continuous rub on the default rotor), rad/s.
 pub const DEFAULT_LPR_SPEED: f64 = 5600.0 * std::f64::consts::PI / 30.0;
 
-/// The largest internal step, s: its default, and its range (below 1e-7 s a DoStep of the default
-/// 1e-4 s would take a thousand substeps; above 1e-3 s a step no longer resolves the contact).
+/// The largest internal step's default, s.
 pub const TIME_STEP_START_S: f64 = 2e-5;
 
-/// Steps a single fmi2DoStep may take: at most 10 million internal steps (over a minute of work on
-/// the default rotor); a longer communication step is refused, with a message.
+/// The largest internal step's range, s: below 1e-7 s a communication step of the default 1e-4 s
+/// would take a thousand substeps; above 1e-3 s a step no longer resolves the contact.
+pub const TIME_STEP_MIN_S: f64 = 1e-7;
+pub const TIME_STEP_MAX_S: f64 = 1e-3;
+
+/// The rub_window's default and range, s.
+pub const RUB_WINDOW_START_S: f64 = 0.05;
+pub const RUB_WINDOW_MIN_S: f64 = 1e-5;
+pub const RUB_WINDOW_MAX_S: f64 = 10.0;
+
+/// The internal steps a single fmi2DoStep may take: ten million, minutes of work even on the default
+/// rotor; a longer communication step is refused, with a message.
 pub const MAX_SUBSTEPS: f64 = 1e7;
 
 /// What a parameter stands for.
@@ -298,29 +307,29 @@ fn entries() -> [Entry; VARIABLE_COUNT] {
             rotor,
             0,
             "unbalance_D1",
-            "lpr.disks[D1].unbalance_kg_m",
-            "Unbalance m·e of D1 (rotor file: lpr.disks[D1].unbalance_kg_m)",
+            "disks[D1].unbalance_kg_m",
+            "Unbalance m·e of D1 (rotor file: disks[D1].unbalance_kg_m, the disk named D1 on either rotor)",
         ),
         unbalance(
             rotor,
             1,
             "unbalance_D2",
-            "hpr.disks[D2].unbalance_kg_m",
-            "Unbalance m·e of D2 (rotor file: hpr.disks[D2].unbalance_kg_m)",
+            "disks[D2].unbalance_kg_m",
+            "Unbalance m·e of D2 (rotor file: disks[D2].unbalance_kg_m, the disk named D2 on either rotor)",
         ),
         unbalance(
             rotor,
             2,
             "unbalance_D3",
-            "hpr.disks[D3].unbalance_kg_m",
-            "Unbalance m·e of D3 (rotor file: hpr.disks[D3].unbalance_kg_m)",
+            "disks[D3].unbalance_kg_m",
+            "Unbalance m·e of D3 (rotor file: disks[D3].unbalance_kg_m, the disk named D3 on either rotor)",
         ),
         unbalance(
             rotor,
             3,
             "unbalance_D4",
-            "lpr.disks[D4].unbalance_kg_m",
-            "Unbalance m·e of D4 (rotor file: lpr.disks[D4].unbalance_kg_m)",
+            "disks[D4].unbalance_kg_m",
+            "Unbalance m·e of D4 (rotor file: disks[D4].unbalance_kg_m, the disk named D4 on either rotor)",
         ),
         key_parameter(
             rotor,
@@ -339,8 +348,8 @@ fn entries() -> [Entry; VARIABLE_COUNT] {
                 start: Some(TIME_STEP_START_S),
                 unit: Some("s"),
                 display_unit: None,
-                min: Some(1e-7),
-                max: Some(1e-3),
+                min: Some(TIME_STEP_MIN_S),
+                max: Some(TIME_STEP_MAX_S),
             },
         ),
         key_parameter(
@@ -364,11 +373,11 @@ fn entries() -> [Entry; VARIABLE_COUNT] {
             RUB_WINDOW,
             "Window over which rub_state judges the rub type",
             Kind::Real {
-                start: Some(0.05),
+                start: Some(RUB_WINDOW_START_S),
                 unit: Some("s"),
                 display_unit: None,
-                min: Some(1e-5),
-                max: Some(10.0),
+                min: Some(RUB_WINDOW_MIN_S),
+                max: Some(RUB_WINDOW_MAX_S),
             },
         ),
         key_parameter(
@@ -503,3 +512,35 @@ pub static UNITS: [Unit; 9] = [
     Unit { name: "s", base: &[("s", 1)], display: &[] },
     Unit { name: "Hz", base: &[("s", -1)], display: &[] },
 ];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::ReductionMethod;
+
+    #[test]
+    fn every_binding_names_a_value_the_rotor_file_takes() {
+        let rotor = RotorConfig::default_rotor();
+        for entry in ENTRIES.iter() {
+            match entry.binding {
+                Binding::Key(key) => {
+                    let value = rotor.value_at(key).unwrap();
+                    rotor.with_values([(key, value)]).unwrap();
+                }
+                Binding::Choice { key, when_true, when_false } => {
+                    let method = |text: &str| {
+                        rotor
+                            .with_values([(key, toml::Value::String(text.into()))])
+                            .unwrap()
+                            .integrator
+                            .reduction
+                    };
+                    assert_eq!(key, "integrator.reduction");
+                    assert_eq!(method(when_true), ReductionMethod::CraigBampton);
+                    assert_eq!(method(when_false), ReductionMethod::Full);
+                }
+                Binding::Own => {}
+            }
+        }
+    }
+}

@@ -195,6 +195,16 @@ impl NonlinearForces {
         self.rub.as_ref().map(|e| [e.lpr[0], e.lpr[1], e.lpr[2], e.hpr[0], e.hpr[1], e.hpr[2]])
     }
 
+    /// The positions in S of the lateral displacements x and y of every site (rub nodes and disks).
+    pub fn lateral_slots(&self) -> Vec<usize> {
+        let rub = self.rub.iter().flat_map(|e| [e.lpr, e.hpr]);
+        let disks = self.unbalances.iter().map(|e| e.slots);
+        let mut slots: Vec<usize> = rub.chain(disks).flat_map(|[x, y, _]| [x, y]).flatten().collect();
+        slots.sort_unstable();
+        slots.dedup();
+        slots
+    }
+
     /// For each DOF of S, the DOFs of S its force may depend on (the Jacobians' sparsity pattern).
     pub fn pattern(&self) -> Vec<Vec<usize>> {
         let mut pattern = vec![Vec::new(); self.dofs.len()];

@@ -158,6 +158,12 @@ pub enum StepError {
     SingularMatrix {
         time_s: f64,
     },
+    /// A rub node or a disk moved farther than the small deflections of the beam model.
+    BeyondSmallDeflections {
+        time_s: f64,
+        displacement_m: f64,
+        limit_m: f64,
+    },
     /// The rub penetrated deeper than its contact law holds: the response has left the model.
     BeyondContactLaw {
         time_s: f64,
@@ -191,6 +197,12 @@ impl fmt::Display for StepError {
             StepError::SingularMatrix { time_s } => {
                 write!(f, "the iteration matrix is singular at t = {time_s} s")
             }
+            StepError::BeyondSmallDeflections { time_s, displacement_m, limit_m } => write!(
+                f,
+                "at t = {time_s} s a rub node or a disk moved {displacement_m:.3e} m off the axis, beyond the \
+                 {limit_m:.3e} m (a tenth of the shortest rotor) the small-deflection beam model holds to: the \
+                 response has left the model"
+            ),
             StepError::BeyondContactLaw { time_s, penetration_m, limit_m } => write!(
                 f,
                 "at t = {time_s} s the rub penetration reached {penetration_m:.3e} m, deeper than the \
@@ -202,6 +214,19 @@ impl fmt::Display for StepError {
 }
 
 impl std::error::Error for StepError {}
+
+/// The largest lateral displacement of a rub node or disk, as a share of the shortest rotor's length,
+/// that the small-deflection beam model is taken to hold to.
+const SMALL_DEFLECTION: f64 = 0.1;
+
+/// The length of the shortest rotor of `model`, m.
+fn shortest_rotor_m(model: &Model) -> f64 {
+    model
+        .rotors
+        .iter()
+        .map(|r| model.nodes[r.nodes().end - 1].z_m - model.nodes[r.first_node].z_m)
+        .fold(f64::INFINITY, f64::min)
+}
 
 /// The factorised iteration matrix and Z = J⁻¹E for one (Δt, speeds).
 struct Factorization {
@@ -221,6 +246,10 @@ struct Factorization {
 /// The integrator of one model (it keeps its own band copies of the matrices, so it does not borrow
 /// the model).
 pub struct Newmark {
+    /// Positions in S of the rub nodes' and disks' x and y, and the largest displacement the
+    /// small-deflection beam model holds to there, m.
+    lateral_slots: Vec<usize>,
+    deflection_limit_m: f64,
     /// Number of coordinates: the free DOFs, or the reduced coordinates.
     dofs: usize,
     /// What the state vectors hold.
@@ -303,6 +332,7 @@ impl Newmark {
         let [mass, stiffness, damping, gyroscopic_lpr, gyroscopic_hpr] = matrices.map(band);
         let n = mass.size();
         let s = forces.dofs().len();
+        let lateral_slots = forces.lateral_slots();
         Ok(Newmark {
             dofs: n,
             coordinates,
@@ -336,6 +366,8 @@ impl Newmark {
             mass_factorization: None,
             reference_path: false,
             generations: 0,
+            lateral_slots,
+            deflection_limit_m: SMALL_DEFLECTION * shortest_rotor_m(model),
         })
     }
 
@@ -359,6 +391,7 @@ impl Newmark {
         let fits = [state.q.len(), state.v.len(), state.a.len()].iter().all(|&len| len == n)
             && state.nonlinear_forces.len() == s
             && (state.newton_jacobian.is_empty() || state.newton_jacobian.len() == s * s)
+            && state.newton_fresh_steps <= FRESH_STEPS_AFTER_A_MISS
             && state
                 .force_history
                 .iter()
@@ -391,6 +424,55 @@ impl Newmark {
     /// Forces (unbalance, rub) at the last accepted state.
     pub fn forces(&self) -> &ForceEvaluation {
         &self.evaluation
+    }
+
+    /// Whether the displacements of S and the rub forces last evaluated (in the scratch) lie where the
+    /// model holds: the rub penetration within its contact law's limit, the lateral displacements of
+    /// the rub nodes and disks within the small deflections of the beam model.
+    fn check_validity(&self, time_s: f64) -> Result<(), StepError> {
+        let sc = &self.scratch;
+        if let (Some(rub), Some(limit_m)) = (&sc.evaluation.rub, self.forces.rub_penetration_limit_m())
+            && rub.penetration_m > limit_m
+        {
+            return Err(StepError::BeyondContactLaw { time_s, penetration_m: rub.penetration_m, limit_m });
+        }
+        for &slot in &self.lateral_slots {
+            let displacement_m = sc.q_s[slot];
+            if displacement_m.abs() > self.deflection_limit_m {
+                return Err(StepError::BeyondSmallDeflections {
+                    time_s,
+                    displacement_m,
+                    limit_m: self.deflection_limit_m,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// The forces and Jacobians at `state`, into the scratch (its q_s, v_s, a_s and evaluation).
+    fn evaluate_in_scratch(&mut self, state: &State) {
+        let sc = &mut self.scratch;
+        gather(self.forces.dofs(), &state.q, &mut sc.q_s);
+        gather(self.forces.dofs(), &state.v, &mut sc.v_s);
+        gather(self.forces.dofs(), &state.a, &mut sc.a_s);
+        self.forces.evaluate(
+            &state.rotors,
+            &sc.q_s,
+            &sc.v_s,
+            &sc.a_s,
+            state.rub_approach_speed_m_s,
+            &mut sc.evaluation,
+        );
+    }
+
+    /// Evaluates the forces at `state` and checks that it lies where the model holds (the rule every
+    /// step obeys); if it does, [`Self::forces`] reports them from then on. For a state taken from
+    /// outside (a restored one), whose forces this integrator has not seen. The state is unchanged.
+    pub fn evaluate_at(&mut self, state: &State) -> Result<(), StepError> {
+        self.evaluate_in_scratch(state);
+        self.check_validity(state.time_s)?;
+        std::mem::swap(&mut self.evaluation, &mut self.scratch.evaluation);
+        Ok(())
     }
 
     /// A state at rest (q = q̇ = 0) at time `time_s`, with the rotors at the given signed speeds and
@@ -530,13 +612,8 @@ impl Newmark {
         self.factorization = Some(factorization);
         let (mut report, next_carry) = result?;
         report.refactored = refactored;
-        // The last iterate's forces are within the tolerance of the step's.
-        if let (Some(rub), Some(limit_m)) =
-            (&self.scratch.evaluation.rub, self.forces.rub_penetration_limit_m())
-            && rub.penetration_m > limit_m
-        {
-            return Err(StepError::BeyondContactLaw { time_s, penetration_m: rub.penetration_m, limit_m });
-        }
+        // The last iterate's displacements and forces are within the tolerance of the step's.
+        self.check_validity(time_s)?;
 
         // The forces of the state left behind join the history.
         state.force_history.swap(0, 1);
@@ -575,18 +652,8 @@ impl Newmark {
             std::mem::swap(&mut self.evaluation, &mut self.scratch.evaluation);
             state.nonlinear_forces.copy_from_slice(&self.scratch.force);
         } else {
-            gather(self.forces.dofs(), &state.q, &mut self.scratch.q_s);
-            gather(self.forces.dofs(), &state.v, &mut self.scratch.v_s);
-            gather(self.forces.dofs(), &state.a, &mut self.scratch.a_s);
-            let sc = &self.scratch;
-            self.forces.evaluate(
-                &state.rotors,
-                &sc.q_s,
-                &sc.v_s,
-                &sc.a_s,
-                state.rub_approach_speed_m_s,
-                &mut self.evaluation,
-            );
+            self.evaluate_in_scratch(state);
+            std::mem::swap(&mut self.evaluation, &mut self.scratch.evaluation);
             state.nonlinear_forces.clone_from(&self.evaluation.force);
         }
         state.rub_approach_speed_m_s = match &self.evaluation.rub {
@@ -847,7 +914,9 @@ impl Newmark {
                     system.lu().solve(&(&d * &y_s)).ok_or(StepError::SingularMatrix { time_s })?;
                 factorization.z.add_product(correction.as_slice(), y);
             }
-            // The same guard against a step across the friction's regularisation band.
+            // Against a step across the friction's regularisation band, as in the condensed path: here
+            // the step is shortened before it is taken (to where the slip crosses zero), there the
+            // part beyond is taken back after.
             let mut shortened = false;
             if let (Some(rub), Some(slots)) =
                 (sc.evaluation.rub.as_ref().filter(|r| r.in_contact), self.forces.rub_slots())

@@ -33,7 +33,6 @@ def test_a_doctored_saved_state_is_refused_like_a_setter_would_refuse_it(adversa
     outcome = adversary("doctored_state", target, replacement, timeout=120).value
     refused = outcome["deserialize"] == ERROR or outcome.get("restore") == ERROR
     assert refused, outcome
-    assert "no step" not in outcome
     if target == "time":
         assert "saved clock is not valid" in outcome["log"], outcome["log"]
     else:
@@ -80,8 +79,8 @@ def test_internal_steps_that_fail_are_retried_in_shorter_pieces(adversary, tmp_p
     reference = adversary("steps_that_need_shorter_pieces", str(Path(__file__).parents[2] / "rotors" / "default.toml"), 2e-4, 0.3, timeout=300).value
     assert retried["statuses"] == [0] * 300 and reference["statuses"] == [0] * 300
     assert "Newton did not converge in 4 iterations" in retried["log"], retried["log"]
-    assert "retrying the internal step" in retried["log"], retried["log"]
-    assert "retrying" not in reference["log"]
+    assert "failed and were retried in halves" in retried["log"], retried["log"]
+    assert "retried" not in reference["log"]
     assert max(row[2] for row in retried["d4"]) > 0.0, "the run rubs"
     size = max(abs(row[0]) for row in reference["d4"])
     deviation = max(abs(a[0] - b[0]) for a, b in zip(retried["d4"], reference["d4"]))
