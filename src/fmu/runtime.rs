@@ -1,11 +1,12 @@
 //! The built model of one instance: the rotor configuration in use, the model, its integrator, and
 //! the dynamics that evolve from step to step.
 //!
-//! A communication step is cut into equal substeps no longer than `time_step`. A substep in
-//! numerical trouble (Newton not converging, a singular matrix, a non-finite or diverged response)
-//! is retried as two halves, each of which may be halved again, down to 1/2^[`MAX_HALVINGS`] of it;
-//! what succeeds is kept. Where even the shortest piece fails, the simulation ends at the last
-//! piece that succeeded, with a message that says what happened and what to change.
+//! A communication step is cut into equal substeps no longer than `time_step`. A substep that fails
+//! (Newton not converging, a singular matrix, a non-finite response, or one beyond where the model
+//! holds) is retried as two halves, each of which may be halved again, down to 1/2^[`MAX_HALVINGS`]
+//! of it; what succeeds is kept, and the rest of the communication step takes the shorter pieces.
+//! Where even the shortest piece fails, the simulation ends at the last piece that succeeded, with a
+//! message that says what happened and what to change.
 
 use super::variables::WATCHED;
 use crate::config::{RotorConfig, RotorId};
