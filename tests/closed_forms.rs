@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{Shaft, pinned_ends};
+use common::{Shaft, mass_damped_pinned_shaft, pinned_ends};
 use rubsim::analysis::campbell::{CampbellSettings, campbell};
 use rubsim::analysis::critical::crossings;
 use rubsim::config::RotorId;
@@ -158,16 +158,8 @@ fn jeffcott_rotor_critical_speed() {
 fn mass_proportional_damping_gives_the_damped_oscillator_roots() {
     // C = αM keeps the undamped modes: each becomes s = −α/2 ± i ω sqrt(1 − ζ²) with ζ = α/(2ω).
     // This exercises the damped (non-Hermitian) path of the solver.
-    let shaft = Shaft::steel(2.0, 0.05, 20);
     let alpha = 20.0;
-    let undamped_config = shaft.config(&pinned_ends(21));
-    let mut damped_config = undamped_config.clone();
-    damped_config.damping.mass_proportional_1_s = alpha;
-    let undamped = Model::single_rotor(&undamped_config, RotorId::Lpr).unwrap();
-    let damped = Model::single_rotor(&damped_config, RotorId::Lpr).unwrap();
-    let reference = ModalProblem::new(&undamped, &ModalOptions::default()).unwrap().modes(0.0).unwrap();
-    let options = ModalOptions { damped: true, rub_spring_n_m: 0.0 };
-    let result = ModalProblem::new(&damped, &options).unwrap().modes(0.0).unwrap();
+    let (reference, result) = mass_damped_pinned_shaft(alpha);
     for (m, r) in result.modes.iter().zip(&reference.modes).take(8) {
         let omega = 2.0 * PI * r.frequency_hz;
         let zeta = alpha / (2.0 * omega);

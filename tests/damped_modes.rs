@@ -3,8 +3,8 @@
 
 mod common;
 
-use common::{Shaft, pinned_ends};
-use rubsim::config::{RotorConfig, RotorId};
+use common::mass_damped_pinned_shaft;
+use rubsim::config::RotorConfig;
 use rubsim::model::Model;
 use rubsim::solve::modal::{ModalOptions, ModalProblem, ModeKind};
 use std::f64::consts::PI;
@@ -15,16 +15,8 @@ fn mass_proportional_damping_beyond_critical_gives_real_roots_apart_from_the_mod
     // first bending pair (25.4 Hz) is overdamped: four real roots −α/2 ± √(α²/4 − ω_1²), no mode. The
     // others vibrate with σ = α/2, ζ = α/(2ω_k), ω_d = ω_k √(1 − ζ²), δ = 2πσ/ω_d. The second bending
     // mode (101 Hz, ζ = 0.59) is heavily damped but well inside the modes.
-    let shaft = Shaft::steel(2.0, 0.05, 20);
     let alpha = 2.0 * 2.0 * PI * 60.0;
-    let undamped_config = shaft.config(&pinned_ends(21));
-    let mut damped_config = undamped_config.clone();
-    damped_config.damping.mass_proportional_1_s = alpha;
-    let undamped = Model::single_rotor(&undamped_config, RotorId::Lpr).unwrap();
-    let damped = Model::single_rotor(&damped_config, RotorId::Lpr).unwrap();
-    let reference = ModalProblem::new(&undamped, &ModalOptions::default()).unwrap().modes(0.0).unwrap();
-    let options = ModalOptions { damped: true, rub_spring_n_m: 0.0 };
-    let result = ModalProblem::new(&damped, &options).unwrap().modes(0.0).unwrap();
+    let (reference, result) = mass_damped_pinned_shaft(alpha);
 
     let omega_1 = 2.0 * PI * reference.modes[0].frequency_hz;
     assert!(omega_1 < alpha / 2.0 && 2.0 * PI * reference.modes[2].frequency_hz > alpha / 2.0);

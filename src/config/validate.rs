@@ -32,15 +32,21 @@ impl Checker {
         }
     }
 
-    /// Finite and within the accepted range of its key ([`limits::range_of`]).
+    /// Within the accepted range of its key ([`limits::range_of`]); infinite only where the range
+    /// reaches infinity (a reduction cutoff of inf keeps every mode).
     fn bounded(&mut self, field: &str, value: f64) {
         let Some(range) = limits::range_of(field) else {
             // A key this code bounds must have a range: a missing one fails every validation.
             return self.fail(field, "no accepted range is declared for this key (a bug in rubsim)");
         };
-        if self.finite(field, value) && !range.contains(value) {
-            self.fail(field, format!("must lie in {range}, got {value}"));
+        if range.contains(value) {
+            return;
         }
+        // A non-finite value against a finite range is told so (the finite check records it).
+        if range.min.is_finite() && range.max.is_finite() && !self.finite(field, value) {
+            return;
+        }
+        self.fail(field, format!("must lie in {range}, got {value}"));
     }
 
     /// Poisson's ratio of an isotropic material lies in (−1, 0.5).
@@ -367,14 +373,5 @@ fn check_integrator(c: &mut Checker, config: &RotorConfig) {
     }
     c.bounded("integrator.newton_tolerance", integrator.newton_tolerance);
     c.bounded("integrator.newton_max_iterations", integrator.newton_max_iterations as f64);
-    let cutoff = integrator.reduction_cutoff_hz;
-    // inf is allowed: it keeps every mode.
-    if cutoff.is_nan()
-        || !limits::range_of("integrator.reduction_cutoff_hz").is_some_and(|r| r.contains(cutoff))
-    {
-        c.fail(
-            "integrator.reduction_cutoff_hz",
-            format!("must be at least 1 Hz (inf keeps every mode), got {cutoff}"),
-        );
-    }
+    c.bounded("integrator.reduction_cutoff_hz", integrator.reduction_cutoff_hz);
 }

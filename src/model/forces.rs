@@ -52,6 +52,26 @@ struct RubElement {
     hpr: SiteSlots,
 }
 
+/// The value in `x` at a position of S (0 for a constrained DOF).
+fn value(x: &[f64], slot: Option<usize>) -> f64 {
+    slot.map_or(0.0, |s| x[s])
+}
+
+impl RubElement {
+    /// The relative motion of the rub nodes at displacements `q` and rates `v` of S.
+    fn kinematics(&self, rotors: &RotorMotion, q: &[f64], v: &[f64]) -> RubKinematics {
+        let [lx, ly, lz] = self.lpr;
+        let [hx, hy, hz] = self.hpr;
+        RubKinematics {
+            displacement_m: [value(q, lx) - value(q, hx), value(q, ly) - value(q, hy)],
+            velocity_m_s: [value(v, lx) - value(v, hx), value(v, ly) - value(v, hy)],
+            twist_rate_rad_s: [value(v, lz), value(v, hz)],
+            lpr_speed_rad_s: rotors.speed(RotorId::Lpr),
+            hpr_speed_rad_s: rotors.speed(RotorId::Hpr),
+        }
+    }
+}
+
 struct UnbalanceElement {
     unbalance: Unbalance,
     rotor: RotorId,
@@ -167,21 +187,11 @@ impl NonlinearForces {
         self.visit(rotors, q, v, a, approach_speed_m_s, &mut sink)
     }
 
-    /// The rub's slip speed and its regularisation v_ε at displacements and rates of S (`None`
-    /// without a rub or with the rub nodes exactly centred).
-    pub fn rub_slip(&self, rotors: &RotorMotion, q: &[f64], v: &[f64]) -> Option<(f64, f64)> {
+    /// The rub's slip speed at displacements and rates of S (`None` without a rub or with the rub
+    /// nodes exactly centred).
+    pub fn rub_slip(&self, rotors: &RotorMotion, q: &[f64], v: &[f64]) -> Option<f64> {
         let element = self.rub.as_ref()?;
-        let value = |x: &[f64], slot: Option<usize>| slot.map_or(0.0, |s| x[s]);
-        let [lx, ly, lz] = element.lpr;
-        let [hx, hy, hz] = element.hpr;
-        let motion = RubKinematics {
-            displacement_m: [value(q, lx) - value(q, hx), value(q, ly) - value(q, hy)],
-            velocity_m_s: [value(v, lx) - value(v, hx), value(v, ly) - value(v, hy)],
-            twist_rate_rad_s: [value(v, lz), value(v, hz)],
-            lpr_speed_rad_s: rotors.speed(RotorId::Lpr),
-            hpr_speed_rad_s: rotors.speed(RotorId::Hpr),
-        };
-        element.law.slip_speed_m_s(&motion).map(|slip| (slip, element.law.slip_regularisation_m_s))
+        element.law.slip_speed_m_s(&element.kinematics(rotors, q, v))
     }
 
     /// v_ε of the rub's regularised sign of the slip (`None` without a rub).
@@ -239,8 +249,6 @@ impl NonlinearForces {
         approach_speed_m_s: Option<f64>,
         sink: &mut impl Sink,
     ) -> Option<RubResponse> {
-        let value = |x: &[f64], slot: Option<usize>| slot.map_or(0.0, |s| x[s]);
-
         for element in &self.unbalances {
             let slot = element.rotor.index();
             let [sx, sy, sz] = element.slots;
@@ -260,17 +268,10 @@ impl NonlinearForces {
         }
 
         let element = self.rub.as_ref()?;
-        let [lx, ly, lz] = element.lpr;
-        let [hx, hy, hz] = element.hpr;
-        let motion = RubKinematics {
-            displacement_m: [value(q, lx) - value(q, hx), value(q, ly) - value(q, hy)],
-            velocity_m_s: [value(v, lx) - value(v, hx), value(v, ly) - value(v, hy)],
-            twist_rate_rad_s: [value(v, lz), value(v, hz)],
-            lpr_speed_rad_s: rotors.speed(RotorId::Lpr),
-            hpr_speed_rad_s: rotors.speed(RotorId::Hpr),
-        };
-        let rub = element.law.evaluate(&motion, approach_speed_m_s);
+        let rub = element.law.evaluate(&element.kinematics(rotors, q, v), approach_speed_m_s);
         if rub.in_contact {
+            let [lx, ly, lz] = element.lpr;
+            let [hx, hy, hz] = element.hpr;
             let slots = [lx, ly, lz, hx, hy, hz];
             scatter(sink, &slots, &rub.generalized_forces(), |i, j| {
                 (rub.stiffness[(i, j)], rub.damping[(i, j)], 0.0)

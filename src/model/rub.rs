@@ -129,13 +129,15 @@ impl RubLaw {
         if r == 0.0 {
             return None;
         }
-        let t = Vector2::new(-d.y / r, d.x / r);
+        Some(self.slip_along(motion, Vector2::new(-d.y / r, d.x / r)))
+    }
+
+    /// v_slip = ḋ·t + (Ω_L + θ̇z_p) R_L − (Ω_H + θ̇z_h) R_H, for the unit tangent `t`.
+    fn slip_along(&self, motion: &RubKinematics, t: Vector2<f64>) -> f64 {
         let [twist_rate_l, twist_rate_h] = motion.twist_rate_rad_s;
-        Some(
-            Vector2::from(motion.velocity_m_s).dot(&t)
-                + (motion.lpr_speed_rad_s + twist_rate_l) * self.seal_radius_m
-                - (motion.hpr_speed_rad_s + twist_rate_h) * self.bore_radius_m(),
-        )
+        Vector2::from(motion.velocity_m_s).dot(&t)
+            + (motion.lpr_speed_rad_s + twist_rate_l) * self.seal_radius_m
+            - (motion.hpr_speed_rad_s + twist_rate_h) * self.bore_radius_m()
     }
 
     /// Forces and Jacobians. `approach_speed_m_s` is δ̇⁻, the radial speed when the current contact
@@ -188,9 +190,7 @@ impl RubLaw {
         }
 
         // Slip and its regularised sign.
-        let [twist_rate_l, twist_rate_h] = motion.twist_rate_rad_s;
-        let slip = d_dot.dot(&t) + (motion.lpr_speed_rad_s + twist_rate_l) * r_l
-            - (motion.hpr_speed_rad_s + twist_rate_h) * r_h;
+        let slip = self.slip_along(motion, t);
         let v_eps = self.slip_regularisation_m_s;
         let s = (slip / v_eps).tanh();
         let s_slope = (1.0 - s * s) / v_eps;

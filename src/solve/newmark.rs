@@ -925,7 +925,8 @@ impl Newmark {
                     sc.q_s[k] -= c_q * y[dofs[k]];
                     sc.v_s[k] -= c_v * y[dofs[k]];
                 }
-                if let Some((after, band)) = self.forces.rub_slip(rotors, &sc.q_s, &sc.v_s)
+                if let (Some(after), Some(band)) =
+                    (self.forces.rub_slip(rotors, &sc.q_s, &sc.v_s), self.forces.slip_regularisation_m_s())
                     && let Some(fraction) = slip_crossing_fraction(rub.slip_speed_m_s, after, band)
                 {
                     y.iter_mut().for_each(|yi| *yi *= fraction);

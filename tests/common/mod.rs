@@ -1,7 +1,9 @@
 //! Helpers shared by the integration tests: rotor files for single-shaft reference cases.
 #![allow(dead_code)]
 
-use rubsim::config::RotorConfig;
+use rubsim::config::{RotorConfig, RotorId};
+use rubsim::model::Model;
+use rubsim::solve::modal::{ModalOptions, ModalProblem, ModalResult};
 
 /// A uniform steel-like shaft studied alone (as `Model::single_rotor(.., RotorId::Lpr)`).
 pub struct Shaft {
@@ -111,4 +113,19 @@ pub fn pinned_ends(nodes: usize) -> String {
             &format!("[[lpr.bearings]]\nnode = {node}\nstiffness_xx_n_m = 1e13\nstiffness_yy_n_m = 1e13\n");
     }
     text
+}
+
+/// The modes at rest of a pinned–pinned steel shaft (2 m, 50 mm, 20 elements) undamped, and damped
+/// by C = α M, which keeps the undamped mode shapes: the reference cases of mass-proportional
+/// damping. Returns (undamped, damped).
+pub fn mass_damped_pinned_shaft(alpha_1_s: f64) -> (ModalResult, ModalResult) {
+    let shaft = Shaft::steel(2.0, 0.05, 20);
+    let undamped_config = shaft.config(&pinned_ends(21));
+    let mut damped_config = undamped_config.clone();
+    damped_config.damping.mass_proportional_1_s = alpha_1_s;
+    let undamped = Model::single_rotor(&undamped_config, RotorId::Lpr).unwrap();
+    let damped = Model::single_rotor(&damped_config, RotorId::Lpr).unwrap();
+    let reference = ModalProblem::new(&undamped, &ModalOptions::default()).unwrap().modes(0.0).unwrap();
+    let options = ModalOptions { damped: true, rub_spring_n_m: 0.0 };
+    (reference, ModalProblem::new(&damped, &options).unwrap().modes(0.0).unwrap())
 }
