@@ -14,6 +14,7 @@
 mod assembly;
 pub mod beam;
 pub mod bearing;
+pub mod coefficient_table;
 pub mod contact;
 pub mod disk;
 pub mod dofs;
