@@ -74,12 +74,12 @@ fn linear_response_strobes_to_five_poincare_points() {
     // repeats every 5 LPR revolutions: the Poincaré section must show exactly 5 points. More damping
     // than the default makes the start-up transient die out within the run.
     let mut config = RotorConfig::default_rotor();
-    config.rub.seal_radius_m = Some(0.020);
-    config.rub.clearance_m = 0.010;
+    config.rub[0].seal_radius_m = Some(0.020);
+    config.rub[0].clearance_m = 0.010;
     config.damping.stiffness_proportional_s = 2e-4;
     let model = Model::new(&config).unwrap();
     let w = rpm_to_rad_s(5000.0);
-    let speeds = [w, config.speed_ratio * w];
+    let speeds = [w, config.speed_ratio() * w];
     let mut newmark = Newmark::new(&model, NewmarkSettings::from(&config.integrator)).unwrap();
     let mut state = newmark.state_at_rest(0.0, speeds).unwrap();
     let revolution = TAU / w;
@@ -119,7 +119,7 @@ fn linear_response_strobes_to_five_poincare_points() {
     let class = classify(&relative, 24, 1e-3);
     assert_eq!(class.motion, Motion::Periodic { period: 5 }, "rub section: {class:?}");
     assert_eq!(class.distinct_points, 5);
-    assert!(history.rub.in_contact.iter().all(|c| !c));
+    assert!(history.rubs[0].in_contact.iter().all(|c| !c));
     // The recorded channels line up.
     assert_eq!(history.time_s.len(), history.nodes[d4].x_m.len());
     assert!(

@@ -566,7 +566,7 @@ fn a_rotor_without_bearings_is_warned_about() {
     let dir = scratch_dir("no-bearings");
     std::fs::create_dir_all(&dir).unwrap();
     let mut rotor = rubsim::config::RotorConfig::default_rotor();
-    rotor.hpr.bearings.clear();
+    rotor.hpr.as_mut().unwrap().bearings.clear();
     let file = dir.join("free.toml");
     std::fs::write(&file, rotor.to_toml_string()).unwrap();
     let run = rubsim().args(["config", "--config"]).arg(&file).output().unwrap();
@@ -599,6 +599,6 @@ fn a_friction_that_drives_the_rub_out_of_the_model_says_so() {
         .output()
         .unwrap();
     let stderr = String::from_utf8_lossy(&run.stderr);
-    assert!(stderr.contains("rub.friction_coefficient: must lie in [0, 2], got 50"), "{stderr}");
+    assert!(stderr.contains("rub[0].friction_coefficient: must lie in [0, 2], got 50"), "{stderr}");
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -23,7 +23,7 @@ fn assert_rejected(text: &str, field: &str, reason: &str) {
 fn default_rotor_is_valid_and_round_trips() {
     let rotor = RotorConfig::default_rotor();
     assert_eq!(rotor.lpr.disks.len(), 2);
-    assert_eq!(rotor.hpr.bearings.len(), 2);
+    assert_eq!(rotor.hpr.as_ref().unwrap().bearings.len(), 2);
     let again = RotorConfig::from_toml_str(&rotor.to_toml_string()).unwrap();
     assert_eq!(again, rotor);
     // The file in the repository is the embedded one.
@@ -39,7 +39,7 @@ fn negative_and_non_finite_numbers_are_rejected() {
         "lpr.sections[0].length_m",
         "must lie in [1e-6, 100], got -1",
     );
-    assert_rejected(&edited("clearance_m = 1.2e-4", "clearance_m = nan"), "rub.clearance_m", "finite");
+    assert_rejected(&edited("clearance_m = 1.2e-4", "clearance_m = nan"), "rub[0].clearance_m", "finite");
     assert_rejected(
         &edited("mass_kg = 8.0", "mass_kg = -8.0"),
         "hpr.disks[0].mass_kg",
@@ -47,7 +47,7 @@ fn negative_and_non_finite_numbers_are_rejected() {
     );
     assert_rejected(
         &edited("friction_coefficient = 0.1", "friction_coefficient = inf"),
-        "rub.friction_coefficient",
+        "rub[0].friction_coefficient",
         "finite",
     );
     assert_rejected(&edited("speed_ratio = -1.2", "speed_ratio = nan"), "speed_ratio", "finite");
@@ -83,7 +83,7 @@ fn positions_must_be_nodes_on_the_shaft() {
     assert_rejected(&edited("z_m = 0.45", "z_m = 0.2"), "hpr.bearings[0]", "off the shaft");
     assert_rejected(&edited("z_m = 0.45", "node = 40"), "hpr.bearings[0]", "node 40 does not exist");
     assert_rejected(&edited("z_m = 0.45", "z_m = 0.45\nnode = 3"), "hpr.bearings[0]", "not both");
-    assert_rejected(&edited("hpr_z_m = 0.70", "hpr_z_m = 0.65"), "rub.hpr_z_m", "must face each other");
+    assert_rejected(&edited("hpr_z_m = 0.70", "hpr_z_m = 0.65"), "rub[0].hpr_z_m", "must face each other");
 }
 
 #[test]
@@ -96,8 +96,13 @@ fn unknown_keys_and_materials_are_rejected() {
         "lpr.sections[0].material",
         "unknown material \"titanium\"",
     );
-    let message = error_of(&edited("speed_ratio = -1.2", ""));
-    assert!(message.contains("missing field `speed_ratio`"), "{message}");
+    assert_rejected(&edited("speed_ratio = -1.2", ""), "speed_ratio", "required with an [hpr]");
+    // A key that serde cannot refuse itself (in a table partly flattened from another struct).
+    assert_rejected(
+        &edited("damping_xx_n_s_m = 1.0e3", "damping_xx_n_s_m = 1.0e3\ndamping_xx_ns_m = 1.0"),
+        "lpr.bearings[0].damping_xx_ns_m",
+        "unknown key; the keys here are: ",
+    );
 }
 
 #[test]
@@ -115,8 +120,8 @@ fn drive_and_rub_geometry_are_checked() {
     let with_seal = |radius: &str| {
         edited("clearance_m = 1.2e-4", &format!("clearance_m = 1.2e-4\nseal_radius_m = {radius}"))
     };
-    assert_rejected(&with_seal("0.0299"), "rub.clearance_m", "must fit inside the HPR");
-    assert_rejected(&with_seal("0.015"), "rub.seal_radius_m", "LPR shaft radius");
+    assert_rejected(&with_seal("0.0299"), "rub[0].clearance_m", "must fit inside the HPR");
+    assert_rejected(&with_seal("0.015"), "rub[0].seal_radius_m", "LPR shaft radius");
     // Without seal_radius_m the seal follows the clearance inside the 30 mm bore, down to the 20 mm
     // LPR shaft: any clearance up to 10 mm fits.
     for clearance in ["1e-7", "5e-4", "2e-3", "9.9e-3"] {
@@ -126,11 +131,11 @@ fn drive_and_rub_geometry_are_checked() {
         ))
         .unwrap_or_else(|e| panic!("clearance {clearance}: {e}"));
         let clearance: f64 = clearance.parse().unwrap();
-        assert_eq!(rotor.seal_radius_m(), 0.03 - clearance);
+        assert_eq!(rotor.seal_radius_m(0), 0.03 - clearance);
     }
     assert_rejected(
         &edited("clearance_m = 1.2e-4", "clearance_m = 1.2e-2"),
-        "rub.clearance_m",
+        "rub[0].clearance_m",
         "must lie in",
     );
 }
@@ -146,12 +151,12 @@ fn implausible_magnitudes_name_the_field_and_the_accepted_range() {
     );
     assert_rejected(
         &edited("coating_youngs_modulus_pa = 1.0e10", "coating_youngs_modulus_pa = 1e308"),
-        "rub.coating_youngs_modulus_pa",
+        "rub[0].coating_youngs_modulus_pa",
         "must lie in",
     );
     assert_rejected(
         &edited("friction_coefficient = 0.1", "friction_coefficient = 50"),
-        "rub.friction_coefficient",
+        "rub[0].friction_coefficient",
         "must lie in",
     );
     assert_rejected(
@@ -187,7 +192,7 @@ fn duplicate_names_and_shared_nodes_are_refused() {
 fn a_rotor_without_bearings_is_legal_but_warned_about() {
     let mut rotor = RotorConfig::default_rotor();
     assert!(rotor.warnings().is_empty());
-    rotor.hpr.bearings.clear();
+    rotor.hpr.as_mut().unwrap().bearings.clear();
     rotor.validate().unwrap();
     let warnings = rotor.warnings();
     assert_eq!(warnings.len(), 1);
@@ -222,7 +227,7 @@ fn all_problems_are_reported_at_once() {
         Err(ConfigError::Invalid(errors)) => {
             let fields: Vec<&str> = errors.iter().map(|e| e.field.as_str()).collect();
             assert!(
-                fields.contains(&"lpr.sections[0].length_m") && fields.contains(&"rub.clearance_m"),
+                fields.contains(&"lpr.sections[0].length_m") && fields.contains(&"rub[0].clearance_m"),
                 "{fields:?}"
             );
         }
@@ -239,9 +244,9 @@ fn an_absurd_mesh_is_refused_before_it_is_built() {
         "must be at most 200000",
     );
     let mut rotor = RotorConfig::default_rotor();
-    let mut section = rotor.hpr.sections[0].clone();
+    let mut section = rotor.hpr.as_mut().unwrap().sections[0].clone();
     section.elements = 150_000;
-    rotor.hpr.sections = vec![section.clone(), section];
+    rotor.hpr.as_mut().unwrap().sections = vec![section.clone(), section];
     let message = rotor.validate().unwrap_err().to_string();
     assert!(message.contains("hpr.sections: the rotor has 300000 elements in all"), "{message}");
 }
@@ -269,7 +274,7 @@ fn newmark_settings_must_be_unconditionally_stable() {
 #[test]
 fn a_disk_can_be_named_on_either_rotor() {
     let rotor = RotorConfig::default_rotor().with_overrides(&["disks[D3].unbalance_kg_m=4e-4"]).unwrap();
-    assert_eq!(rotor.hpr.disks[1].unbalance_kg_m, 4e-4);
+    assert_eq!(rotor.hpr.as_ref().unwrap().disks[1].unbalance_kg_m, 4e-4);
     assert_eq!(rotor.value_at("disks[D1].mass_kg").unwrap().as_float(), Some(10.0));
     let message = RotorConfig::default_rotor()
         .with_overrides(&["disks[D9].unbalance_kg_m=1e-4"])

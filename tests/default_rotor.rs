@@ -19,7 +19,9 @@ fn assert_near(what: &str, ours: f64, reference: f64) {
 }
 
 fn modes(model: &Model, rub_spring_n_m: f64, lpr_rpm: f64) -> Vec<Mode> {
-    let problem = ModalProblem::new(model, &ModalOptions { damped: false, rub_spring_n_m }).unwrap();
+    let rub_springs_n_m =
+        if rub_spring_n_m == 0.0 { Vec::new() } else { vec![rub_spring_n_m; model.rubs.len()] };
+    let problem = ModalProblem::new(model, &ModalOptions { damped: false, rub_springs_n_m }).unwrap();
     problem.modes(rpm_to_rad_s(lpr_rpm)).unwrap().modes
 }
 
@@ -81,7 +83,7 @@ fn gyroscopic_splitting_of_each_rotor() {
     // HPR at 5000 rpm of its own spin: 90.2 BW / 107.9 FW, 183.3 / 183.5. It spins about −z, so its
     // forward modes whirl about −z.
     let hpr_model = Model::single_rotor(&rotor, RotorId::Hpr).unwrap();
-    let hpr_modes = modes(&hpr_model, 0.0, 5000.0 / rotor.speed_ratio.abs());
+    let hpr_modes = modes(&hpr_model, 0.0, 5000.0 / rotor.speed_ratio().abs());
     let at_5000 = lateral_with_whirl(&hpr_modes, RotorId::Hpr, 4);
     for ((f, whirl), (reference, sense)) in
         at_5000.iter().zip([(90.2, BW), (107.9, FW), (183.3, BW), (183.5, FW)])

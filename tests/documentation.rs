@@ -43,7 +43,7 @@ fn the_physics_reference_names_every_rotor_file_key() {
     let physics = read("docs/physics.md");
     let mut rotor = RotorConfig::default_rotor();
     // The optional keys the default rotor leaves out.
-    rotor.rub.seal_radius_m = Some(rotor.seal_radius_m());
+    rotor.rub[0].seal_radius_m = Some(rotor.seal_radius_m(0));
     let mut keys = Vec::new();
     collect(&toml::Value::try_from(&rotor).unwrap(), &mut keys);
     keys.extend(["stiffness_n_m_rad", "damping_n_m_s_rad"].map(String::from));

@@ -60,18 +60,18 @@ fn parameters_read_back_the_rotor_file_in_use() {
     // values), with D1 and D2 swapped between the rotors: after initialization every parameter bound
     // to a rotor-file key reads the file's value, the unbalances by disk name on either rotor.
     let mut rotor = RotorConfig::default_rotor();
-    rotor.speed_ratio = -1.3;
-    rotor.rub.friction_coefficient = 0.3;
-    rotor.rub.coating_youngs_modulus_pa = 2e10;
-    rotor.rub.clearance_m = 2e-4;
-    rotor.rub.hysteresis_restitution = 0.7;
+    rotor.speed_ratio = Some(-1.3);
+    rotor.rub[0].friction_coefficient = 0.3;
+    rotor.rub[0].coating_youngs_modulus_pa = Some(2e10);
+    rotor.rub[0].clearance_m = 2e-4;
+    rotor.rub[0].hysteresis_restitution = 0.7;
     rotor.damping.stiffness_proportional_s = 5e-5;
     rotor.integrator.reduction_cutoff_hz = 1500.0;
     rotor.lpr.disks[0].name = "D2".into();
-    rotor.hpr.disks[0].name = "D1".into();
+    rotor.hpr.as_mut().unwrap().disks[0].name = "D1".into();
     rotor.lpr.disks[0].unbalance_kg_m = 2e-4;
-    rotor.hpr.disks[0].unbalance_kg_m = 3e-4;
-    rotor.hpr.disks[1].unbalance_kg_m = 2.5e-4;
+    rotor.hpr.as_mut().unwrap().disks[0].unbalance_kg_m = 3e-4;
+    rotor.hpr.as_mut().unwrap().disks[1].unbalance_kg_m = 2.5e-4;
     rotor.lpr.disks[1].unbalance_kg_m = 0.5e-4;
     rotor.validate().unwrap();
     let path = rotor_file("read-back", &rotor);

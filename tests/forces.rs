@@ -15,7 +15,7 @@ fn default_contact() -> LiuContact {
 
 fn law(friction: f64, hysteresis: Option<Hysteresis>) -> RubLaw {
     RubLaw {
-        contact: default_contact(),
+        contact: rubsim::model::contact::ContactLaw::Liu(default_contact()),
         seal_radius_m: 0.02988,
         friction_coefficient: friction,
         slip_regularisation_m_s: 1e-3,
@@ -58,8 +58,8 @@ fn motion(
         displacement_m: displacement,
         velocity_m_s: velocity,
         twist_rate_rad_s: twist_rates,
-        lpr_speed_rad_s: speeds[0],
-        hpr_speed_rad_s: speeds[1],
+        inner_speed_rad_s: speeds[0],
+        outer_speed_rad_s: speeds[1],
     }
 }
 
@@ -83,16 +83,16 @@ fn counter_rotation_friction_brakes_both_shafts() {
         // Slip ≈ Ω_L R_L + |Ω_H| R_H > 0, and the torques oppose each shaft's spin.
         let slip = 523.6 * 0.02988 + 628.3 * 0.030;
         assert!((rub.slip_speed_m_s - slip).abs() < 1e-9);
-        assert!(rub.torque_on_lpr_n_m < 0.0 && rub.torque_on_hpr_n_m > 0.0);
+        assert!(rub.torque_on_inner_n_m < 0.0 && rub.torque_on_outer_n_m > 0.0);
         let fn_ = rub.normal_force_n;
-        assert!((rub.torque_on_lpr_n_m + 0.1 * fn_ * 0.02988).abs() < 1e-9 * fn_);
-        assert!((rub.torque_on_hpr_n_m - 0.1 * fn_ * 0.030).abs() < 1e-9 * fn_);
+        assert!((rub.torque_on_inner_n_m + 0.1 * fn_ * 0.02988).abs() < 1e-9 * fn_);
+        assert!((rub.torque_on_outer_n_m - 0.1 * fn_ * 0.030).abs() < 1e-9 * fn_);
         // Force on the LPR: −F_n n − μ F_n t (the LPR surface slides along +t).
         let (n, t) = ([angle.cos(), angle.sin()], [-angle.sin(), angle.cos()]);
         for i in 0..2 {
             let expected = -fn_ * n[i] - 0.1 * fn_ * t[i];
-            assert!((rub.force_on_lpr_n[i] - expected).abs() < 1e-9 * fn_);
-            assert_eq!(rub.force_on_hpr_n()[i], -rub.force_on_lpr_n[i]);
+            assert!((rub.force_on_inner_n[i] - expected).abs() < 1e-9 * fn_);
+            assert_eq!(rub.force_on_outer_n()[i], -rub.force_on_inner_n[i]);
         }
     }
 }
@@ -245,13 +245,13 @@ fn unbalance_force_rotates_with_the_twisted_disk() {
 fn gathered_forces_jacobians_match_finite_differences_on_the_default_rotor() {
     // The forces as the integrator sees them: all unbalances and the rub on the DOF set S.
     let mut config = RotorConfig::default_rotor();
-    config.rub.friction_coefficient = 0.2;
+    config.rub[0].friction_coefficient = 0.2;
     let model = Model::new(&config).unwrap();
     let forces = NonlinearForces::new(&model);
     let s = forces.dofs().len();
     let rub_nodes = {
-        let rub = model.rub.as_ref().unwrap();
-        [rub.lpr_node, rub.hpr_node]
+        let rub = &model.rubs[0];
+        [rub.inner_node, rub.outer_node.unwrap()]
     };
     // A state in contact: push the LPR rub node 0.13 mm along a diagonal, give everything some rates.
     let mut q = vec![0.0; s];
@@ -276,8 +276,8 @@ fn gathered_forces_jacobians_match_finite_differences_on_the_default_rotor() {
         acceleration_rad_s2: [20.0, -24.0],
     };
     let mut base = forces.new_evaluation();
-    forces.evaluate(&rotors, &q, &v, &a, None, &mut base);
-    assert!(base.rub.as_ref().unwrap().in_contact);
+    forces.evaluate(&rotors, &q, &v, &a, &[None], &mut base);
+    assert!(base.rubs[0].in_contact);
 
     let mut plus = forces.new_evaluation();
     let mut minus = forces.new_evaluation();
@@ -299,8 +299,8 @@ fn gathered_forces_jacobians_match_finite_differences_on_the_default_rotor() {
                     am[col] -= h;
                 }
             }
-            forces.evaluate(&rotors, &qp, &vp, &ap, None, &mut plus);
-            forces.evaluate(&rotors, &qm, &vm, &am, None, &mut minus);
+            forces.evaluate(&rotors, &qp, &vp, &ap, &[None], &mut plus);
+            forces.evaluate(&rotors, &qm, &vm, &am, &[None], &mut minus);
             let jacobian = [&base.d_displacement, &base.d_rate, &base.d_acceleration][which];
             let scale = jacobian.iter().fold(0.0f64, |m, x| m.max(x.abs()));
             for row in 0..s {

@@ -20,7 +20,7 @@ fn a_20000_element_rotor_initialises_in_well_under_1_gb() {
     // LPR 14 280 + HPR 5 720 elements: the default rotor's mesh refined 714 and 715 times.
     let mut config = RotorConfig::default_rotor();
     config.lpr.sections[0].elements = 14_280;
-    config.hpr.sections[0].elements = 5_720;
+    config.hpr.as_mut().unwrap().sections[0].elements = 5_720;
     let model = Model::new(&config).unwrap();
     let mut newmark = Newmark::new(&model, NewmarkSettings::from(&config.integrator)).unwrap();
     let state = newmark.state_at_rest(0.0, [500.0, -600.0]).unwrap();

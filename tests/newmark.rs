@@ -4,7 +4,7 @@
 //! a saved state, and the band solver against a dense LU.
 
 use faer::{Mat, c64};
-use rubsim::config::{RotorConfig, RotorId};
+use rubsim::config::{Coefficient, RotorConfig, RotorId};
 use rubsim::model::{Dof, Model, SparseMatrix};
 use rubsim::rpm_to_rad_s;
 use rubsim::solve::banded::{BandLu, BandMatrix};
@@ -15,24 +15,24 @@ use std::f64::consts::PI;
 /// The default rotor with the seal far from the bore (10 mm clearance): a linear system.
 fn without_contact() -> RotorConfig {
     let mut config = RotorConfig::default_rotor();
-    config.rub.seal_radius_m = Some(0.020);
-    config.rub.clearance_m = 0.010;
+    config.rub[0].seal_radius_m = Some(0.020);
+    config.rub[0].clearance_m = 0.010;
     config
 }
 
 fn without_damping(config: &mut RotorConfig) {
     config.damping.stiffness_proportional_s = 0.0;
     config.damping.mass_proportional_1_s = 0.0;
-    for rotor in [&mut config.lpr, &mut config.hpr] {
+    for rotor in std::iter::once(&mut config.lpr).chain(config.hpr.as_mut()) {
         for bearing in &mut rotor.bearings {
-            bearing.damping_xx_n_s_m = 0.0;
-            bearing.damping_yy_n_s_m = 0.0;
+            bearing.coefficients.damping_xx_n_s_m = Coefficient::Constant(0.0);
+            bearing.coefficients.damping_yy_n_s_m = Coefficient::Constant(0.0);
         }
     }
 }
 
 fn without_unbalance(config: &mut RotorConfig) {
-    for rotor in [&mut config.lpr, &mut config.hpr] {
+    for rotor in std::iter::once(&mut config.lpr).chain(config.hpr.as_mut()) {
         for disk in &mut rotor.disks {
             disk.unbalance_kg_m = 0.0;
         }
@@ -53,7 +53,7 @@ fn first_mode(model: &Model, amplitude: f64) -> Vec<f64> {
 
 fn speeds(config: &RotorConfig, lpr_rpm: f64) -> [f64; 2] {
     let w = rpm_to_rad_s(lpr_rpm);
-    [w, config.speed_ratio * w]
+    [w, config.speed_ratio() * w]
 }
 
 /// A state with given displacements and rates and the consistent acceleration.
@@ -199,7 +199,7 @@ fn linear_steady_state_equals_the_harmonic_solution() {
 /// θz DOFs of one rotor and the torsional submatrices over them.
 fn torsion_block(model: &Model, rotor: RotorId) -> (Vec<usize>, [Mat<f64>; 3]) {
     let dofs: Vec<usize> = (0..model.dof_count())
-        .filter(|&i| model.rotor_of_dof(i) == rotor && model.dofs.node_dof(i).1 == Dof::ThetaZ)
+        .filter(|&i| model.rotor_of_dof(i) == Some(rotor) && model.dofs.node_dof(i).1 == Dof::ThetaZ)
         .collect();
     let pick = |m: &SparseMatrix| Mat::from_fn(dofs.len(), dofs.len(), |i, j| m[(dofs[i], dofs[j])]);
     let blocks = [pick(&model.stiffness), pick(&model.mass), pick(&model.damping)];
@@ -214,10 +214,12 @@ fn unbalance_torque_drives_the_torsion_section_4_1_predicts() {
     // time integration (μ irrelevant: no contact).
     let mut config = without_contact();
     for bearing in &mut config.lpr.bearings {
-        bearing.stiffness_yy_n_m = 2.0 * bearing.stiffness_xx_n_m;
+        let kxx = bearing.coefficients.stiffness_xx_n_m.constant().unwrap();
+        bearing.coefficients.stiffness_yy_n_m = Coefficient::Constant(2.0 * kxx);
     }
-    for bearing in &mut config.hpr.bearings {
-        bearing.stiffness_yy_n_m = 1.5 * bearing.stiffness_xx_n_m;
+    for bearing in &mut config.hpr.as_mut().unwrap().bearings {
+        let kxx = bearing.coefficients.stiffness_xx_n_m.constant().unwrap();
+        bearing.coefficients.stiffness_yy_n_m = Coefficient::Constant(1.5 * kxx);
     }
     let model = Model::new(&config).unwrap();
     let spin = speeds(&config, 3300.0); // near the LPR's first critical: large orbits, large torque
@@ -270,7 +272,7 @@ fn unbalance_torque_drives_the_torsion_section_4_1_predicts() {
     let v0: Vec<f64> = (0..n)
         .map(|i| {
             let twist_rate = (twist_double[i]
-                * c64::new(0.0, 2.0 * if model.rotor_of_dof(i) == RotorId::Lpr { w_l } else { w_h }))
+                * c64::new(0.0, 2.0 * if model.rotor_of_dof(i) == Some(RotorId::Lpr) { w_l } else { w_h }))
             .re;
             (x_l[i] * c64::new(0.0, w_l) + x_h[i] * c64::new(0.0, w_h)).re + twist_rate
         })
@@ -307,7 +309,7 @@ fn unbalance_torque_drives_the_torsion_section_4_1_predicts() {
 /// RMS and mean of the LPR twist at D4 over the last half of a 0.6 s run from rest at 5600 rpm.
 fn rub_torsion(friction: f64) -> (f64, f64, bool) {
     let mut config = RotorConfig::default_rotor();
-    config.rub.friction_coefficient = friction;
+    config.rub[0].friction_coefficient = friction;
     let model = Model::new(&config).unwrap();
     let mut newmark = Newmark::new(&model, NewmarkSettings::from(&config.integrator)).unwrap();
     let spin = speeds(&config, 5600.0);
@@ -318,7 +320,7 @@ fn rub_torsion(friction: f64) -> (f64, f64, bool) {
     let (mut sum, mut sum_sq, mut count, mut touched) = (0.0, 0.0, 0, false);
     for step in 0..steps {
         newmark.step(&mut state, dt, spin).unwrap();
-        touched |= newmark.forces().rub.as_ref().unwrap().in_contact;
+        touched |= newmark.forces().rubs[0].in_contact;
         if step > steps / 2 {
             sum += state.q[d4];
             sum_sq += state.q[d4].powi(2);
@@ -411,11 +413,11 @@ fn run_up_integrates_the_rotor_angle_exactly() {
     let dt = 2e-5;
     for k in 1..=5000 {
         let t = k as f64 * dt;
-        newmark.step(&mut state, dt, [alpha * t, config.speed_ratio * alpha * t]).unwrap();
+        newmark.step(&mut state, dt, [alpha * t, config.speed_ratio() * alpha * t]).unwrap();
     }
     let t: f64 = 5000.0 * dt;
     assert!((state.rotors.angle_rad[0] - alpha * t * t / 2.0).abs() < 1e-9);
-    assert!((state.rotors.angle_rad[1] - config.speed_ratio * alpha * t * t / 2.0).abs() < 1e-9);
+    assert!((state.rotors.angle_rad[1] - config.speed_ratio() * alpha * t * t / 2.0).abs() < 1e-9);
     assert!((state.rotors.acceleration_rad_s2[0] - alpha).abs() < 1e-6);
 }
 
@@ -472,7 +474,7 @@ fn condensed_newton_agrees_with_the_full_residual_reference() {
     for _ in 0..8_000 {
         fast.step(&mut a, dt, spin).unwrap();
         reference.step(&mut b, dt, spin).unwrap();
-        contact_steps += usize::from(fast.forces().rub.as_ref().unwrap().in_contact);
+        contact_steps += usize::from(fast.forces().rubs[0].in_contact);
         let scale = a.q.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         let difference = a.q.iter().zip(&b.q).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
         worst = worst.max(difference / scale);
@@ -507,7 +509,7 @@ fn a_saved_state_replays_bit_for_bit_at_constant_speed_in_contact() {
     let mut contact_steps = 0;
     for _ in 0..2000 {
         newmark.step(&mut state, dt, spin).unwrap();
-        contact_steps += usize::from(newmark.forces().rub.as_ref().unwrap().in_contact);
+        contact_steps += usize::from(newmark.forces().rubs[0].in_contact);
     }
     assert!(contact_steps > 100, "the replayed stretch rubs ({contact_steps} steps in contact)");
     let mut other = Newmark::new(&model, NewmarkSettings::from(&config.integrator)).unwrap();

@@ -13,7 +13,7 @@ use std::f64::consts::PI;
 
 fn speeds(config: &RotorConfig, lpr_rpm: f64) -> [f64; 2] {
     let w = rpm_to_rad_s(lpr_rpm);
-    [w, config.speed_ratio * w]
+    [w, config.speed_ratio() * w]
 }
 
 fn settings(config: &RotorConfig, reduction: Reduction) -> NewmarkSettings {
@@ -56,7 +56,7 @@ fn keeping_every_mode_is_an_exact_change_of_basis() {
     for step in 0..4000 {
         full.step(&mut a, dt, spin).unwrap();
         reduced.step(&mut b, dt, spin).unwrap();
-        contact_steps += usize::from(full.forces().rub.as_ref().unwrap().in_contact);
+        contact_steps += usize::from(full.forces().rubs[0].in_contact);
         if step % 10 == 0 {
             let scale = a.q.iter().fold(0.0f64, |m, x| m.max(x.abs()));
             for (i, qi) in a.q.iter().enumerate() {
@@ -182,7 +182,7 @@ fn the_reduced_model_rubs_like_the_full_one() {
             if state.time_s <= 0.05 {
                 out.early.push([coordinates.value(&state.q, x), coordinates.value(&state.q, y)]);
             } else if state.time_s >= window_start {
-                let rub = newmark.forces().rub.as_ref().unwrap();
+                let rub = &newmark.forces().rubs[0];
                 window_steps += 1.0;
                 out.contact += f64::from(u8::from(rub.in_contact));
                 out.r_max = out.r_max.max(rub.radial_displacement_m);

@@ -17,14 +17,14 @@ fn rolling_state(friction: f64, reference_path: bool) -> (f64, f64) {
     let mut newmark = Newmark::new(&model, NewmarkSettings::from(&config.integrator)).unwrap();
     newmark.use_reference_path(reference_path);
     let w = rpm_to_rad_s(5600.0);
-    let speeds = [w, config.speed_ratio * w];
+    let speeds = [w, config.speed_ratio() * w];
     let dt = std::f64::consts::TAU / w / 512.0;
     let mut state = newmark.state_at_rest(0.0, speeds).unwrap();
     // The slip reaches zero at t = 0.0449 s with μ = 2 (the step that failed before).
     while state.time_s < 0.06 {
         newmark.step(&mut state, dt, speeds).unwrap();
     }
-    let rub = newmark.forces().rub.clone().unwrap();
+    let rub = newmark.forces().rubs[0].clone();
     assert!(rub.in_contact);
     (rub.slip_speed_m_s, rub.friction_force_n / rub.normal_force_n)
 }

@@ -5,8 +5,6 @@ use faer::Mat;
 use nalgebra::SMatrix;
 use rubsim::config::{DriveKind, RotorConfig, RotorId};
 
-use rubsim::model::bearing::LinearBearing;
-use rubsim::model::contact::rub_spring_matrix;
 use rubsim::model::dofs::DOF_PER_NODE;
 use rubsim::model::{Dof, Model, SparseMatrix, beam_element};
 use rubsim::solve::banded::BandMatrix;
@@ -42,11 +40,11 @@ fn dense_assembly(config: &RotorConfig, model: &Model) -> DenseModel {
         (zeros(), zeros(), zeros(), zeros());
     let mut gyroscopic = [zeros(), zeros()];
     for info in &model.rotors {
-        let shaft = config.shaft(info.id);
+        let shaft = config.shaft(info.id).unwrap();
         let gyro = &mut gyroscopic[info.id.index()];
         for element in shaft.mesh_elements() {
             let beam = beam_element(config, element.length_m, element.section);
-            let pair = [info.first_node + element.first_node, info.first_node + element.first_node + 1];
+            let pair = [info.nodes[element.first_node], info.nodes[element.first_node + 1]];
             scatter(&mut mass, &pair, &beam.mass_matrix());
             scatter(&mut shaft_stiffness, &pair, &beam.stiffness_matrix());
             scatter(gyro, &pair, &beam.gyroscopic_matrix());
@@ -56,15 +54,26 @@ fn dense_assembly(config: &RotorConfig, model: &Model) -> DenseModel {
             scatter(gyro, &[site.node], &site.disk.gyroscopic_matrix());
         }
         for bearing in &shaft.bearings {
-            let node = info.first_node + shaft.locate(bearing.node, bearing.z_m).unwrap();
-            let bearing = LinearBearing {
-                stiffness_xx_n_m: bearing.stiffness_xx_n_m,
-                stiffness_yy_n_m: bearing.stiffness_yy_n_m,
-                damping_xx_n_s_m: bearing.damping_xx_n_s_m,
-                damping_yy_n_s_m: bearing.damping_yy_n_s_m,
-            };
-            scatter(&mut support_stiffness, &[node], &bearing.stiffness_matrix());
-            scatter(&mut support_damping, &[node], &bearing.damping_matrix());
+            let node = info.nodes[shaft.locate(bearing.node, bearing.z_m).unwrap()];
+            let c = &bearing.coefficients;
+            let value = |k: &rubsim::config::Coefficient| k.constant().unwrap();
+            // The bearing's 2×2 blocks on x, y of its node (to ground).
+            let mut k = SMatrix::<f64, 5, 5>::zeros();
+            let mut d = SMatrix::<f64, 5, 5>::zeros();
+            (k[(0, 0)], k[(0, 1)], k[(1, 0)], k[(1, 1)]) = (
+                value(&c.stiffness_xx_n_m),
+                value(&c.stiffness_xy_n_m),
+                value(&c.stiffness_yx_n_m),
+                value(&c.stiffness_yy_n_m),
+            );
+            (d[(0, 0)], d[(0, 1)], d[(1, 0)], d[(1, 1)]) = (
+                value(&c.damping_xx_n_s_m),
+                value(&c.damping_xy_n_s_m),
+                value(&c.damping_yx_n_s_m),
+                value(&c.damping_yy_n_s_m),
+            );
+            scatter(&mut support_stiffness, &[node], &k);
+            scatter(&mut support_damping, &[node], &d);
         }
         scatter(&mut support_stiffness, &[info.drive_node], &info.drive.stiffness_matrix());
         scatter(&mut support_damping, &[info.drive_node], &info.drive.damping_matrix());
@@ -111,7 +120,7 @@ fn assert_model_matches_dense_assembly(what: &str, config: &RotorConfig, model: 
 /// bearings and rub section stay on nodes).
 fn refined_default(factor: usize) -> RotorConfig {
     let mut config = RotorConfig::default_rotor();
-    for section in config.lpr.sections.iter_mut().chain(config.hpr.sections.iter_mut()) {
+    for section in config.lpr.sections.iter_mut().chain(config.hpr.as_mut().unwrap().sections.iter_mut()) {
         section.elements *= factor;
     }
     config
@@ -133,7 +142,7 @@ fn the_sparse_matrices_equal_the_dense_assembly_bit_for_bit() {
     varied.lpr.drive.kind = DriveKind::Spring;
     varied.lpr.drive.stiffness_n_m_rad = Some(4.0e4);
     varied.lpr.drive.damping_n_m_s_rad = Some(3.0);
-    varied.hpr.drive.kind = DriveKind::Free;
+    varied.hpr.as_mut().unwrap().drive.kind = DriveKind::Free;
     let model = Model::new(&varied).unwrap();
     assert_eq!(model.dof_count(), model.dofs.full_count(), "no DOF constrained");
     assert_model_matches_dense_assembly("varied", &varied, &model);
@@ -142,11 +151,17 @@ fn the_sparse_matrices_equal_the_dense_assembly_bit_for_bit() {
 #[test]
 fn the_rub_spring_stiffness_equals_the_dense_sum() {
     let model = Model::new(&RotorConfig::default_rotor()).unwrap();
-    let rub = model.rub.as_ref().unwrap();
+    let rub = &model.rubs[0];
     let k_spring = 3.7e6;
     let mut expected = model.stiffness.to_dense();
-    let spring = rub_spring_matrix(k_spring);
-    let nodes = [rub.lpr_node, rub.hpr_node];
+    // K[p,p] += k, K[h,h] += k, K[p,h] = K[h,p] −= k in x and in y, on [p (5 DOFs), h (5 DOFs)].
+    let mut spring = SMatrix::<f64, 10, 10>::zeros();
+    for direction in [0, 1] {
+        let (p, h) = (direction, 5 + direction);
+        (spring[(p, p)], spring[(h, h)], spring[(p, h)], spring[(h, p)]) =
+            (k_spring, k_spring, -k_spring, -k_spring);
+    }
+    let nodes = [rub.inner_node, rub.outer_node.unwrap()];
     for r in 0..10 {
         for c in 0..10 {
             let i = model.free_dof(nodes[r / 5], Dof::ALL[r % 5]);
@@ -156,11 +171,13 @@ fn the_rub_spring_stiffness_equals_the_dense_sum() {
             }
         }
     }
-    let with_spring = model.stiffness_with_rub_spring(k_spring);
+    let with_spring = model.stiffness_with_rub_springs(&[k_spring]);
     assert_same_bits("K + rub spring", &with_spring, &expected);
     // The spring couples the two rotors, which K alone does not.
-    let (i, j) =
-        (model.free_dof(rub.lpr_node, Dof::X).unwrap(), model.free_dof(rub.hpr_node, Dof::X).unwrap());
+    let (i, j) = (
+        model.free_dof(rub.inner_node, Dof::X).unwrap(),
+        model.free_dof(rub.outer_node.unwrap(), Dof::X).unwrap(),
+    );
     assert_eq!((model.stiffness.get(i, j), with_spring.get(i, j)), (0.0, -k_spring));
 }
 
@@ -203,7 +220,7 @@ fn a_20000_element_rotor_is_sparse_and_the_dense_analyses_refuse_it() {
     // bearing and rub position stays a node), 100 008 DOFs.
     let mut config = RotorConfig::default_rotor();
     config.lpr.sections[0].elements = 14_280;
-    config.hpr.sections[0].elements = 5_720;
+    config.hpr.as_mut().unwrap().sections[0].elements = 5_720;
     let model = Model::new(&config).unwrap();
     let n = model.dof_count();
     assert_eq!(n, (14_281 + 5_721) * DOF_PER_NODE - 2);
@@ -248,7 +265,7 @@ fn a_20000_element_rotor_is_sparse_and_the_dense_analyses_refuse_it() {
     // The full model integrates: a consistent start and a step in rub-free motion.
     let mut newmark = Newmark::new(&model, NewmarkSettings::from(&config.integrator)).unwrap();
     assert_eq!(newmark.coordinate_count(), n);
-    let speeds = [rubsim::rpm_to_rad_s(3000.0), config.speed_ratio * rubsim::rpm_to_rad_s(3000.0)];
+    let speeds = [rubsim::rpm_to_rad_s(3000.0), config.speed_ratio() * rubsim::rpm_to_rad_s(3000.0)];
     let mut state = newmark.state_at_rest(0.0, speeds).unwrap();
     newmark.step(&mut state, 2e-5, speeds).unwrap();
     assert!(state.q.iter().any(|&q| q != 0.0) && state.q.iter().all(|q| q.is_finite()));

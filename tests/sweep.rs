@@ -19,8 +19,10 @@ fn check(point: &SweepPoint, expected: &Expected) {
     let label = format!("{rpm} rpm {direction}");
     assert_eq!(point.lpr_speed_rpm, rpm, "{label}");
     assert_eq!(point.direction, direction, "{label}");
-    assert_eq!(point.rub, rub, "{label}: {point:?}");
-    let (r_min, r_max) = (point.r_min_m * 1e6, point.r_max_m * 1e6);
+    assert_eq!(point.sections.len(), 1, "{label}: the default rotor's one rub section");
+    let section = &point.sections[0];
+    assert_eq!(section.rub, rub, "{label}: {point:?}");
+    let (r_min, r_max) = (section.r_min_m * 1e6, section.r_max_m * 1e6);
     assert!((r_max - r_max_um).abs() <= tolerance_um, "{label}: r_max {r_max:.2} µm, expected {r_max_um}");
     // An intermittent rub's r_min is the deepest excursion away from the ring in a chaotic window and
     // says little; the rub type already puts it below the clearance.
@@ -35,15 +37,15 @@ fn check(point: &SweepPoint, expected: &Expected) {
         // rub section carries both rotors at |λ| = 6/5 (period-5).
         RubType::None => {
             assert_eq!(point.motion.motion, Motion::Periodic { period: 1 }, "{label}");
-            assert_eq!(point.rub_section_motion.motion, Motion::Periodic { period: 5 }, "{label}");
-            assert_eq!(point.max_normal_force_n, 0.0);
+            assert_eq!(section.motion.motion, Motion::Periodic { period: 5 }, "{label}");
+            assert_eq!(section.max_normal_force_n, 0.0);
         }
         // Rubbing couples the rotors and the motion is no longer periodic within 24 revolutions.
         RubType::Intermittent | RubType::Continuous => {
             assert!(!matches!(point.motion.motion, Motion::Periodic { .. }), "{label}: {:?}", point.motion);
-            assert!(point.max_normal_force_n > 100.0, "{label}: {} N", point.max_normal_force_n);
+            assert!(section.max_normal_force_n > 100.0, "{label}: {} N", section.max_normal_force_n);
             if rub == RubType::Continuous {
-                assert_eq!(point.contact_fraction, 1.0, "{label}");
+                assert_eq!(section.contact_fraction, 1.0, "{label}");
             }
         }
     }
@@ -77,5 +79,6 @@ fn default_rotor_rub_regimes_on_a_coarse_grid() {
     for (point, expected) in result.points.iter().zip(&expected) {
         check(point, expected);
     }
-    assert_eq!(result.clearance_m, 1.2e-4);
+    assert_eq!(result.sections.len(), 1);
+    assert_eq!(result.sections[0].clearance_m, 1.2e-4);
 }

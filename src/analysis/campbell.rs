@@ -173,7 +173,7 @@ pub fn campbell_with_progress(
 
     Ok(CampbellDiagram {
         speed_ratio: model.speed_ratio,
-        options: *options,
+        options: options.clone(),
         rotors: model.rotors.iter().map(|r| r.id).collect(),
         speeds_rpm: settings.speeds_rpm.clone(),
         branches,

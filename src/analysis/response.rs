@@ -64,19 +64,25 @@ pub struct Watch {
     pub node: usize,
 }
 
-/// The default watch list: every disk, then the two rub nodes.
+/// The default watch list: every disk, then each rub section's nodes, labelled by the section's
+/// name and the body (`rub_lpr_L15`, `rub_hpr_H8`; `seal_lpr_L5`, `seal_casing_L5c`).
 pub fn default_watches(model: &Model) -> Vec<Watch> {
     let mut watches: Vec<Watch> =
         model.disks.iter().map(|d| Watch { label: d.name.clone(), node: d.node }).collect();
-    if let Some(rub) = &model.rub {
-        for (name, node) in [("rub_lpr", rub.lpr_node), ("rub_hpr", rub.hpr_node)] {
-            watches.push(Watch { label: format!("{name}_{}", model.nodes[node].label()), node });
+    for rub in &model.rubs {
+        let mut watch = |body: &str, node: usize| {
+            watches.push(Watch { label: format!("{}_{body}_{}", rub.name, model.nodes[node].label()), node });
+        };
+        watch(rub.inner_rotor.key(), rub.inner_node);
+        if let Some(outer) = rub.outer_node {
+            watch(rub.outer_rotor.map_or("casing", RotorId::key), outer);
         }
     }
     watches
 }
 
-/// Watches by name: a disk's name (D4), a node label (L10, H5), or rub_lpr / rub_hpr for the rub nodes.
+/// Watches by name: a disk's name (D4), a node label (L10, H5), or a rub node by its section and body
+/// (rub_lpr, rub_hpr).
 pub fn watches_by_name(model: &Model, names: &[&str]) -> Result<Vec<Watch>, String> {
     let defaults = default_watches(model);
     names
@@ -112,13 +118,18 @@ pub struct NodeHistory {
     pub theta_z_rad: Vec<f64>,
 }
 
-/// The rub over time.
+/// One rub section over time.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct RubHistory {
+    /// The section's name, and the keys of the rotors its torques act on (inner, outer: `None` for
+    /// a stator).
+    pub name: String,
+    pub rotors: (String, Option<String>),
     pub normal_force_n: Vec<f64>,
     pub friction_force_n: Vec<f64>,
-    pub lpr_torque_n_m: Vec<f64>,
-    pub hpr_torque_n_m: Vec<f64>,
+    /// Friction torque on the inner body's rotor and on the outer one's, about +z.
+    pub inner_torque_n_m: Vec<f64>,
+    pub outer_torque_n_m: Vec<f64>,
     pub penetration_m: Vec<f64>,
     pub radial_displacement_m: Vec<f64>,
     pub in_contact: Vec<bool>,
@@ -141,7 +152,8 @@ pub struct TimeHistory {
     pub lpr_angle_rad: Vec<f64>,
     pub hpr_angle_rad: Vec<f64>,
     pub nodes: Vec<NodeHistory>,
-    pub rub: RubHistory,
+    /// Per rub section of the model, in its order.
+    pub rubs: Vec<RubHistory>,
     pub poincare: Vec<PoincareSample>,
     pub stats: RunStats,
 }
@@ -264,6 +276,15 @@ pub fn simulate(
             .iter()
             .map(|w| NodeHistory { label: w.label.clone(), ..Default::default() })
             .collect(),
+        rubs: model
+            .rubs
+            .iter()
+            .map(|rub| RubHistory {
+                name: rub.name.clone(),
+                rotors: (rub.inner_rotor.key().into(), rub.outer_rotor.map(|r| r.key().into())),
+                ..Default::default()
+            })
+            .collect(),
         ..Default::default()
     };
     let mut step = 0usize;
@@ -298,12 +319,13 @@ pub fn simulate(
             node.y_m.push(value(Dof::Y));
             node.theta_z_rad.push(value(Dof::ThetaZ));
         }
-        if let Some(rub) = &newmark.forces().rub {
-            let h = &mut history.rub;
+        let rubs = &newmark.forces().rubs;
+        assert_eq!(rubs.len(), history.rubs.len(), "one response per rub section");
+        for (h, rub) in history.rubs.iter_mut().zip(rubs) {
             h.normal_force_n.push(rub.normal_force_n);
             h.friction_force_n.push(rub.friction_force_n);
-            h.lpr_torque_n_m.push(rub.torque_on_lpr_n_m);
-            h.hpr_torque_n_m.push(rub.torque_on_hpr_n_m);
+            h.inner_torque_n_m.push(rub.torque_on_inner_n_m);
+            h.outer_torque_n_m.push(rub.torque_on_outer_n_m);
             h.penetration_m.push(rub.penetration_m);
             h.radial_displacement_m.push(rub.radial_displacement_m);
             h.in_contact.push(rub.in_contact);
@@ -328,17 +350,18 @@ impl TimeHistory {
             columns.push((format!("{}_y_m", node.label), node.y_m.clone()));
             columns.push((format!("{}_theta_z_rad", node.label), node.theta_z_rad.clone()));
         }
-        let r = &self.rub;
-        if !r.normal_force_n.is_empty() {
-            columns.extend([
-                ("rub_normal_force_n".to_string(), r.normal_force_n.clone()),
-                ("rub_friction_force_n".to_string(), r.friction_force_n.clone()),
-                ("rub_lpr_torque_n_m".to_string(), r.lpr_torque_n_m.clone()),
-                ("rub_hpr_torque_n_m".to_string(), r.hpr_torque_n_m.clone()),
-                ("rub_penetration_m".to_string(), r.penetration_m.clone()),
-                ("rub_radial_displacement_m".to_string(), r.radial_displacement_m.clone()),
-                ("rub_contact".to_string(), r.in_contact.iter().map(|&c| f64::from(u8::from(c))).collect()),
-            ]);
+        for r in &self.rubs {
+            let name = &r.name;
+            columns.push((format!("{name}_normal_force_n"), r.normal_force_n.clone()));
+            columns.push((format!("{name}_friction_force_n"), r.friction_force_n.clone()));
+            columns.push((format!("{name}_{}_torque_n_m", r.rotors.0), r.inner_torque_n_m.clone()));
+            if let Some(outer) = &r.rotors.1 {
+                columns.push((format!("{name}_{outer}_torque_n_m"), r.outer_torque_n_m.clone()));
+            }
+            columns.push((format!("{name}_penetration_m"), r.penetration_m.clone()));
+            columns.push((format!("{name}_radial_displacement_m"), r.radial_displacement_m.clone()));
+            let contact = r.in_contact.iter().map(|&c| f64::from(u8::from(c))).collect();
+            columns.push((format!("{name}_contact"), contact));
         }
         columns
     }

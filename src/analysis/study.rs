@@ -1,5 +1,5 @@
 //! The paper's modal study in one call: each rotor alone without rub (Campbell per shaft), and the coupled
-//! dual rotor with the rub treated as a linear spring; the unbalance excitation crossings of each.
+//! rotor with every rub section treated as a linear spring; the unbalance excitation crossings of each.
 
 use super::campbell::{CampbellDiagram, CampbellSettings, campbell_with_progress};
 use super::critical::{Bracket, Crossing, brackets, crossing_in};
@@ -10,19 +10,21 @@ use crate::solve::modal::{ModalOptions, ModalProblem};
 /// One Campbell case of the study.
 #[derive(Debug, Clone)]
 pub struct CampbellCase {
-    /// File-name friendly key: "lpr_alone", "hpr_alone", "coupled_rub".
+    /// File-name friendly key: "lpr_alone", "hpr_alone", "coupled" or "coupled_rub" (a single rotor:
+    /// "lpr_alone" and "lpr_rub").
     pub key: &'static str,
     /// Human-readable description.
     pub name: String,
-    /// Rub spring used, N/m (0 for the single rotors).
-    pub rub_spring_n_m: f64,
+    /// The rub springs used, N/m, one per rub section (empty without).
+    pub rub_springs_n_m: Vec<f64>,
     pub diagram: CampbellDiagram,
     /// Crossings with the excitation lines that apply (the rotor's own; both when coupled).
     pub crossings: Vec<Crossing>,
 }
 
-/// Runs the three cases. `rub_spring_n_m = None` takes the Liu tangent stiffness at the configured
-/// modal penetration.
+/// Runs the cases: each rotor alone without rub, and the whole rotor with every rub section as a
+/// linear spring (the inter-shaft bearings always coupling the rotors). `rub_spring_n_m = None`
+/// takes each section's tangent stiffness at its modal penetration.
 pub fn campbell_study(
     config: &RotorConfig,
     settings: &CampbellSettings,
@@ -30,6 +32,17 @@ pub fn campbell_study(
     rub_spring_n_m: Option<f64>,
 ) -> Result<Vec<CampbellCase>, crate::Error> {
     campbell_study_with_progress(config, settings, damped, rub_spring_n_m, &|_, _| {})
+}
+
+/// The springs of the rub sections for a case description.
+pub fn springs_text(springs_n_m: &[f64]) -> String {
+    let mut distinct: Vec<String> = springs_n_m.iter().map(|k| format!("{k:.3e}")).collect();
+    distinct.dedup();
+    match distinct.as_slice() {
+        [one] if springs_n_m.len() == 1 => format!("rub spring {one} N/m"),
+        [one] => format!("rub springs {one} N/m"),
+        _ => format!("rub springs {} N/m", distinct.join(", ")),
+    }
 }
 
 /// [`campbell_study`], calling `progress(done, total)` after each grid speed and each refined
@@ -41,22 +54,44 @@ pub fn campbell_study_with_progress(
     rub_spring_n_m: Option<f64>,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Vec<CampbellCase>, crate::Error> {
-    let coupled = Model::new(config)?;
-    let rub_spring = match rub_spring_n_m {
-        Some(k) => k,
-        None => coupled.rub.as_ref().expect("both rotors").modal_spring_n_m(),
-    };
-    let cases = [
-        ("lpr_alone", "LPR alone, no rub".to_string(), Model::single_rotor(config, RotorId::Lpr)?, 0.0),
-        ("hpr_alone", "HPR alone, no rub".to_string(), Model::single_rotor(config, RotorId::Hpr)?, 0.0),
-        ("coupled_rub", format!("coupled, rub spring {rub_spring:.3e} N/m"), coupled, rub_spring),
-    ];
+    let whole = Model::new(config)?;
+    let with_rub = ModalOptions::with_rub_springs(&whole, damped, rub_spring_n_m);
+    let mut cases: Vec<(&'static str, String, Model, ModalOptions)> = Vec::new();
+    if config.hpr.is_some() {
+        cases.push((
+            "lpr_alone",
+            "LPR alone, no rub".into(),
+            Model::single_rotor(config, RotorId::Lpr)?,
+            ModalOptions::without_rub(damped),
+        ));
+        cases.push((
+            "hpr_alone",
+            "HPR alone, no rub".into(),
+            Model::single_rotor(config, RotorId::Hpr)?,
+            ModalOptions::without_rub(damped),
+        ));
+        let linked = if config.inter_shaft_bearings.is_empty() { "" } else { " with inter-shaft bearings" };
+        if whole.rubs.is_empty() {
+            cases.push(("coupled", format!("coupled{linked}, no rub"), whole, with_rub));
+        } else {
+            let name = format!("coupled{linked}, {}", springs_text(&with_rub.rub_springs_n_m));
+            cases.push(("coupled_rub", name, whole, with_rub));
+        }
+    } else {
+        let without = ModalOptions::without_rub(damped);
+        if !whole.rubs.is_empty() {
+            let name = format!("LPR, {}", springs_text(&with_rub.rub_springs_n_m));
+            cases.push(("lpr_alone", "LPR, no rub".into(), whole.clone(), without));
+            cases.push(("lpr_rub", name, whole, with_rub));
+        } else {
+            cases.push(("lpr_alone", "LPR, no rub".into(), whole, without));
+        }
+    }
     let grid = settings.speeds_rpm.len();
     let mut total = cases.len() * grid;
     let mut done = 0;
     let mut study = Vec::new();
-    for (key, name, model, spring) in cases {
-        let options = ModalOptions { damped, rub_spring_n_m: spring };
+    for (key, name, model, options) in cases {
         let diagram =
             campbell_with_progress(&model, settings, &options, &|speeds, _| progress(done + speeds, total))?;
         done += grid;
@@ -78,7 +113,8 @@ pub fn campbell_study_with_progress(
             (a.excitation.index().cmp(&b.excitation.index()))
                 .then(a.lpr_speed_rpm.total_cmp(&b.lpr_speed_rpm))
         });
-        study.push(CampbellCase { key, name, rub_spring_n_m: spring, diagram, crossings: refined });
+        let rub_springs_n_m = options.rub_springs_n_m.clone();
+        study.push(CampbellCase { key, name, rub_springs_n_m, diagram, crossings: refined });
     }
     Ok(study)
 }

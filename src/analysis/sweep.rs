@@ -127,11 +127,9 @@ impl SweepSettings {
     }
 }
 
-/// The steady window at one speed.
+/// One rub section over the steady window at one speed.
 #[derive(Debug, Clone, PartialEq)]
-pub struct SweepPoint {
-    pub lpr_speed_rpm: f64,
-    pub direction: Direction,
+pub struct RubSectionPoint {
     /// Relative radial displacement at the rub section over the window, m.
     pub r_min_m: f64,
     pub r_max_m: f64,
@@ -139,23 +137,40 @@ pub struct SweepPoint {
     /// Share of the window's steps in contact.
     pub contact_fraction: f64,
     pub max_normal_force_n: f64,
+    /// Motion class of the relative lateral displacement at the rub section (inner node minus
+    /// outer), which carries both rotors of a rotor–rotor section: period-5 without rub at
+    /// |λ| = 6/5, where an LPR disk is period-1 because the rotors only couple through the contact.
+    pub motion: MotionClass,
+}
+
+/// The steady window at one speed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepPoint {
+    pub lpr_speed_rpm: f64,
+    pub direction: Direction,
     /// Poincaré samples of the observed disk: [x, y, θz, ẋ, ẏ, θ̇z].
     pub poincare: Vec<[f64; 6]>,
     pub motion: MotionClass,
-    /// Motion class of the relative lateral displacement at the rub section (LPR seal minus HPR
-    /// ring), which carries both rotors: period-5 without rub at |λ| = 6/5, where an LPR disk is
-    /// period-1 because the rotors only couple through the contact.
-    pub rub_section_motion: MotionClass,
+    /// Each rub section of the model, in its order.
+    pub sections: Vec<RubSectionPoint>,
     /// Spectrum of the observed disk's x.
     pub spectrum: Spectrum,
     /// Newton iterations per step over the whole point.
     pub mean_iterations: f64,
 }
 
+/// A rub section of a sweep: its name and clearance, m.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepSection {
+    pub name: String,
+    pub clearance_m: f64,
+}
+
 /// A whole sweep.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SweepResult {
-    pub clearance_m: f64,
+    /// The rub sections, in the order of each point's `sections`.
+    pub sections: Vec<SweepSection>,
     pub observed_disk: String,
     /// Ascending in speed within each direction; up first.
     pub points: Vec<SweepPoint>,
@@ -186,7 +201,6 @@ pub fn sweep(
     settings: &SweepSettings,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<SweepResult, SweepError> {
-    let rub = model.rub.as_ref().ok_or_else(|| SweepError::Setup("the model has no rub section".into()))?;
     let disk = model
         .disks
         .iter()
@@ -208,8 +222,14 @@ pub fn sweep(
     }
     let observer = Observer {
         disk_node: disk.node,
-        rub_nodes: [rub.lpr_node, rub.hpr_node],
-        clearance_m: rub.law.contact.clearance_m,
+        sections: model
+            .rubs
+            .iter()
+            .map(|rub| ObservedSection {
+                nodes: (rub.inner_node, rub.outer_node),
+                clearance_m: rub.law.contact.clearance_m(),
+            })
+            .collect(),
     };
 
     let total = match settings.start {
@@ -291,7 +311,11 @@ pub fn sweep(
         }
     };
     Ok(SweepResult {
-        clearance_m: observer.clearance_m,
+        sections: model
+            .rubs
+            .iter()
+            .map(|rub| SweepSection { name: rub.name.clone(), clearance_m: rub.law.contact.clearance_m() })
+            .collect(),
         observed_disk: settings.observed_disk.clone(),
         points,
     })
@@ -302,11 +326,24 @@ fn worker_count(requested: usize, jobs: usize) -> usize {
     (if requested == 0 { available } else { requested }).clamp(1, jobs.max(1))
 }
 
+struct ObservedSection {
+    /// Inner and outer node (`None`: the rigid casing).
+    nodes: (usize, Option<usize>),
+    clearance_m: f64,
+}
+
+/// What one rub section gathers over a window.
+struct SectionWindow {
+    r_min_m: f64,
+    r_max_m: f64,
+    contact_steps: usize,
+    max_force_n: f64,
+    poincare: Vec<Vec<f64>>,
+}
+
 struct Observer {
     disk_node: usize,
-    /// LPR and HPR rub nodes.
-    rub_nodes: [usize; 2],
-    clearance_m: f64,
+    sections: Vec<ObservedSection>,
 }
 
 impl Observer {
@@ -346,28 +383,40 @@ impl Observer {
         iterations += stats.newton_iterations;
         steps += stats.steps;
 
-        let (mut r_min, mut r_max, mut contact_steps, mut window_steps, mut max_force) =
-            (f64::INFINITY, 0.0f64, 0usize, 0usize, 0.0f64);
+        let mut window_steps = 0usize;
+        let mut windows: Vec<SectionWindow> = (0..self.sections.len())
+            .map(|_| SectionWindow {
+                r_min_m: f64::INFINITY,
+                r_max_m: 0.0,
+                contact_steps: 0,
+                max_force_n: 0.0,
+                poincare: Vec::new(),
+            })
+            .collect();
         let mut poincare = Vec::new();
-        let mut rub_section_poincare = Vec::new();
         let decimation = settings.steps_per_revolution / settings.spectrum_samples_per_revolution;
         let mut spectrum_samples = Vec::new();
         let x_dof = model.free_dof(self.disk_node, Dof::X);
         let end = transient_end + settings.record_revolutions as f64 * revolution;
         let stats = run(newmark, &mut state, &profile, dt, end, |newmark, before, after| {
             window_steps += 1;
-            if let Some(rub) = &newmark.forces().rub {
-                r_min = r_min.min(rub.radial_displacement_m);
-                r_max = r_max.max(rub.radial_displacement_m);
-                contact_steps += usize::from(rub.in_contact);
-                max_force = max_force.max(rub.normal_force_n);
+            let rubs = &newmark.forces().rubs;
+            assert_eq!(rubs.len(), windows.len(), "one response per rub section");
+            for (window, rub) in windows.iter_mut().zip(rubs) {
+                window.r_min_m = window.r_min_m.min(rub.radial_displacement_m);
+                window.r_max_m = window.r_max_m.max(rub.radial_displacement_m);
+                window.contact_steps += usize::from(rub.in_contact);
+                window.max_force_n = window.max_force_n.max(rub.normal_force_n);
             }
             if let Some(f) = revolution_crossing(before, after) {
                 let coordinates = newmark.coordinates();
                 poincare.push(node_state(model, coordinates, self.disk_node, before, after, f));
-                let [lpr, hpr] =
-                    self.rub_nodes.map(|node| node_state(model, coordinates, node, before, after, f));
-                rub_section_poincare.push(vec![lpr[0] - hpr[0], lpr[1] - hpr[1]]);
+                for (window, section) in windows.iter_mut().zip(&self.sections) {
+                    let at = |node| node_state(model, coordinates, node, before, after, f);
+                    let inner = at(section.nodes.0);
+                    let outer = section.nodes.1.map_or([0.0; 6], at);
+                    window.poincare.push(vec![inner[0] - outer[0], inner[1] - outer[1]]);
+                }
             }
             if window_steps.is_multiple_of(decimation) {
                 spectrum_samples.push(x_dof.map_or(0.0, |i| newmark.coordinates().value(&after.q, i)));
@@ -380,20 +429,25 @@ impl Observer {
         // Classify on the observed disk's lateral displacement, as the paper reads its Poincaré maps.
         let coordinates: Vec<Vec<f64>> = poincare.iter().map(|p| vec![p[0], p[1]]).collect();
         let motion = classify(&coordinates, settings.max_period, settings.periodicity_tolerance);
-        let rub_section_motion =
-            classify(&rub_section_poincare, settings.max_period, settings.periodicity_tolerance);
+        let sections = windows
+            .into_iter()
+            .zip(&self.sections)
+            .map(|(window, section)| RubSectionPoint {
+                r_min_m: window.r_min_m,
+                r_max_m: window.r_max_m,
+                rub: RubType::from_range(window.r_min_m, window.r_max_m, section.clearance_m),
+                contact_fraction: window.contact_steps as f64 / window_steps.max(1) as f64,
+                max_normal_force_n: window.max_force_n,
+                motion: classify(&window.poincare, settings.max_period, settings.periodicity_tolerance),
+            })
+            .collect();
         let sample_rate = settings.spectrum_samples_per_revolution as f64 / revolution;
         let point = SweepPoint {
             lpr_speed_rpm: rpm,
             direction,
-            r_min_m: r_min,
-            r_max_m: r_max,
-            rub: RubType::from_range(r_min, r_max, self.clearance_m),
-            contact_fraction: contact_steps as f64 / window_steps.max(1) as f64,
-            max_normal_force_n: max_force,
             poincare,
             motion,
-            rub_section_motion,
+            sections,
             spectrum: amplitude_spectrum(&spectrum_samples, sample_rate),
             mean_iterations: iterations as f64 / steps.max(1) as f64,
         };

@@ -70,6 +70,8 @@ const INERTIA_KG_M2: Range = Range::new(0.0, 1.0e5);
 /// Support stiffness, N/m (up to what stands in for a rigid pin), and damping, N·s/m.
 const STIFFNESS_N_M: Range = Range::new(0.0, 1.0e15);
 const DAMPING_N_S_M: Range = Range::new(0.0, 1.0e8);
+const CROSS_STIFFNESS_N_M: Range = Range::new(-1.0e15, 1.0e15);
+const CROSS_DAMPING_N_S_M: Range = Range::new(-1.0e8, 1.0e8);
 
 /// Every bounded key, with list indices and the rotor, material or section names dropped (see
 /// [`range_of`]).
@@ -89,10 +91,18 @@ const RANGES: &[(&str, Range)] = &[
     ("disks.polar_inertia_kg_m2", INERTIA_KG_M2),
     ("disks.diametral_inertia_kg_m2", INERTIA_KG_M2),
     ("disks.unbalance_kg_m", Range::new(0.0, 1.0)),
+    // The coefficients of every linear support (bearings, pedestals, inter-shaft bearings: see
+    // `normalized`); cross-coupled ones take either sign.
     ("bearings.stiffness_xx_n_m", STIFFNESS_N_M),
     ("bearings.stiffness_yy_n_m", STIFFNESS_N_M),
+    ("bearings.stiffness_xy_n_m", CROSS_STIFFNESS_N_M),
+    ("bearings.stiffness_yx_n_m", CROSS_STIFFNESS_N_M),
     ("bearings.damping_xx_n_s_m", DAMPING_N_S_M),
     ("bearings.damping_yy_n_s_m", DAMPING_N_S_M),
+    ("bearings.damping_xy_n_s_m", CROSS_DAMPING_N_S_M),
+    ("bearings.damping_yx_n_s_m", CROSS_DAMPING_N_S_M),
+    ("bearings.speeds_rpm", Range::new(0.0, MAX_SPEED_RPM)),
+    ("bearings.pedestal.mass_kg", MASS_KG),
     ("drive.stiffness_n_m_rad", Range::new(1.0e-3, 1.0e12)),
     ("drive.damping_n_m_s_rad", Range::new(0.0, 1.0e8)),
     ("rub.clearance_m", Range::new(1.0e-7, 1.0e-2)),
@@ -106,6 +116,12 @@ const RANGES: &[(&str, Range)] = &[
     // 1 is elastic (no hysteresis), 0 perfectly plastic.
     ("rub.hysteresis_restitution", Range::new(0.0, 1.0)),
     ("rub.penetration_limit_m", Range::new(1.0e-6, 1.0e-2)),
+    // Linear N/m or Hertzian N/m^n: from a soft elastomer ring to a rigid stop.
+    ("rub.contact_stiffness", Range::new(1.0, 1.0e18)),
+    ("rub.contact_exponent", Range::new(1.0, 3.0)),
+    ("rub.casing.mass_kg", MASS_KG),
+    ("rub.casing.stiffness_n_m", STIFFNESS_N_M),
+    ("rub.casing.damping_n_s_m", DAMPING_N_S_M),
     // Below 1/2 the scheme is unstable.
     ("integrator.newmark_gamma", Range::new(0.5, 1.0)),
     // Unconditionally stable needs 2β ≥ γ ≥ 1/2 (checked as a pair): β ≥ 1/4.
@@ -124,7 +140,8 @@ pub fn range_of(path: &str) -> Option<Range> {
     RANGES.iter().find(|(k, _)| *k == key).map(|(_, range)| *range)
 }
 
-/// The path with list indices and the rotor (`lpr.`, `hpr.`) and material names removed.
+/// The path with list indices and the rotor (`lpr.`, `hpr.`) and material names removed; a
+/// pedestal's or an inter-shaft bearing's coefficient has the range of a bearing's.
 fn normalized(path: &str) -> String {
     let mut parts: Vec<&str> = path.split('.').map(|part| part.split('[').next().unwrap_or(part)).collect();
     match parts.first() {
@@ -136,7 +153,13 @@ fn normalized(path: &str) -> String {
         }
         _ => {}
     }
-    parts.join(".")
+    let coefficient = |key: &str| key.starts_with("stiffness_") || key.starts_with("damping_");
+    match parts.as_slice() {
+        ["bearings", "pedestal", key] | ["inter_shaft_bearings", key] if coefficient(key) => {
+            format!("bearings.{key}")
+        }
+        _ => parts.join("."),
+    }
 }
 
 #[cfg(test)]
@@ -144,11 +167,31 @@ mod tests {
     use super::*;
 
     #[test]
-    fn every_key_is_a_key_of_the_default_rotor_file_or_an_optional_one() {
-        let rotor = toml::Value::try_from(crate::config::RotorConfig::default_rotor()).unwrap();
-        let optional = ["rub.seal_radius_m", "drive.stiffness_n_m_rad", "drive.damping_n_m_s_rad"];
+    fn every_key_is_a_key_of_an_example_rotor_file_or_an_optional_one() {
+        let optional = [
+            "rub.seal_radius_m",
+            "drive.stiffness_n_m_rad",
+            "drive.damping_n_m_s_rad",
+            "bearings.stiffness_xy_n_m",
+            "bearings.stiffness_yx_n_m",
+            "bearings.damping_xy_n_s_m",
+            "bearings.damping_yx_n_s_m",
+            "bearings.speeds_rpm",
+            "bearings.pedestal.mass_kg",
+            "rub.contact_stiffness",
+            "rub.casing.mass_kg",
+            "rub.casing.stiffness_n_m",
+            "rub.casing.damping_n_s_m",
+        ];
         let mut present = Vec::new();
-        collect(&rotor, "", &mut present);
+        let examples = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("rotors");
+        for entry in std::fs::read_dir(examples).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().is_some_and(|e| e == "toml") {
+                let rotor = crate::config::RotorConfig::from_file(&path).unwrap();
+                collect(&toml::Value::try_from(rotor).unwrap(), "", &mut present);
+            }
+        }
         for (key, range) in RANGES {
             assert!(range.min <= range.max, "{key}");
             assert!(

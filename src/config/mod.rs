@@ -10,20 +10,26 @@
 //!
 //! ```
 //! let rotor = rubsim::config::RotorConfig::default_rotor();
-//! assert_eq!(rotor.speed_ratio, -1.2);
+//! assert_eq!(rotor.speed_ratio, Some(-1.2));
 //! assert_eq!(rotor.lpr.node_positions_m().len(), 21);
 //!
 //! let err = rubsim::config::RotorConfig::from_toml_str(
 //!     &rubsim::config::DEFAULT_ROTOR_TOML.replace("clearance_m = 1.2e-4", "clearance_m = -1.0"),
 //! )
 //! .unwrap_err();
-//! assert!(err.to_string().contains("rub.clearance_m"));
+//! assert!(err.to_string().contains("rub[0].clearance_m"));
 //! ```
 
 pub mod limits;
 mod mesh;
 mod overrides;
+mod rub;
+mod supports;
+mod unknown_keys;
 mod validate;
+
+pub use rub::{CasingConfig, NormalLaw, RubConfig, RubKind};
+pub use supports::{BearingConfig, Coefficient, Coefficients, InterShaftBearingConfig, PedestalConfig};
 
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -33,26 +39,34 @@ use std::path::Path;
 /// The default rotor file, shipped in the repository as `rotors/default.toml`.
 pub const DEFAULT_ROTOR_TOML: &str = include_str!("../../rotors/default.toml");
 
-/// The whole dual rotor.
+/// The whole rotor: one shaft (the LPR) or two.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RotorConfig {
     /// Free text shown in reports.
     #[serde(default)]
     pub title: String,
-    /// Signed ratio Ω_H / Ω_L; negative for counter-rotation (docs/physics.md section 1).
-    pub speed_ratio: f64,
+    /// Signed ratio Ω_H / Ω_L; negative for counter-rotation (docs/physics.md section 1). Required
+    /// with an HPR, absent without.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed_ratio: Option<f64>,
     /// Materials by name, referred to by the shaft sections.
     pub materials: BTreeMap<String, MaterialConfig>,
     /// Rayleigh damping of the shaft structure.
     #[serde(default)]
     pub damping: DampingConfig,
-    /// Low-pressure rotor (inner shaft).
+    /// Low-pressure rotor (inner shaft), or the single rotor.
     pub lpr: ShaftConfig,
-    /// High-pressure rotor (outer, hollow shaft).
-    pub hpr: ShaftConfig,
-    /// Inter-shaft rub section (seal on the LPR, coated bore on the HPR).
-    pub rub: RubConfig,
+    /// High-pressure rotor (outer, hollow shaft); absent for a single rotor.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hpr: Option<ShaftConfig>,
+    /// Bearings between an LPR node and an HPR node.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub inter_shaft_bearings: Vec<InterShaftBearingConfig>,
+    /// Rub sections, rotor–rotor or rotor–stator, any number (`[[rub]]`; a single `[rub]` table is
+    /// one section).
+    #[serde(default, deserialize_with = "rub::one_or_many", skip_serializing_if = "Vec::is_empty")]
+    pub rub: Vec<RubConfig>,
     /// Couplings of the time response.
     #[serde(default)]
     pub dynamics: DynamicsConfig,
@@ -139,24 +153,6 @@ pub struct DiskConfig {
     pub unbalance_phase_deg: f64,
 }
 
-/// A linear, uncoupled spring–damper bearing to ground (docs/physics.md section 2.3).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct BearingConfig {
-    #[serde(default)]
-    pub name: String,
-    #[serde(default)]
-    pub node: Option<usize>,
-    #[serde(default)]
-    pub z_m: Option<f64>,
-    pub stiffness_xx_n_m: f64,
-    pub stiffness_yy_n_m: f64,
-    #[serde(default)]
-    pub damping_xx_n_s_m: f64,
-    #[serde(default)]
-    pub damping_yy_n_s_m: f64,
-}
-
 /// How the torsion angle of one node is tied to the drive.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -184,63 +180,6 @@ pub struct DriveConfig {
     /// Only for `kind = "spring"`, N·m·s/rad.
     #[serde(default)]
     pub damping_n_m_s_rad: Option<f64>,
-}
-
-/// The inter-shaft rub section (docs/physics.md section 5).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RubConfig {
-    #[serde(default)]
-    pub lpr_node: Option<usize>,
-    #[serde(default)]
-    pub lpr_z_m: Option<f64>,
-    #[serde(default)]
-    pub hpr_node: Option<usize>,
-    #[serde(default)]
-    pub hpr_z_m: Option<f64>,
-    /// Radial clearance ΔR = R_H − R_L, m.
-    pub clearance_m: f64,
-    /// Outer radius R_L of the seal on the LPR, m. Absent: the HPR bore radius less the clearance,
-    /// so that a change of `clearance_m` keeps the bore and moves the seal.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub seal_radius_m: Option<f64>,
-    /// Axial length L of the seal land, m.
-    pub seal_length_m: f64,
-    pub seal_youngs_modulus_pa: f64,
-    pub seal_poisson_ratio: f64,
-    pub coating_youngs_modulus_pa: f64,
-    pub coating_poisson_ratio: f64,
-    /// Coulomb friction coefficient μ.
-    pub friction_coefficient: f64,
-    /// Penetration at which the Liu tangent stiffness is taken when the modal analysis treats the rub
-    /// as a linear spring, m.
-    pub modal_penetration_m: f64,
-    /// v_ε of the regularised friction sign tanh(v_slip/v_ε), m/s. Only matters near zero slip
-    /// (co-rotation); counter-rotating rotors slip at several m/s.
-    #[serde(default = "default_slip_regularisation")]
-    pub friction_regularisation_m_s: f64,
-    /// Coefficient of restitution c_e of the Lankarani–Nikravesh hysteresis damping of the normal
-    /// force, in [0, 1]: 1 (the default) is purely elastic contact, as in the paper.
-    #[serde(default = "elastic")]
-    pub hysteresis_restitution: f64,
-    /// Largest penetration the contact law is trusted at, m. A step that penetrates deeper has left
-    /// the model (the seal would have cut through the coating) and fails with a message instead of
-    /// reporting the forces of an imagined contact. PROPOSAL: 1 mm, a typical abradable coating's
-    /// thickness (0.5 to 2 mm).
-    #[serde(default = "default_penetration_limit")]
-    pub penetration_limit_m: f64,
-}
-
-fn default_slip_regularisation() -> f64 {
-    1e-3
-}
-
-fn elastic() -> f64 {
-    1.0
-}
-
-fn default_penetration_limit() -> f64 {
-    1e-3
 }
 
 /// Couplings of the time response.
@@ -330,8 +269,9 @@ impl Default for IntegratorConfig {
     }
 }
 
-/// Which of the two rotors.
+/// Which of the two rotors (`"lpr"` or `"hpr"` in a rotor file).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum RotorId {
     Lpr,
     Hpr,
@@ -456,6 +396,8 @@ impl RotorConfig {
     /// Parses and validates a rotor file's text.
     pub fn from_toml_str(text: &str) -> Result<RotorConfig, ConfigError> {
         let config: RotorConfig = toml::from_str(text).map_err(|e| ConfigError::Parse(e.to_string()))?;
+        let keys: toml::Value = toml::from_str(text).map_err(|e| ConfigError::Parse(e.to_string()))?;
+        unknown_keys::check(&keys, &config)?;
         config.validate()?;
         Ok(config)
     }
@@ -483,41 +425,50 @@ impl RotorConfig {
         validate::warnings(self)
     }
 
-    /// The name of disk `index` of `rotor`: as given, or "<rotor>-disk<i>" (1-based).
-    pub fn disk_name(&self, rotor: RotorId, index: usize) -> String {
-        let name = &self.shaft(rotor).disks[index].name;
-        if name.is_empty() { format!("{}-disk{}", rotor.key(), index + 1) } else { name.clone() }
+    /// The rotors present: the LPR, and the HPR when there is one.
+    pub fn rotors(&self) -> Vec<RotorId> {
+        RotorId::BOTH.into_iter().filter(|&rotor| self.shaft(rotor).is_some()).collect()
     }
 
-    /// The configuration of one rotor.
-    pub fn shaft(&self, rotor: RotorId) -> &ShaftConfig {
+    /// The configuration of one rotor (`None` for an absent HPR).
+    pub fn shaft(&self, rotor: RotorId) -> Option<&ShaftConfig> {
         match rotor {
-            RotorId::Lpr => &self.lpr,
-            RotorId::Hpr => &self.hpr,
+            RotorId::Lpr => Some(&self.lpr),
+            RotorId::Hpr => self.hpr.as_ref(),
         }
     }
 
-    /// Radius R_H of the HPR bore at the rub section, m: the smallest inner radius of the HPR
-    /// sections at the rub node (valid after validation).
-    pub fn bore_radius_m(&self) -> f64 {
-        self.hpr
-            .sections_at_node(self.rub_node(RotorId::Hpr))
-            .iter()
-            .map(|s| s.inner_diameter_m / 2.0)
-            .fold(f64::INFINITY, f64::min)
+    /// Ω_H / Ω_L (0 for a single rotor: no HPR turns).
+    pub fn speed_ratio(&self) -> f64 {
+        self.speed_ratio.unwrap_or(0.0)
     }
 
-    /// Outer radius R_L of the LPR seal, m: as given, or the bore radius less the clearance.
-    pub fn seal_radius_m(&self) -> f64 {
-        self.rub.seal_radius_m.unwrap_or_else(|| self.bore_radius_m() - self.rub.clearance_m)
+    /// The name of disk `index` of `rotor`: as given, or "<rotor>-disk<i>" (1-based).
+    pub fn disk_name(&self, rotor: RotorId, index: usize) -> String {
+        let shaft = self.shaft(rotor).expect("a disk of a present rotor");
+        named(&shaft.disks[index].name, || format!("{}-disk{}", rotor.key(), index + 1))
     }
 
-    /// 0-based node index of the rub section on `rotor` (valid after validation).
-    pub fn rub_node(&self, rotor: RotorId) -> usize {
-        let (node, z_m) = match rotor {
-            RotorId::Lpr => (self.rub.lpr_node, self.rub.lpr_z_m),
-            RotorId::Hpr => (self.rub.hpr_node, self.rub.hpr_z_m),
-        };
-        self.shaft(rotor).locate(node, z_m).expect("rub position checked by validation")
+    /// The name of bearing `index` of `rotor`: as given, or "<rotor>-bearing<i>" (1-based).
+    pub fn bearing_name(&self, rotor: RotorId, index: usize) -> String {
+        let shaft = self.shaft(rotor).expect("a bearing of a present rotor");
+        named(&shaft.bearings[index].name, || format!("{}-bearing{}", rotor.key(), index + 1))
     }
+
+    /// The name of inter-shaft bearing `index`: as given, or "inter-shaft<i>" (1-based).
+    pub fn inter_shaft_bearing_name(&self, index: usize) -> String {
+        named(&self.inter_shaft_bearings[index].name, || format!("inter-shaft{}", index + 1))
+    }
+
+    /// The name of rub section `index`: as given, or "rub" when it is the only one, "rub<i>" (1-based)
+    /// among several.
+    pub fn rub_name(&self, index: usize) -> String {
+        let count = self.rub.len();
+        named(&self.rub[index].name, || if count == 1 { "rub".into() } else { format!("rub{}", index + 1) })
+    }
+}
+
+/// A name as given, or the default when none is.
+fn named(given: &str, default: impl FnOnce() -> String) -> String {
+    if given.is_empty() { default() } else { given.to_string() }
 }

@@ -1,9 +1,10 @@
 //! Changing single values of a rotor configuration by their dotted path: `--set key=value` on the
 //! command line and the FMU's parameters both come here, so both are applied and validated alike.
 //!
-//! A path is a chain of keys, each optionally indexed: `rub.friction_coefficient`,
+//! A path is a chain of keys, each optionally indexed: `rub[0].friction_coefficient`,
 //! `lpr.disks[1].unbalance_kg_m` (by position, 0-based), `lpr.disks[D1].unbalance_kg_m` (the entry
-//! whose `name` is D1) or `disks[D1].unbalance_kg_m` (the disk named D1, on whichever rotor). On the command line the value is read as TOML (a number, a boolean, a quoted
+//! whose `name` is D1) or `disks[D1].unbalance_kg_m` (the disk named D1, on whichever rotor). A list
+//! of one entry may go without its index: `rub.friction_coefficient` when there is one rub section. On the command line the value is read as TOML (a number, a boolean, a quoted
 //! string; a bare word is taken as a string). The result is validated like a file.
 //!
 //! ```
@@ -11,12 +12,12 @@
 //! let rotor = RotorConfig::default_rotor()
 //!     .with_overrides(&["rub.friction_coefficient=0.2", "lpr.disks[D4].unbalance_kg_m=2e-4"])
 //!     .unwrap();
-//! assert_eq!(rotor.rub.friction_coefficient, 0.2);
+//! assert_eq!(rotor.rub[0].friction_coefficient, 0.2);
 //! assert_eq!(rotor.lpr.disks[1].unbalance_kg_m, 2e-4);
 //! assert_eq!(rotor.value_at("lpr.disks[D4].unbalance_kg_m").unwrap().as_float(), Some(2e-4));
 //! assert_eq!(rotor.value_at("disks[D4].unbalance_kg_m").unwrap().as_float(), Some(2e-4));
 //! let error = RotorConfig::default_rotor().with_overrides(&["rub.clearance_m=-1"]).unwrap_err();
-//! assert!(error.to_string().contains("rub.clearance_m"));
+//! assert!(error.to_string().contains("rub[0].clearance_m"));
 //! ```
 
 use super::{ConfigError, FieldError, RotorConfig};
@@ -97,6 +98,17 @@ fn walk<'a>(root: &'a mut Value, path: &str, value: Option<&Value>) -> Result<&'
         }
         let child = table.get_mut(key).ok_or_else(|| invalid(path, format!("no key `{key}` here")))?;
         node = match index {
+            // A list of one entry (the default rotor's one rub section) may be named without an index.
+            None if !last && child.as_array().is_some_and(|list| list.len() == 1) => {
+                &mut child.as_array_mut().expect("a list")[0]
+            }
+            None if !last && child.is_array() => {
+                let count = child.as_array().map_or(0, Vec::len);
+                return Err(invalid(
+                    path,
+                    format!("`{key}` has {count} entries: pick one, {key}[0] or {key}[<name>]"),
+                ));
+            }
             None => child,
             Some(index) => {
                 let list =
@@ -143,7 +155,8 @@ impl RotorConfig {
             walk(&mut root, path, Some(&value))?;
         }
         let config: RotorConfig =
-            root.try_into().map_err(|e: toml::de::Error| ConfigError::Parse(e.to_string()))?;
+            root.clone().try_into().map_err(|e: toml::de::Error| ConfigError::Parse(e.to_string()))?;
+        super::unknown_keys::check(&root, &config)?;
         config.validate()?;
         Ok(config)
     }

@@ -2,7 +2,9 @@
 
 use super::limits;
 use super::mesh::NODE_TOLERANCE_M;
-use super::{DriveKind, FieldError, RotorConfig, RotorId, ShaftConfig};
+use super::{
+    Coefficient, Coefficients, DriveKind, FieldError, NormalLaw, RotorConfig, RotorId, RubKind, ShaftConfig,
+};
 use std::collections::BTreeMap;
 
 /// The largest mesh of one rotor: far finer than any rotor needs, and small enough that building it
@@ -77,7 +79,14 @@ impl Checker {
 pub(super) fn check(config: &RotorConfig) -> Vec<FieldError> {
     let mut c = Checker { errors: Vec::new() };
 
-    c.bounded("speed_ratio", config.speed_ratio);
+    match (config.speed_ratio, &config.hpr) {
+        (Some(ratio), Some(_)) => c.bounded("speed_ratio", ratio),
+        (None, Some(_)) => {
+            c.fail("speed_ratio", "required with an [hpr]: Ω_H / Ω_L, negative for counter-rotation")
+        }
+        (Some(_), None) => c.fail("speed_ratio", "only with an [hpr]: a single rotor has no speed ratio"),
+        (None, None) => {}
+    }
 
     if config.materials.is_empty() {
         c.fail("materials", "at least one material is required");
@@ -93,14 +102,18 @@ pub(super) fn check(config: &RotorConfig) -> Vec<FieldError> {
     c.bounded("damping.stiffness_proportional_s", config.damping.stiffness_proportional_s);
 
     let mut meshes_valid = true;
-    for rotor in RotorId::BOTH {
+    for rotor in config.rotors() {
         meshes_valid &= check_shaft(&mut c, config, rotor);
     }
 
     if meshes_valid {
         check_unique_sites(&mut c, config);
     }
-    check_rub(&mut c, config, meshes_valid);
+    check_inter_shaft_bearings(&mut c, config, meshes_valid);
+    for index in 0..config.rub.len() {
+        check_rub(&mut c, config, index, meshes_valid);
+    }
+    check_unique_names(&mut c, config);
     check_integrator(&mut c, config);
     c.errors
 }
@@ -108,8 +121,9 @@ pub(super) fn check(config: &RotorConfig) -> Vec<FieldError> {
 /// What is legal but likely a mistake: one line each, naming the field.
 pub(super) fn warnings(config: &RotorConfig) -> Vec<FieldError> {
     let mut warnings = Vec::new();
-    for rotor in RotorId::BOTH {
-        if config.shaft(rotor).bearings.is_empty() {
+    for rotor in config.rotors() {
+        let linked = rotor == RotorId::Hpr && !config.inter_shaft_bearings.is_empty();
+        if config.shaft(rotor).is_some_and(|shaft| shaft.bearings.is_empty()) && !linked {
             warnings.push(FieldError {
                 field: format!("{}.bearings", rotor.key()),
                 reason: format!(
@@ -126,9 +140,9 @@ pub(super) fn warnings(config: &RotorConfig) -> Vec<FieldError> {
 /// carries two disks or two bearings (combine them into one).
 fn check_unique_sites(c: &mut Checker, config: &RotorConfig) {
     let mut names: BTreeMap<String, String> = BTreeMap::new();
-    for rotor in RotorId::BOTH {
+    for rotor in config.rotors() {
         let key = rotor.key();
-        let shaft = config.shaft(rotor);
+        let shaft = config.shaft(rotor).expect("present");
         let mut disk_nodes: BTreeMap<usize, usize> = BTreeMap::new();
         for (i, disk) in shaft.disks.iter().enumerate() {
             let path = format!("{key}.disks[{i}]");
@@ -172,7 +186,7 @@ fn check_unique_sites(c: &mut Checker, config: &RotorConfig) {
 /// Checks one rotor; returns whether its mesh is sound enough to locate positions on it.
 fn check_shaft(c: &mut Checker, config: &RotorConfig, rotor: RotorId) -> bool {
     let key = rotor.key();
-    let shaft = config.shaft(rotor);
+    let shaft = config.shaft(rotor).expect("present");
     let before = c.errors.len();
 
     c.bounded(&format!("{key}.start_z_m"), shaft.start_z_m);
@@ -236,10 +250,18 @@ fn check_shaft(c: &mut Checker, config: &RotorConfig, rotor: RotorId) -> bool {
     for (i, bearing) in shaft.bearings.iter().enumerate() {
         let path = format!("{key}.bearings[{i}]");
         c.locate(&path, shaft, bearing.node, bearing.z_m);
-        c.bounded(&format!("{path}.stiffness_xx_n_m"), bearing.stiffness_xx_n_m);
-        c.bounded(&format!("{path}.stiffness_yy_n_m"), bearing.stiffness_yy_n_m);
-        c.bounded(&format!("{path}.damping_xx_n_s_m"), bearing.damping_xx_n_s_m);
-        c.bounded(&format!("{path}.damping_yy_n_s_m"), bearing.damping_yy_n_s_m);
+        check_coefficients(c, &path, &bearing.coefficients, true);
+        if let Some(pedestal) = &bearing.pedestal {
+            let path = format!("{path}.pedestal");
+            c.bounded(&format!("{path}.mass_kg"), pedestal.mass_kg);
+            if pedestal.mass_kg.is_finite() && pedestal.mass_kg <= 0.0 {
+                c.fail(
+                    format!("{path}.mass_kg"),
+                    "must be positive: a massless pedestal is a bearing in series",
+                );
+            }
+            check_coefficients(c, &path, &pedestal.coefficients, false);
+        }
     }
 
     let drive = &shaft.drive;
@@ -269,35 +291,240 @@ fn check_shaft(c: &mut Checker, config: &RotorConfig, rotor: RotorId) -> bool {
     true
 }
 
-fn check_rub(c: &mut Checker, config: &RotorConfig, meshes_valid: bool) {
-    let rub = &config.rub;
-    c.bounded("rub.clearance_m", rub.clearance_m);
-    if let Some(radius) = rub.seal_radius_m {
-        c.bounded("rub.seal_radius_m", radius);
+/// The eight coefficients of a support at `path`; `tables` says whether they may be tabulated
+/// against `speeds_rpm`.
+fn check_coefficients(c: &mut Checker, path: &str, coefficients: &Coefficients, tables: bool) {
+    let speeds = coefficients.speeds_rpm.as_deref();
+    match speeds {
+        Some(_) if !tables => {
+            c.fail(format!("{path}.speeds_rpm"), "only a bearing's own coefficients may depend on speed")
+        }
+        Some([]) => c.fail(format!("{path}.speeds_rpm"), "must list at least one speed"),
+        Some(speeds) => {
+            for (i, &speed) in speeds.iter().enumerate() {
+                c.bounded(&format!("{path}.speeds_rpm[{i}]"), speed);
+            }
+            if speeds.windows(2).any(|pair| pair[0] >= pair[1] || pair[1].is_nan()) {
+                c.fail(format!("{path}.speeds_rpm"), "must be strictly ascending");
+            }
+        }
+        None => {}
     }
-    c.bounded("rub.seal_length_m", rub.seal_length_m);
-    c.bounded("rub.seal_youngs_modulus_pa", rub.seal_youngs_modulus_pa);
-    c.poisson("rub.seal_poisson_ratio", rub.seal_poisson_ratio);
-    c.bounded("rub.coating_youngs_modulus_pa", rub.coating_youngs_modulus_pa);
-    c.poisson("rub.coating_poisson_ratio", rub.coating_poisson_ratio);
-    c.bounded("rub.friction_coefficient", rub.friction_coefficient);
-    c.bounded("rub.modal_penetration_m", rub.modal_penetration_m);
-    c.bounded("rub.friction_regularisation_m_s", rub.friction_regularisation_m_s);
-    c.bounded("rub.hysteresis_restitution", rub.hysteresis_restitution);
-    c.bounded("rub.penetration_limit_m", rub.penetration_limit_m);
+    for (key, coefficient) in coefficients.named() {
+        let field = format!("{path}.{key}");
+        if let Coefficient::Table(values) = coefficient {
+            match speeds {
+                None if tables => {
+                    c.fail(&field, "a list of values needs `speeds_rpm`, the speeds they are given at")
+                }
+                None => c.fail(&field, "must be a number here (no speed dependence)"),
+                Some(speeds) if speeds.len() != values.len() => c.fail(
+                    &field,
+                    format!("has {} values for the {} speeds of speeds_rpm", values.len(), speeds.len()),
+                ),
+                Some(_) => {}
+            }
+        }
+        for (i, &value) in coefficient.values().iter().enumerate() {
+            let entry = match coefficient {
+                Coefficient::Constant(_) => field.clone(),
+                Coefficient::Table(_) => format!("{field}[{i}]"),
+            };
+            c.bounded(&entry, value);
+        }
+    }
+}
+
+fn check_inter_shaft_bearings(c: &mut Checker, config: &RotorConfig, meshes_valid: bool) {
+    for (i, bearing) in config.inter_shaft_bearings.iter().enumerate() {
+        let path = format!("inter_shaft_bearings[{i}]");
+        check_coefficients(c, &path, &bearing.coefficients, false);
+        let Some(hpr) = &config.hpr else {
+            c.fail(&path, "an inter-shaft bearing needs both rotors: there is no [hpr]");
+            continue;
+        };
+        if meshes_valid {
+            c.locate(&format!("{path}.lpr_z_m"), &config.lpr, bearing.lpr_node, bearing.lpr_z_m);
+            c.locate(&format!("{path}.hpr_z_m"), hpr, bearing.hpr_node, bearing.hpr_z_m);
+        }
+    }
+}
+
+/// Bearings (to ground, and inter-shaft) and rub sections have unique names: they name outputs.
+fn check_unique_names(c: &mut Checker, config: &RotorConfig) {
+    let mut bearings: BTreeMap<String, String> = BTreeMap::new();
+    let mut claim = |c: &mut Checker, name: String, path: String| {
+        if let Some(other) = bearings.insert(name.clone(), path.clone()) {
+            c.fail(
+                format!("{path}.name"),
+                format!("\"{name}\" is also the name of {other}: bearing names must be unique"),
+            );
+        }
+    };
+    for rotor in config.rotors() {
+        for i in 0..config.shaft(rotor).map_or(0, |s| s.bearings.len()) {
+            claim(c, config.bearing_name(rotor, i), format!("{}.bearings[{i}]", rotor.key()));
+        }
+    }
+    for i in 0..config.inter_shaft_bearings.len() {
+        claim(c, config.inter_shaft_bearing_name(i), format!("inter_shaft_bearings[{i}]"));
+    }
+    let mut rubs: BTreeMap<String, usize> = BTreeMap::new();
+    for i in 0..config.rub.len() {
+        let name = config.rub_name(i);
+        if let Some(other) = rubs.insert(name.clone(), i) {
+            c.fail(
+                format!("rub[{i}].name"),
+                format!("\"{name}\" is also the name of rub[{other}]: rub section names must be unique"),
+            );
+        }
+    }
+}
+
+/// The keys of rub section `index` that belong to the other kind, or to another normal law.
+fn check_rub_keys(c: &mut Checker, config: &RotorConfig, index: usize) {
+    let rub = &config.rub[index];
+    let path = format!("rub[{index}]");
+    let only = |c: &mut Checker, present: bool, key: &str, when: &str| {
+        if present {
+            c.fail(format!("{path}.{key}"), format!("only for {when}"));
+        }
+    };
+    let rotor_rotor = rub.kind == RubKind::RotorRotor;
+    for (key, present) in [
+        ("lpr_node", rub.lpr_node.is_some()),
+        ("lpr_z_m", rub.lpr_z_m.is_some()),
+        ("hpr_node", rub.hpr_node.is_some()),
+        ("hpr_z_m", rub.hpr_z_m.is_some()),
+    ] {
+        only(c, present && !rotor_rotor, key, "kind = \"rotor_rotor\"");
+    }
+    for (key, present) in [
+        ("rotor", rub.rotor.is_some()),
+        ("node", rub.node.is_some()),
+        ("z_m", rub.z_m.is_some()),
+        ("casing", rub.casing.is_some()),
+    ] {
+        only(c, present && rotor_rotor, key, "kind = \"rotor_stator\"");
+    }
+    let liu = rub.normal_law == NormalLaw::Liu;
+    for (key, value) in [
+        ("seal_length_m", rub.seal_length_m),
+        ("seal_youngs_modulus_pa", rub.seal_youngs_modulus_pa),
+        ("seal_poisson_ratio", rub.seal_poisson_ratio),
+        ("coating_youngs_modulus_pa", rub.coating_youngs_modulus_pa),
+        ("coating_poisson_ratio", rub.coating_poisson_ratio),
+    ] {
+        match value {
+            Some(_) if !liu => only(c, true, key, "normal_law = \"liu\""),
+            None if liu => {
+                c.fail(format!("{path}.{key}"), "required with normal_law = \"liu\" (the default)")
+            }
+            _ => {}
+        }
+    }
+    match (rub.contact_stiffness, liu) {
+        (Some(_), true) => {
+            only(c, true, "contact_stiffness", "normal_law = \"linear\" or \"lankarani_nikravesh\"")
+        }
+        (None, false) => c.fail(format!("{path}.contact_stiffness"), "required with this normal_law"),
+        _ => {}
+    }
+    if rub.normal_law != NormalLaw::LankaraniNikravesh && rub.contact_exponent != 1.5 {
+        only(c, true, "contact_exponent", "normal_law = \"lankarani_nikravesh\"");
+    }
+}
+
+fn check_rub(c: &mut Checker, config: &RotorConfig, index: usize, meshes_valid: bool) {
+    let rub = &config.rub[index];
+    let path = format!("rub[{index}]");
+    let field = |key: &str| format!("{path}.{key}");
+    check_rub_keys(c, config, index);
+    c.bounded(&field("clearance_m"), rub.clearance_m);
+    if let Some(radius) = rub.seal_radius_m {
+        c.bounded(&field("seal_radius_m"), radius);
+    }
+    for (key, value) in [
+        ("seal_length_m", rub.seal_length_m),
+        ("seal_youngs_modulus_pa", rub.seal_youngs_modulus_pa),
+        ("coating_youngs_modulus_pa", rub.coating_youngs_modulus_pa),
+        ("contact_stiffness", rub.contact_stiffness),
+    ] {
+        if let Some(value) = value {
+            c.bounded(&field(key), value);
+        }
+    }
+    for (key, value) in
+        [("seal_poisson_ratio", rub.seal_poisson_ratio), ("coating_poisson_ratio", rub.coating_poisson_ratio)]
+    {
+        if let Some(value) = value {
+            c.poisson(&field(key), value);
+        }
+    }
+    c.bounded(&field("contact_exponent"), rub.contact_exponent);
+    c.bounded(&field("friction_coefficient"), rub.friction_coefficient);
+    c.bounded(&field("modal_penetration_m"), rub.modal_penetration_m);
+    c.bounded(&field("friction_regularisation_m_s"), rub.friction_regularisation_m_s);
+    c.bounded(&field("hysteresis_restitution"), rub.hysteresis_restitution);
+    c.bounded(&field("penetration_limit_m"), rub.penetration_limit_m);
+    if let Some(casing) = &rub.casing {
+        c.bounded(&field("casing.mass_kg"), casing.mass_kg);
+        if casing.mass_kg.is_finite() && casing.mass_kg <= 0.0 {
+            c.fail(field("casing.mass_kg"), "must be positive (leave out [casing] for a rigid casing)");
+        }
+        c.bounded(&field("casing.stiffness_n_m"), casing.stiffness_n_m);
+        c.bounded(&field("casing.damping_n_s_m"), casing.damping_n_s_m);
+    }
     if !meshes_valid {
         return;
     }
+    match rub.kind {
+        RubKind::RotorRotor => check_rotor_rotor_site(c, config, index),
+        RubKind::RotorStator => check_rotor_stator_site(c, config, index),
+    }
+}
 
-    let lpr_node = c.locate("rub.lpr_z_m", &config.lpr, rub.lpr_node, rub.lpr_z_m);
-    let hpr_node = c.locate("rub.hpr_z_m", &config.hpr, rub.hpr_node, rub.hpr_z_m);
+fn check_rotor_stator_site(c: &mut Checker, config: &RotorConfig, index: usize) {
+    let rub = &config.rub[index];
+    let path = format!("rub[{index}]");
+    let Some(rotor) = rub.rotor else {
+        return c.fail(format!("{path}.rotor"), "required with kind = \"rotor_stator\": \"lpr\" or \"hpr\"");
+    };
+    let Some(shaft) = config.shaft(rotor) else {
+        return c.fail(format!("{path}.rotor"), "there is no [hpr]");
+    };
+    let Some(node) = c.locate(&format!("{path}.z_m"), shaft, rub.node, rub.z_m) else { return };
+    let shaft_radius =
+        shaft.sections_at_node(node).iter().map(|s| s.outer_diameter_m / 2.0).fold(0.0, f64::max);
+    if let Some(radius) = rub.seal_radius_m
+        && radius.is_finite()
+        && radius < shaft_radius - NODE_TOLERANCE_M
+    {
+        c.fail(
+            format!("{path}.seal_radius_m"),
+            format!("the contact surface ({radius} m) must not be smaller than the shaft radius there ({shaft_radius} m)"),
+        );
+    }
+}
+
+fn check_rotor_rotor_site(c: &mut Checker, config: &RotorConfig, index: usize) {
+    let rub = &config.rub[index];
+    let path = format!("rub[{index}]");
+    let Some(hpr) = &config.hpr else {
+        return c.fail(
+            format!("{path}.kind"),
+            "a rotor–rotor rub needs both rotors: there is no [hpr] (a single rotor rubs with kind = \"rotor_stator\")",
+        );
+    };
+    let lpr_node = c.locate(&format!("{path}.lpr_z_m"), &config.lpr, rub.lpr_node, rub.lpr_z_m);
+    let hpr_node = c.locate(&format!("{path}.hpr_z_m"), hpr, rub.hpr_node, rub.hpr_z_m);
     let (Some(lpr_node), Some(hpr_node)) = (lpr_node, hpr_node) else { return };
 
     let lpr_z = config.lpr.node_positions_m()[lpr_node];
-    let hpr_z = config.hpr.node_positions_m()[hpr_node];
+    let hpr_z = hpr.node_positions_m()[hpr_node];
     if (lpr_z - hpr_z).abs() > NODE_TOLERANCE_M {
         c.fail(
-            "rub.hpr_z_m",
+            format!("{path}.hpr_z_m"),
             format!(
                 "the rub nodes must face each other: LPR node at z = {lpr_z} m, HPR node at z = {hpr_z} m"
             ),
@@ -310,12 +537,12 @@ fn check_rub(c: &mut Checker, config: &RotorConfig, meshes_valid: bool) {
     // The seal sits on the LPR shaft, and its surface R_L = R_H − ΔR inside the coated HPR bore R_H.
     let lpr_outer_radius =
         config.lpr.sections_at_node(lpr_node).iter().map(|s| s.outer_diameter_m / 2.0).fold(0.0, f64::max);
-    let bore_radius = config.bore_radius_m();
+    let bore_radius = config.hpr_bore_radius_m(index);
     match rub.seal_radius_m {
         Some(seal_radius) => {
             if seal_radius < lpr_outer_radius - NODE_TOLERANCE_M {
                 c.fail(
-                    "rub.seal_radius_m",
+                    format!("{path}.seal_radius_m"),
                     format!(
                         "the seal ({seal_radius} m) must not be smaller than the LPR shaft radius there \
                          ({lpr_outer_radius} m)"
@@ -325,7 +552,7 @@ fn check_rub(c: &mut Checker, config: &RotorConfig, meshes_valid: bool) {
             let contact_radius = seal_radius + rub.clearance_m;
             if contact_radius > bore_radius + NODE_TOLERANCE_M {
                 c.fail(
-                    "rub.clearance_m",
+                    format!("{path}.clearance_m"),
                     format!(
                         "seal radius + clearance = {contact_radius} m exceeds the HPR bore radius there \
                          ({bore_radius} m): the LPR seal must fit inside the HPR (leave out seal_radius_m to \
@@ -338,7 +565,7 @@ fn check_rub(c: &mut Checker, config: &RotorConfig, meshes_valid: bool) {
             let seal_radius = bore_radius - rub.clearance_m;
             if seal_radius < lpr_outer_radius - NODE_TOLERANCE_M {
                 c.fail(
-                    "rub.clearance_m",
+                    format!("{path}.clearance_m"),
                     format!(
                         "the HPR bore radius there ({bore_radius} m) less the clearance ({} m) leaves a seal \
                          radius of {seal_radius} m, smaller than the LPR shaft radius ({lpr_outer_radius} m): \

@@ -85,7 +85,7 @@ fn speeds(values: &Values, config: &RotorConfig) -> Result<[f64; 2], String> {
     if !values.boolean(HPR_SPEED_FROM_RATIO) {
         return Ok([lpr, values.real(HPR_SPEED)]);
     }
-    let hpr = config.speed_ratio * lpr;
+    let hpr = config.speed_ratio() * lpr;
     if hpr.abs() > limits::MAX_SPEED_RAD_S {
         return Err(format!(
             "the HPR speed speed_ratio × lpr_speed = {hpr:.1} rad/s is beyond the {} rad/s the model accepts",
@@ -196,8 +196,8 @@ impl Slave for RotorSlave {
             }
             RUB_NORMAL_FORCE => rub_real(|r| r.normal_force_n),
             RUB_FRICTION_FORCE => rub_real(|r| r.friction_force_n),
-            RUB_LPR_TORQUE => rub_real(|r| r.torque_on_lpr_n_m),
-            RUB_HPR_TORQUE => rub_real(|r| r.torque_on_hpr_n_m),
+            RUB_LPR_TORQUE => rub_real(|r| r.torque_on_inner_n_m),
+            RUB_HPR_TORQUE => rub_real(|r| r.torque_on_outer_n_m),
             RUB_PENETRATION => rub_real(|r| r.penetration_m),
             RUB_RADIAL_DISPLACEMENT => rub_real(|r| r.radial_displacement_m),
             LPR_ANGLE => real(runtime.map_or(0.0, |r| r.angle_rad(RotorId::Lpr))),

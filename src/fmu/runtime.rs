@@ -9,7 +9,7 @@
 //! message that says what happened and what to change.
 
 use super::variables::WATCHED;
-use crate::config::{RotorConfig, RotorId};
+use crate::config::{RotorConfig, RotorId, RubKind};
 use crate::fmi::{Log, LogCategory};
 use crate::model::rub::RubResponse;
 use crate::model::{Dof, Model};
@@ -42,7 +42,7 @@ impl Dynamics {
             && finite(&s.rotors.angle_rad)
             && finite(&s.rotors.speed_rad_s)
             && finite(&s.rotors.acceleration_rad_s2)
-            && s.rub_approach_speed_m_s.is_none_or(f64::is_finite)
+            && s.rub_approach_speeds_m_s.iter().all(|a| a.is_none_or(f64::is_finite))
             && finite(&s.nonlinear_forces)
             && finite(&s.newton_jacobian)
             && s.force_history.iter().all(|(_, forces)| finite(forces))
@@ -80,12 +80,25 @@ impl Runtime {
     /// Builds the model of `config` and its state at rest at `time_s`, the rotors at `speeds`.
     pub fn build(config: RotorConfig, time_s: f64, speeds: [f64; 2]) -> Result<Runtime, String> {
         let model = Model::new(&config).map_err(|e| e.to_string())?;
-        let rub = model.rub.as_ref().ok_or("the model has no rub section")?;
+        // The variables are the default rotor's: four disks and one rotor–rotor rub section.
+        let (inner, outer) = match model.rubs.as_slice() {
+            [rub] if rub.kind == RubKind::RotorRotor => {
+                (rub.inner_node, rub.outer_node.expect("an HPR node"))
+            }
+            rubs => {
+                let kinds: Vec<String> = rubs.iter().map(|r| format!("{} ({:?})", r.name, r.kind)).collect();
+                return Err(format!(
+                    "the FMU reports one rotor–rotor rub section; the rotor file has {}: {}",
+                    rubs.len(),
+                    if kinds.is_empty() { "none".into() } else { kinds.join(", ") }
+                ));
+            }
+        };
         let mut watched = [[None; 3]; 6];
         for (k, name) in WATCHED.iter().enumerate() {
             let node = match *name {
-                "rub_lpr" => rub.lpr_node,
-                "rub_hpr" => rub.hpr_node,
+                "rub_lpr" => inner,
+                "rub_hpr" => outer,
                 disk => {
                     model
                         .disks
@@ -126,7 +139,7 @@ impl Runtime {
             "{} free DOFs ({}), speed ratio {}",
             self.model.dof_count(),
             self.newmark.coordinates().describe(),
-            self.config.speed_ratio
+            self.config.speed_ratio()
         )
     }
 
@@ -263,7 +276,10 @@ impl Runtime {
     /// What happened, and what to change, after a piece of `h`, the shortest tried, failed.
     fn explain(&self, error: &StepError, h: f64) -> String {
         let speeds = self.dynamics.state.rotors.speed_rad_s;
-        let rub = &self.config.rub;
+        // The FMU's one rub section (checked when built).
+        let rub = &self.config.rub[0];
+        let coating =
+            rub.coating_youngs_modulus_pa.map(|e| format!(", coating modulus {e:e} Pa")).unwrap_or_default();
         let cause = match error {
             StepError::InvalidStep { .. } => return format!("{error}; this is a bug, please report it"),
             StepError::BeyondContactLaw { .. } | StepError::BeyondSmallDeflections { .. } => format!(
@@ -272,9 +288,9 @@ impl Runtime {
                 speeds[0], speeds[1], rub.friction_coefficient
             ),
             _ => format!(
-                "the response has no solution the iteration can find here (friction coefficient {}, coating \
-                 modulus {:e} Pa, speeds {:.1}, {:.1} rad/s)",
-                rub.friction_coefficient, rub.coating_youngs_modulus_pa, speeds[0], speeds[1]
+                "the response has no solution the iteration can find here (friction coefficient {}{coating}, \
+                 speeds {:.1}, {:.1} rad/s)",
+                rub.friction_coefficient, speeds[0], speeds[1]
             ),
         };
         format!(
@@ -286,13 +302,13 @@ impl Runtime {
 
     /// The rub (forces, penetration, contact) at the state reached.
     pub fn rub(&self) -> Option<&RubResponse> {
-        self.newmark.forces().rub.as_ref()
+        self.newmark.forces().rubs.first()
     }
 
     /// The contact times of the state just reached.
     fn record_rub(&mut self) {
         let d = &mut self.dynamics;
-        if let Some(rub) = &self.newmark.forces().rub {
+        if let Some(rub) = self.newmark.forces().rubs.first() {
             if rub.in_contact {
                 d.last_contact_s = d.state.time_s;
             } else {

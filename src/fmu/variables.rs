@@ -244,7 +244,7 @@ pub static VARIABLES: LazyLock<[Variable; VARIABLE_COUNT]> = LazyLock::new(|| EN
 
 fn entries() -> [Entry; VARIABLE_COUNT] {
     let rotor = &RotorConfig::default_rotor();
-    let speed_ratio = rotor.speed_ratio;
+    let speed_ratio = rotor.speed_ratio();
     let mut entries = vec![
         input(
             "lpr_speed",

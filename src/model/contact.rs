@@ -1,5 +1,6 @@
-//! Inter-shaft contact: Liu et al.'s cylindrical contact law (docs/physics.md section 5.2) and its
-//! linearisation as a spring between the rub nodes (section 5).
+//! The normal contact force of a rub section against its penetration δ ([`ContactLaw`]): Liu et al.'s
+//! cylindrical law (docs/physics.md section 5.2), a linear spring or a Hertzian power law. Its tangent
+//! stiffness is the rub spring of the modal analysis (section 5).
 //!
 //! Internal contact of the LPR seal (radius R_L) inside the coated HPR bore (R_H = R_L + ΔR), axial
 //! contact length L, penetration δ = r − ΔR where r is the relative radial displacement of the rub nodes:
@@ -21,7 +22,6 @@
 //! assert_eq!(contact.normal_force_n(-1e-6), 0.0);
 //! ```
 
-use super::beam::Matrix10;
 use std::f64::consts::PI;
 
 /// Liu's cylindrical contact law for one seal/coating pair.
@@ -76,16 +76,61 @@ impl LiuContact {
     }
 }
 
-/// Stiffness of a linear spring `k` between the rub nodes in x and in y, on the DOFs
-/// `[LPR node (5), HPR node (5)]`: `K[p,p] += k, K[h,h] += k, K[p,h] −= k, K[h,p] −= k`.
-pub fn rub_spring_matrix(stiffness_n_m: f64) -> Matrix10 {
-    let mut k = Matrix10::zeros();
-    for direction in [0, 1] {
-        let (p, h) = (direction, 5 + direction);
-        k[(p, p)] = stiffness_n_m;
-        k[(h, h)] = stiffness_n_m;
-        k[(p, h)] = -stiffness_n_m;
-        k[(h, p)] = -stiffness_n_m;
+/// The normal force law of a rub section, with its clearance ΔR.
+///
+/// ```text
+/// Liu:     F = (π/2) E* L δ sqrt(δ / (2(ΔR + δ)))
+/// Linear:  F = k δ
+/// Power:   F = K δ^n          (n = 3/2: Hertz; with hysteresis damping, Lankarani–Nikravesh)
+/// ```
+/// all for δ > 0, else 0.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ContactLaw {
+    Liu(LiuContact),
+    Linear {
+        stiffness_n_m: f64,
+        clearance_m: f64,
+    },
+    /// `stiffness` K in N/m^n.
+    Power {
+        stiffness: f64,
+        exponent: f64,
+        clearance_m: f64,
+    },
+}
+
+impl ContactLaw {
+    /// Radial clearance ΔR, m.
+    pub fn clearance_m(&self) -> f64 {
+        match *self {
+            ContactLaw::Liu(liu) => liu.clearance_m,
+            ContactLaw::Linear { clearance_m, .. } | ContactLaw::Power { clearance_m, .. } => clearance_m,
+        }
     }
-    k
+
+    /// Normal force F(δ), N; zero when there is no penetration.
+    pub fn normal_force_n(&self, penetration_m: f64) -> f64 {
+        if penetration_m <= 0.0 {
+            return 0.0;
+        }
+        match *self {
+            ContactLaw::Liu(liu) => liu.normal_force_n(penetration_m),
+            ContactLaw::Linear { stiffness_n_m, .. } => stiffness_n_m * penetration_m,
+            ContactLaw::Power { stiffness, exponent, .. } => stiffness * penetration_m.powf(exponent),
+        }
+    }
+
+    /// Tangent stiffness dF/dδ, N/m; zero when there is no penetration.
+    pub fn tangent_stiffness_n_m(&self, penetration_m: f64) -> f64 {
+        if penetration_m <= 0.0 {
+            return 0.0;
+        }
+        match *self {
+            ContactLaw::Liu(liu) => liu.tangent_stiffness_n_m(penetration_m),
+            ContactLaw::Linear { stiffness_n_m, .. } => stiffness_n_m,
+            ContactLaw::Power { stiffness, exponent, .. } => {
+                stiffness * exponent * penetration_m.powf(exponent - 1.0)
+            }
+        }
+    }
 }

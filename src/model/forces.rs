@@ -1,15 +1,17 @@
 //! The nonlinear forces of the time response, gathered on the few DOFs they act on.
 //!
-//! The rub acts on x, y, θz of the two rub nodes and each unbalance on x, y, θz of its disk: a set S
-//! of 6 + 3 per unbalanced disk free DOFs, less those a fixed drive removes (17 on the default rotor:
-//! D2 sits on the HPR's drive node, whose twist is fixed). [`NonlinearForces::evaluate`] gives the
+//! Each rub section acts on x, y, θz of its two nodes (a casing ring has x and y only; the rigid
+//! casing none) and each unbalance on x, y, θz of its disk: a set S of at most 6 per rub section and 3
+//! per unbalanced disk free DOFs, less those a fixed drive removes (17 on the default rotor: D2 sits
+//! on the HPR's drive node, whose twist is fixed). [`NonlinearForces::evaluate`] gives the
 //! forces on S and their derivatives with respect to the displacements, rates and accelerations of
 //! S, which is all Newton's method needs (the integrator condenses the linear rest of the system onto
 //! S).
 
+use super::bearing::BearingTable;
 use super::rub::{RubKinematics, RubLaw, RubResponse};
 use super::unbalance::{DiskMotion, Unbalance};
-use super::{Dof, Model};
+use super::{Dof, Model, SupportCoefficients};
 use crate::config::RotorId;
 use nalgebra::DMatrix;
 
@@ -39,17 +41,20 @@ pub struct ForceEvaluation {
     pub d_displacement: DMatrix<f64>,
     pub d_rate: DMatrix<f64>,
     pub d_acceleration: DMatrix<f64>,
-    /// The rub's detail (forces, penetration, contact), when the model has a rub section.
-    pub rub: Option<RubResponse>,
+    /// Each rub section's detail (forces, penetration, contact), in the model's order.
+    pub rubs: Vec<RubResponse>,
 }
 
-/// x, y, θz of a node as positions in S (`None` where the DOF is constrained).
+/// x, y, θz of a node as positions in S (`None` where the DOF is constrained or absent).
 type SiteSlots = [Option<usize>; 3];
 
 struct RubElement {
     law: RubLaw,
-    lpr: SiteSlots,
-    hpr: SiteSlots,
+    inner: SiteSlots,
+    outer: SiteSlots,
+    inner_rotor: RotorId,
+    /// `None`: the outer body is a stator, which does not spin.
+    outer_rotor: Option<RotorId>,
 }
 
 /// The value in `x` at a position of S (0 for a constrained DOF).
@@ -60,15 +65,21 @@ fn value(x: &[f64], slot: Option<usize>) -> f64 {
 impl RubElement {
     /// The relative motion of the rub nodes at displacements `q` and rates `v` of S.
     fn kinematics(&self, rotors: &RotorMotion, q: &[f64], v: &[f64]) -> RubKinematics {
-        let [lx, ly, lz] = self.lpr;
-        let [hx, hy, hz] = self.hpr;
+        let [ix, iy, iz] = self.inner;
+        let [ox, oy, oz] = self.outer;
         RubKinematics {
-            displacement_m: [value(q, lx) - value(q, hx), value(q, ly) - value(q, hy)],
-            velocity_m_s: [value(v, lx) - value(v, hx), value(v, ly) - value(v, hy)],
-            twist_rate_rad_s: [value(v, lz), value(v, hz)],
-            lpr_speed_rad_s: rotors.speed(RotorId::Lpr),
-            hpr_speed_rad_s: rotors.speed(RotorId::Hpr),
+            displacement_m: [value(q, ix) - value(q, ox), value(q, iy) - value(q, oy)],
+            velocity_m_s: [value(v, ix) - value(v, ox), value(v, iy) - value(v, oy)],
+            twist_rate_rad_s: [value(v, iz), value(v, oz)],
+            inner_speed_rad_s: rotors.speed(self.inner_rotor),
+            outer_speed_rad_s: self.outer_rotor.map_or(0.0, |rotor| rotors.speed(rotor)),
         }
+    }
+
+    /// `[x, y, θz]` of the inner node, then of the outer one.
+    fn slots(&self) -> [Option<usize>; 6] {
+        let ([a, b, c], [d, e, f]) = (self.inner, self.outer);
+        [a, b, c, d, e, f]
     }
 }
 
@@ -78,21 +89,34 @@ struct UnbalanceElement {
     slots: SiteSlots,
 }
 
+/// A support whose coefficients follow its rotor's speed: linear in the motion, but with a K and C
+/// that change with the speed, so it is a force on S rather than part of the integrator's matrices
+/// (which then need no refactorisation when the speed changes). `f_a = −K(Ω) d − C(Ω) ḋ`, d = u_a − u_b.
+struct SupportElement {
+    table: BearingTable,
+    rotor: RotorId,
+    /// x, y of its two nodes (the second `None` for ground).
+    a: [Option<usize>; 2],
+    b: [Option<usize>; 2],
+}
+
 /// The nonlinear force elements of a model and the DOF set S they act on.
 pub struct NonlinearForces {
     /// Free-DOF index of each member of S.
     dofs: Vec<usize>,
-    rub: Option<RubElement>,
+    rubs: Vec<RubElement>,
     unbalances: Vec<UnbalanceElement>,
+    supports: Vec<SupportElement>,
     unbalance_torque: bool,
 }
 
 impl NonlinearForces {
     pub fn new(model: &Model) -> NonlinearForces {
         let mut dofs: Vec<usize> = Vec::new();
-        let mut slots_of = |node: usize| -> SiteSlots {
+        let mut slots_of = |node: Option<usize>| -> SiteSlots {
             SITE_DOFS.map(|dof| {
-                model.free_dof(node, dof).map(|free| match dofs.iter().position(|&d| d == free) {
+                let free = model.free_dof(node?, dof)?;
+                Some(match dofs.iter().position(|&d| d == free) {
                     Some(slot) => slot,
                     None => {
                         dofs.push(free);
@@ -101,11 +125,17 @@ impl NonlinearForces {
                 })
             })
         };
-        let rub = model.rub.as_ref().map(|site| RubElement {
-            law: site.law,
-            lpr: slots_of(site.lpr_node),
-            hpr: slots_of(site.hpr_node),
-        });
+        let rubs = model
+            .rubs
+            .iter()
+            .map(|site| RubElement {
+                law: site.law,
+                inner: slots_of(Some(site.inner_node)),
+                outer: slots_of(site.outer_node),
+                inner_rotor: site.inner_rotor,
+                outer_rotor: site.outer_rotor,
+            })
+            .collect();
         let unbalances = model
             .disks
             .iter()
@@ -113,10 +143,22 @@ impl NonlinearForces {
             .map(|disk| UnbalanceElement {
                 unbalance: disk.unbalance(),
                 rotor: disk.rotor,
-                slots: slots_of(disk.node),
+                slots: slots_of(Some(disk.node)),
             })
             .collect();
-        NonlinearForces { dofs, rub, unbalances, unbalance_torque: model.unbalance_torque }
+        let supports = model
+            .supports
+            .iter()
+            .filter_map(|site| match &site.coefficients {
+                SupportCoefficients::Constant(_) => None,
+                SupportCoefficients::SpeedDependent { rotor, table } => {
+                    let [ax, ay, _] = slots_of(Some(site.nodes.0));
+                    let [bx, by, _] = slots_of(site.nodes.1);
+                    Some(SupportElement { table: (**table).clone(), rotor: *rotor, a: [ax, ay], b: [bx, by] })
+                }
+            })
+            .collect();
+        NonlinearForces { dofs, rubs, unbalances, supports, unbalance_torque: model.unbalance_torque }
     }
 
     /// The free-DOF index of each member of S (or, after [`Self::renumber`], its coordinate).
@@ -132,9 +174,20 @@ impl NonlinearForces {
         }
     }
 
-    /// The deepest rub penetration the contact law is trusted at, m (`None` without a rub).
-    pub fn rub_penetration_limit_m(&self) -> Option<f64> {
-        self.rub.as_ref().map(|rub| rub.law.penetration_limit_m)
+    /// Number of rub sections.
+    pub fn rub_count(&self) -> usize {
+        self.rubs.len()
+    }
+
+    /// The first rub section of `responses` (one per section) that penetrates deeper than its
+    /// contact law is trusted at: its penetration and that limit, m.
+    pub fn beyond_contact_law(&self, responses: &[RubResponse]) -> Option<(f64, f64)> {
+        debug_assert_eq!(responses.len(), self.rubs.len());
+        self.rubs
+            .iter()
+            .zip(responses)
+            .map(|(element, rub)| (rub.penetration_m, element.law.penetration_limit_m))
+            .find(|(penetration, limit)| penetration > limit)
     }
 
     /// A zeroed evaluation of the right size.
@@ -145,30 +198,33 @@ impl NonlinearForces {
             d_displacement: DMatrix::zeros(s, s),
             d_rate: DMatrix::zeros(s, s),
             d_acceleration: DMatrix::zeros(s, s),
-            rub: None,
+            rubs: Vec::with_capacity(self.rubs.len()),
         }
     }
 
     /// Forces on S for the displacements, rates and accelerations of S, with the three Jacobians.
-    /// `approach_speed_m_s` is the rub's radial speed when the current contact began (hysteresis only).
+    /// `approach_speeds_m_s` holds, per rub section, its radial speed when the current contact began
+    /// (hysteresis only).
     pub fn evaluate(
         &self,
         rotors: &RotorMotion,
         q: &[f64],
         v: &[f64],
         a: &[f64],
-        approach_speed_m_s: Option<f64>,
+        approach_speeds_m_s: &[Option<f64>],
         out: &mut ForceEvaluation,
     ) {
         out.force.fill(0.0);
         out.d_displacement.fill(0.0);
         out.d_rate.fill(0.0);
         out.d_acceleration.fill(0.0);
-        out.rub = self.visit(rotors, q, v, a, approach_speed_m_s, out);
+        let mut rubs = std::mem::take(&mut out.rubs);
+        self.visit(rotors, (q, v, a), approach_speeds_m_s, out, &mut rubs);
+        out.rubs = rubs;
     }
 
     /// What Newton needs, and no more: the forces and D = ∂F/∂a + c_v ∂F/∂q̇ + c_q ∂F/∂q (row-major
-    /// |S| × |S|), written in place. Returns the rub's detail.
+    /// |S| × |S|), written in place, and each rub section's detail into `rubs`.
     #[allow(clippy::too_many_arguments)]
     pub fn evaluate_newton(
         &self,
@@ -176,40 +232,41 @@ impl NonlinearForces {
         q: &[f64],
         v: &[f64],
         a: &[f64],
-        approach_speed_m_s: Option<f64>,
+        approach_speeds_m_s: &[Option<f64>],
         (c_q, c_v): (f64, f64),
         force: &mut [f64],
         jacobian: &mut [f64],
-    ) -> Option<RubResponse> {
+        rubs: &mut Vec<RubResponse>,
+    ) {
         force.fill(0.0);
         jacobian.fill(0.0);
         let mut sink = NewtonTerms { force, jacobian, size: self.dofs.len(), c_q, c_v };
-        self.visit(rotors, q, v, a, approach_speed_m_s, &mut sink)
+        self.visit(rotors, (q, v, a), approach_speeds_m_s, &mut sink, rubs)
     }
 
-    /// The rub's slip speed at displacements and rates of S (`None` without a rub or with the rub
-    /// nodes exactly centred).
-    pub fn rub_slip(&self, rotors: &RotorMotion, q: &[f64], v: &[f64]) -> Option<f64> {
-        let element = self.rub.as_ref()?;
+    /// Rub section `index`'s slip speed at displacements and rates of S (`None` with the rub nodes
+    /// exactly centred).
+    pub fn rub_slip(&self, index: usize, rotors: &RotorMotion, q: &[f64], v: &[f64]) -> Option<f64> {
+        let element = &self.rubs[index];
         element.law.slip_speed_m_s(&element.kinematics(rotors, q, v))
     }
 
-    /// v_ε of the rub's regularised sign of the slip (`None` without a rub).
-    pub fn slip_regularisation_m_s(&self) -> Option<f64> {
-        self.rub.as_ref().map(|e| e.law.slip_regularisation_m_s)
+    /// v_ε of rub section `index`'s regularised sign of the slip.
+    pub fn slip_regularisation_m_s(&self, index: usize) -> f64 {
+        self.rubs[index].law.slip_regularisation_m_s
     }
 
-    /// The positions in S of x, y, θz of the LPR and of the HPR rub node (`None` without a rub; an
-    /// entry is `None` where its DOF is constrained).
-    pub fn rub_slots(&self) -> Option<[Option<usize>; 6]> {
-        self.rub.as_ref().map(|e| [e.lpr[0], e.lpr[1], e.lpr[2], e.hpr[0], e.hpr[1], e.hpr[2]])
+    /// The positions in S of x, y, θz of rub section `index`'s inner and outer node (an entry is
+    /// `None` where its DOF is constrained or absent).
+    pub fn rub_slots(&self, index: usize) -> [Option<usize>; 6] {
+        self.rubs[index].slots()
     }
 
     /// The positions in S of the lateral displacements x and y of every site (rub nodes and disks).
     pub fn lateral_slots(&self) -> Vec<usize> {
-        let rub = self.rub.iter().flat_map(|e| [e.lpr, e.hpr]);
+        let rubs = self.rubs.iter().flat_map(|e| [e.inner, e.outer]);
         let disks = self.unbalances.iter().map(|e| e.slots);
-        let mut slots: Vec<usize> = rub.chain(disks).flat_map(|[x, y, _]| [x, y]).flatten().collect();
+        let mut slots: Vec<usize> = rubs.chain(disks).flat_map(|[x, y, _]| [x, y]).flatten().collect();
         slots.sort_unstable();
         slots.dedup();
         slots
@@ -230,8 +287,11 @@ impl NonlinearForces {
         for element in &self.unbalances {
             couple(&element.slots);
         }
-        if let Some(element) = &self.rub {
-            couple(&[element.lpr, element.hpr].concat());
+        for element in &self.supports {
+            couple(&[element.a, element.b].concat());
+        }
+        for element in &self.rubs {
+            couple(&element.slots());
         }
         for row in &mut pattern {
             row.sort_unstable();
@@ -239,16 +299,17 @@ impl NonlinearForces {
         pattern
     }
 
-    /// Runs every element, handing its forces and Jacobian entries to `sink`; returns the rub's detail.
+    /// Runs every element, handing its forces and Jacobian entries to `sink` and each rub section's
+    /// detail to `rubs` (cleared first: its storage is reused).
     fn visit(
         &self,
         rotors: &RotorMotion,
-        q: &[f64],
-        v: &[f64],
-        a: &[f64],
-        approach_speed_m_s: Option<f64>,
+        (q, v, a): (&[f64], &[f64], &[f64]),
+        approach_speeds_m_s: &[Option<f64>],
         sink: &mut impl Sink,
-    ) -> Option<RubResponse> {
+        rubs: &mut Vec<RubResponse>,
+    ) {
+        debug_assert_eq!(approach_speeds_m_s.len(), self.rubs.len());
         for element in &self.unbalances {
             let slot = element.rotor.index();
             let [sx, sy, sz] = element.slots;
@@ -267,17 +328,37 @@ impl NonlinearForces {
             });
         }
 
-        let element = self.rub.as_ref()?;
-        let rub = element.law.evaluate(&element.kinematics(rotors, q, v), approach_speed_m_s);
-        if rub.in_contact {
-            let [lx, ly, lz] = element.lpr;
-            let [hx, hy, hz] = element.hpr;
-            let slots = [lx, ly, lz, hx, hy, hz];
-            scatter(sink, &slots, &rub.generalized_forces(), |i, j| {
-                (rub.stiffness[(i, j)], rub.damping[(i, j)], 0.0)
+        for element in &self.supports {
+            let bearing = element.table.at(rotors.speed(element.rotor));
+            let slots = [element.a, element.b].concat();
+            let (k, c) = (bearing.stiffness_n_m, bearing.damping_n_s_m);
+            // d = u_a − u_b; the 4×4 blocks on (a, b) are ∓[K, −K; −K, K] and alike for C.
+            let d = [
+                value(q, element.a[0]) - value(q, element.b[0]),
+                value(q, element.a[1]) - value(q, element.b[1]),
+            ];
+            let d_rate = [
+                value(v, element.a[0]) - value(v, element.b[0]),
+                value(v, element.a[1]) - value(v, element.b[1]),
+            ];
+            let [fx, fy] = bearing.force_n(d, d_rate);
+            let sign = |i: usize| if i < 2 { 1.0 } else { -1.0 };
+            scatter(sink, &slots, &[fx, fy, -fx, -fy], |i, j| {
+                let s = -sign(i) * sign(j);
+                (s * k[(i % 2, j % 2)], s * c[(i % 2, j % 2)], 0.0)
             });
         }
-        Some(rub)
+
+        rubs.clear();
+        for (element, &approach) in self.rubs.iter().zip(approach_speeds_m_s) {
+            let rub = element.law.evaluate(&element.kinematics(rotors, q, v), approach);
+            if rub.in_contact {
+                scatter(sink, &element.slots(), &rub.generalized_forces(), |i, j| {
+                    (rub.stiffness[(i, j)], rub.damping[(i, j)], 0.0)
+                });
+            }
+            rubs.push(rub);
+        }
     }
 }
 

@@ -1,8 +1,8 @@
-//! The physics of the dual rotor, with no I/O: element matrices, their assembly, and the contact law.
+//! The physics of the rotor, with no I/O: element matrices, their assembly, and the contact laws.
 //!
 //! One element kind per module, each giving its matrices; [`assembly`] only places them. The result is a
 //! [`Model`]: global matrices over the free DOFs (sparse, [`SparseMatrix`]: memory linear in the
-//! mesh), the DOF map and where the disks and the rub section are.
+//! mesh), the DOF map and where the disks, supports and rub sections are.
 //!
 //! ```
 //! use rubsim::{config::RotorConfig, model::Model};
@@ -29,7 +29,7 @@ pub use dofs::{Dof, DofMap};
 pub use material::Material;
 pub use sparse::SparseMatrix;
 
-use crate::config::{ConfigError, RotorConfig, RotorId, SectionConfig};
+use crate::config::{ConfigError, RotorConfig, RotorId, RubKind, SectionConfig};
 use disk::RigidDisk;
 use drive::TorsionalDrive;
 use rub::RubLaw;
@@ -44,19 +44,38 @@ pub fn beam_element(config: &RotorConfig, length_m: f64, section: &SectionConfig
     }
 }
 
-/// A mesh node.
+/// What a node is: a point of a shaft, or a support mass beside one.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum NodeKind {
+    /// A node of a rotor's mesh (x, y, θx, θy, θz).
+    Shaft,
+    /// A pedestal under a bearing (x and y only).
+    Pedestal,
+    /// A flexible casing ring of a rotor–stator rub section (x and y only).
+    Casing,
+}
+
+/// A node of the model.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Node {
+    /// The rotor it is a node of, or whose bearing or rub section it supports.
     pub rotor: RotorId,
-    /// 0-based index within its rotor.
+    pub kind: NodeKind,
+    /// 0-based index within its rotor (a support node: that of the shaft node it supports).
     pub index_in_rotor: usize,
     pub z_m: f64,
 }
 
 impl Node {
-    /// Label as in docs/physics.md: L1 … L21, H1 … H9.
+    /// Label as in docs/physics.md: L1 … L21, H1 … H9; a support node adds "p" (pedestal) or "c"
+    /// (casing) to the label of the shaft node it supports.
     pub fn label(&self) -> String {
-        format!("{}{}", self.rotor.node_prefix(), self.index_in_rotor + 1)
+        let suffix = match self.kind {
+            NodeKind::Shaft => "",
+            NodeKind::Pedestal => "p",
+            NodeKind::Casing => "c",
+        };
+        format!("{}{}{suffix}", self.rotor.node_prefix(), self.index_in_rotor + 1)
     }
 }
 
@@ -64,18 +83,17 @@ impl Node {
 #[derive(Debug, Clone, PartialEq)]
 pub struct RotorInfo {
     pub id: RotorId,
-    /// Global index of the rotor's first node; its nodes are consecutive.
-    pub first_node: usize,
-    pub node_count: usize,
+    /// Global indices of the rotor's shaft nodes, front to rear.
+    pub nodes: Vec<usize>,
     /// Global index of the node tied to the torsional drive.
     pub drive_node: usize,
     pub drive: TorsionalDrive,
 }
 
 impl RotorInfo {
-    /// Global indices of the rotor's nodes.
-    pub fn nodes(&self) -> std::ops::Range<usize> {
-        self.first_node..self.first_node + self.node_count
+    /// Global indices of the rotor's shaft nodes, front to rear.
+    pub fn nodes(&self) -> &[usize] {
+        &self.nodes
     }
 }
 
@@ -102,13 +120,67 @@ impl DiskSite {
     }
 }
 
-/// The inter-shaft rub section.
+/// A linear support: a bearing to ground or to a pedestal, a pedestal to ground, or an inter-shaft
+/// bearing, with `f_a = −K (u_a − u_b) − C (u̇_a − u̇_b)` on its first node and `f_b = −f_a` on the
+/// second (ground: u_b = 0).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SupportSite {
+    pub name: String,
+    /// Global nodes: the supported node, and the node it bears on (`None`: ground).
+    pub nodes: (usize, Option<usize>),
+    pub coefficients: SupportCoefficients,
+}
+
+/// A support's coefficients: constant (in the model's K and C), or following a rotor's speed (added
+/// by [`Model::stiffness_at`] and [`Model::damping_at`]).
+#[derive(Debug, Clone, PartialEq)]
+pub enum SupportCoefficients {
+    Constant(bearing::LinearBearing),
+    SpeedDependent { rotor: RotorId, table: Box<bearing::BearingTable> },
+}
+
+impl SupportSite {
+    /// The coefficients at the rotors' signed speeds (LPR, HPR), rad/s.
+    pub fn bearing_at(&self, speeds_rad_s: [f64; 2]) -> bearing::LinearBearing {
+        match &self.coefficients {
+            SupportCoefficients::Constant(bearing) => *bearing,
+            SupportCoefficients::SpeedDependent { rotor, table } => table.at(speeds_rad_s[rotor.index()]),
+        }
+    }
+
+    /// Its K (or C, with `damping`) on the free DOFs, as entries of `target`.
+    fn place(
+        &self,
+        dofs: &DofMap,
+        bearing: &bearing::LinearBearing,
+        damping: bool,
+        target: &mut sparse::SparseBuilder,
+    ) {
+        match (self.nodes, damping) {
+            ((a, None), false) => assembly::scatter(dofs, target, &[a], &bearing.grounded_stiffness_matrix()),
+            ((a, None), true) => assembly::scatter(dofs, target, &[a], &bearing.grounded_damping_matrix()),
+            ((a, Some(b)), false) => {
+                assembly::scatter(dofs, target, &[a, b], &bearing.linked_stiffness_matrix())
+            }
+            ((a, Some(b)), true) => {
+                assembly::scatter(dofs, target, &[a, b], &bearing.linked_damping_matrix())
+            }
+        }
+    }
+}
+
+/// A rub section: the inner body's node (the LPR seal, or the rubbing rotor) inside the outer one's
+/// (the HPR bore, a flexible casing ring, or the rigid casing).
 #[derive(Debug, Clone, PartialEq)]
 pub struct RubSite {
-    /// Global node index of the seal on the LPR.
-    pub lpr_node: usize,
-    /// Global node index of the coated ring on the HPR.
-    pub hpr_node: usize,
+    pub name: String,
+    pub kind: RubKind,
+    /// Global node of the inner body, and its rotor.
+    pub inner_node: usize,
+    pub inner_rotor: RotorId,
+    /// Global node of the outer body (`None`: the rigid casing), and its rotor (`None`: a stator).
+    pub outer_node: Option<usize>,
+    pub outer_rotor: Option<RotorId>,
     /// Normal force, friction and torques.
     pub law: RubLaw,
     /// Penetration for the linearised rub spring of the modal analysis, m.
@@ -116,8 +188,8 @@ pub struct RubSite {
 }
 
 impl RubSite {
-    /// The rub treated as a linear spring (docs/physics.md section 5.5): Liu's tangent stiffness at the
-    /// configured penetration, N/m.
+    /// The rub treated as a linear spring (docs/physics.md section 5.5): the contact law's tangent
+    /// stiffness at the configured penetration, N/m.
     pub fn modal_spring_n_m(&self) -> f64 {
         self.law.contact.tangent_stiffness_n_m(self.modal_penetration_m)
     }
@@ -142,19 +214,22 @@ pub struct Model {
     /// Gyroscopic matrix of the HPR, multiplied by Ω_H (signed).
     pub gyroscopic_hpr: SparseMatrix,
     pub disks: Vec<DiskSite>,
-    /// Present only when both rotors are.
-    pub rub: Option<RubSite>,
+    /// The linear supports (already in K and C), for their forces.
+    pub supports: Vec<SupportSite>,
+    /// The rub sections whose nodes are all in the model.
+    pub rubs: Vec<RubSite>,
     /// Whether each unbalance also applies its torque to the disk's twist.
     pub unbalance_torque: bool,
 }
 
 impl Model {
-    /// The coupled dual rotor.
+    /// The whole rotor: both rotors coupled (or the single one).
     pub fn new(config: &RotorConfig) -> Result<Model, ConfigError> {
-        assembly::assemble(config, &RotorId::BOTH)
+        assembly::assemble(config, &config.rotors())
     }
 
-    /// One rotor alone, on its own bearings (the paper's per-shaft Campbell analysis).
+    /// One rotor alone, on its own bearings, without the inter-shaft bearings and the rotor–rotor
+    /// rub sections (the paper's per-shaft Campbell analysis).
     pub fn single_rotor(config: &RotorConfig, rotor: RotorId) -> Result<Model, ConfigError> {
         assembly::assemble(config, &[rotor])
     }
@@ -169,9 +244,10 @@ impl Model {
         self.dofs.free(dof.of_node(node))
     }
 
-    /// The rotor a free DOF belongs to.
-    pub fn rotor_of_dof(&self, free: usize) -> RotorId {
-        self.nodes[self.dofs.node_dof(free).0].rotor
+    /// The rotor a free DOF belongs to (`None` for a pedestal's or a casing's).
+    pub fn rotor_of_dof(&self, free: usize) -> Option<RotorId> {
+        let node = &self.nodes[self.dofs.node_dof(free).0];
+        (node.kind == NodeKind::Shaft).then_some(node.rotor)
     }
 
     pub fn has_rotor(&self, rotor: RotorId) -> bool {
@@ -196,25 +272,72 @@ impl Model {
         }
     }
 
-    /// K plus a linear rub spring of `stiffness_n_m` between the rub nodes in x and y.
-    ///
-    /// Panics when the model has no rub section (a single-rotor model).
-    pub fn stiffness_with_rub_spring(&self, stiffness_n_m: f64) -> SparseMatrix {
-        let rub = self.rub.as_ref().expect("a rub spring needs both rotors");
-        let spring = contact::rub_spring_matrix(stiffness_n_m);
+    /// K plus a linear spring in x and y at every rub section (between its two nodes, or from its
+    /// node to the rigid casing): `springs_n_m[i]` at section i.
+    pub fn stiffness_with_rub_springs(&self, springs_n_m: &[f64]) -> SparseMatrix {
+        SparseMatrix::linear_combination(&[(1.0, &self.stiffness), (1.0, &self.rub_springs(springs_n_m))])
+    }
+
+    /// The rub sections as linear springs in x and y alone: `springs_n_m[i]` at section i.
+    pub fn rub_springs(&self, springs_n_m: &[f64]) -> SparseMatrix {
+        assert_eq!(springs_n_m.len(), self.rubs.len(), "one spring per rub section");
         let mut spring_entries = sparse::SparseBuilder::new(self.dof_count());
-        let nodes = [rub.lpr_node, rub.hpr_node];
-        for r in 0..10 {
-            for c in 0..10 {
-                let (Some(i), Some(j)) = (
-                    self.free_dof(nodes[r / 5], Dof::ALL[r % 5]),
-                    self.free_dof(nodes[c / 5], Dof::ALL[c % 5]),
-                ) else {
-                    continue;
-                };
-                spring_entries.add(i, j, spring[(r, c)]);
+        for (rub, &stiffness_n_m) in self.rubs.iter().zip(springs_n_m) {
+            let spring = bearing::LinearBearing::isotropic(stiffness_n_m, 0.0);
+            match rub.outer_node {
+                Some(outer) => assembly::scatter(
+                    &self.dofs,
+                    &mut spring_entries,
+                    &[rub.inner_node, outer],
+                    &spring.linked_stiffness_matrix(),
+                ),
+                None => assembly::scatter(
+                    &self.dofs,
+                    &mut spring_entries,
+                    &[rub.inner_node],
+                    &spring.grounded_stiffness_matrix(),
+                ),
             }
         }
-        SparseMatrix::linear_combination(&[(1.0, &self.stiffness), (1.0, &spring_entries.build())])
+        spring_entries.build()
+    }
+
+    /// Whether a support follows a rotor's speed (then K and C depend on the speeds).
+    pub fn has_speed_dependent_supports(&self) -> bool {
+        self.supports.iter().any(|s| matches!(s.coefficients, SupportCoefficients::SpeedDependent { .. }))
+    }
+
+    /// K at the rotors' signed speeds (LPR, HPR), rad/s: the model's K with every speed-dependent
+    /// support added at its rotor's speed (the model's K itself when there is none).
+    pub fn stiffness_at(&self, speeds_rad_s: [f64; 2]) -> std::borrow::Cow<'_, SparseMatrix> {
+        self.with_speed_dependent(&self.stiffness, speeds_rad_s, false)
+    }
+
+    /// C at the rotors' signed speeds, as [`Self::stiffness_at`].
+    pub fn damping_at(&self, speeds_rad_s: [f64; 2]) -> std::borrow::Cow<'_, SparseMatrix> {
+        self.with_speed_dependent(&self.damping, speeds_rad_s, true)
+    }
+
+    fn with_speed_dependent<'a>(
+        &'a self,
+        constant: &'a SparseMatrix,
+        speeds_rad_s: [f64; 2],
+        damping: bool,
+    ) -> std::borrow::Cow<'a, SparseMatrix> {
+        if !self.has_speed_dependent_supports() {
+            return std::borrow::Cow::Borrowed(constant);
+        }
+        let mut entries = sparse::SparseBuilder::new(self.dof_count());
+        for support in &self.supports {
+            if let SupportCoefficients::SpeedDependent { .. } = support.coefficients {
+                support.place(&self.dofs, &support.bearing_at(speeds_rad_s), damping, &mut entries);
+            }
+        }
+        std::borrow::Cow::Owned(SparseMatrix::linear_combination(&[(1.0, constant), (1.0, &entries.build())]))
+    }
+
+    /// Each rub section's own modal spring ([`RubSite::modal_spring_n_m`]).
+    pub fn modal_rub_springs_n_m(&self) -> Vec<f64> {
+        self.rubs.iter().map(RubSite::modal_spring_n_m).collect()
     }
 }

@@ -1,24 +1,27 @@
-//! Inter-shaft rub forces: Liu's normal force, Coulomb friction and the friction torques on both shafts
+//! Rub forces: a normal contact force, Coulomb friction and the friction torques on both bodies
 //! (docs/physics.md section 5.4), with their Jacobians for Newton's method.
 //!
-//! With p the LPR rub node and h the HPR one:
+//! With p the inner body's rub node (the LPR seal, or a rotor inside a casing) and h the outer one's
+//! (the HPR bore, or the casing ring, which neither spins nor twists: Ω_H = θ̇z_h = 0):
 //!
 //! ```text
 //! d = (x_p − x_h, y_p − y_h),   r = |d|,   δ = r − ΔR,   n = d/r,   t = (−n_y, n_x)
-//! v_slip = ḋ·t + (Ω_L + θ̇z_p) R_L − (Ω_H + θ̇z_h) R_H        (LPR surface relative to HPR surface)
+//! v_slip = ḋ·t + (Ω_L + θ̇z_p) R_L − (Ω_H + θ̇z_h) R_H        (inner surface relative to outer surface)
 //! s = tanh(v_slip / v_ε)                                   (regularised sign of the slip)
-//! F_n = Liu(δ) · [1 + 3(1 − c_e²)/4 · δ̇/δ̇⁻]                 (the bracket only with hysteresis damping)
+//! F_n = F(δ) · [1 + 3(1 − c_e²)/4 · δ̇/δ̇⁻]                   (the bracket only with hysteresis damping)
 //! f_p = −F_n n − μ F_n s t,   f_h = −f_p                   (forces on the nodes, x and y)
 //! T_p = −μ F_n R_L s,   T_h = +μ F_n R_H s                  (torques about +z on θz_p and θz_h)
 //! ```
-//! In counter-rotation (Ω_H < 0) the slip is about Ω_L (R_L + |λ| R_H) > 0 and never reverses: both
+//! F(δ) is Liu's cylindrical law, a linear spring or a Hertzian power law ([`ContactLaw`]). In
+//! counter-rotation (Ω_H < 0) the slip is about Ω_L (R_L + |λ| R_H) > 0 and never reverses: both
 //! torques brake their shaft (T_p < 0 against the LPR's +z spin, T_h > 0 against the HPR's −z spin).
-//! The tanh regularisation only matters near zero slip (co-rotation).
+//! The tanh regularisation only matters near zero slip (co-rotation, or a rotor rolling on its
+//! casing in dry-friction backward whirl).
 //!
 //! ```
-//! use rubsim::model::{contact::LiuContact, rub::{RubLaw, RubKinematics}};
+//! use rubsim::model::{contact::{ContactLaw, LiuContact}, rub::{RubLaw, RubKinematics}};
 //! let law = RubLaw {
-//!     contact: LiuContact::new(2.1e11, 0.3, 1.0e10, 0.3, 0.010, 1.2e-4),
+//!     contact: ContactLaw::Liu(LiuContact::new(2.1e11, 0.3, 1.0e10, 0.3, 0.010, 1.2e-4)),
 //!     seal_radius_m: 0.02988,
 //!     friction_coefficient: 0.1,
 //!     slip_regularisation_m_s: 1e-3,
@@ -26,13 +29,18 @@
 //!     penetration_limit_m: 1e-3,
 //! };
 //! // LPR centre 0.13 mm off the HPR's along +x: 10 µm penetration.
-//! let motion = RubKinematics { lpr_speed_rad_s: 500.0, hpr_speed_rad_s: -600.0, displacement_m: [1.3e-4, 0.0], ..Default::default() };
+//! let motion = RubKinematics {
+//!     inner_speed_rad_s: 500.0,
+//!     outer_speed_rad_s: -600.0,
+//!     displacement_m: [1.3e-4, 0.0],
+//!     ..Default::default()
+//! };
 //! let rub = law.evaluate(&motion, None);
-//! assert!(rub.in_contact && rub.force_on_lpr_n[0] < 0.0); // pushed back towards the HPR axis
-//! assert!(rub.torque_on_lpr_n_m < 0.0 && rub.torque_on_hpr_n_m > 0.0); // both shafts braked
+//! assert!(rub.in_contact && rub.force_on_inner_n[0] < 0.0); // pushed back towards the HPR axis
+//! assert!(rub.torque_on_inner_n_m < 0.0 && rub.torque_on_outer_n_m > 0.0); // both shafts braked
 //! ```
 
-use super::contact::LiuContact;
+use super::contact::ContactLaw;
 use nalgebra::{Matrix2, SMatrix, Vector2};
 
 /// Lankarani–Nikravesh hysteresis damping of the normal force (off by default; not in the paper).
@@ -51,8 +59,9 @@ impl Hysteresis {
 /// The rub law of one seal/coating pair.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RubLaw {
-    pub contact: LiuContact,
-    /// Seal outer radius R_L, m; the coated HPR bore is R_H = R_L + ΔR.
+    pub contact: ContactLaw,
+    /// Radius R_L of the inner body's contact surface (the LPR seal, or the rotor against a casing),
+    /// m; the outer surface (the coated HPR bore, or the casing ring) is R_H = R_L + ΔR.
     pub seal_radius_m: f64,
     pub friction_coefficient: f64,
     /// v_ε of the regularised sign tanh(v_slip / v_ε), m/s.
@@ -63,17 +72,18 @@ pub struct RubLaw {
 }
 
 /// The motion the rub law needs: relative lateral motion of the rub nodes, their twist rates and the
-/// rotors' signed spins.
+/// signed spins of the two bodies. The inner body is the LPR seal (rotor–rotor) or the rotor
+/// (rotor–stator); the outer one the HPR bore or the casing, which neither spins nor twists.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct RubKinematics {
     /// d = (x_p − x_h, y_p − y_h), m.
     pub displacement_m: [f64; 2],
     /// ḋ, m/s.
     pub velocity_m_s: [f64; 2],
-    /// θ̇z of the LPR and of the HPR rub node, rad/s.
+    /// θ̇z of the inner and of the outer rub node, rad/s.
     pub twist_rate_rad_s: [f64; 2],
-    pub lpr_speed_rad_s: f64,
-    pub hpr_speed_rad_s: f64,
+    pub inner_speed_rad_s: f64,
+    pub outer_speed_rad_s: f64,
 }
 
 /// Forces, contact state and Jacobians at one instant.
@@ -93,9 +103,9 @@ pub struct RubResponse {
     /// μ F_n s (signed along t), N.
     pub friction_force_n: f64,
     pub slip_speed_m_s: f64,
-    pub force_on_lpr_n: [f64; 2],
-    pub torque_on_lpr_n_m: f64,
-    pub torque_on_hpr_n_m: f64,
+    pub force_on_inner_n: [f64; 2],
+    pub torque_on_inner_n_m: f64,
+    pub torque_on_outer_n_m: f64,
     /// ∂(forces)/∂(displacements).
     pub stiffness: SMatrix<f64, 6, 6>,
     /// ∂(forces)/∂(rates).
@@ -103,22 +113,22 @@ pub struct RubResponse {
 }
 
 impl RubResponse {
-    /// The force on the HPR node, equal and opposite to the LPR's.
-    pub fn force_on_hpr_n(&self) -> [f64; 2] {
-        [-self.force_on_lpr_n[0], -self.force_on_lpr_n[1]]
+    /// The force on the outer node, equal and opposite to the inner one's.
+    pub fn force_on_outer_n(&self) -> [f64; 2] {
+        [-self.force_on_inner_n[0], -self.force_on_inner_n[1]]
     }
 
     /// `[f_p,x, f_p,y, T_p, f_h,x, f_h,y, T_h]`.
     pub fn generalized_forces(&self) -> [f64; 6] {
-        let [fx, fy] = self.force_on_lpr_n;
-        [fx, fy, self.torque_on_lpr_n_m, -fx, -fy, self.torque_on_hpr_n_m]
+        let [fx, fy] = self.force_on_inner_n;
+        [fx, fy, self.torque_on_inner_n_m, -fx, -fy, self.torque_on_outer_n_m]
     }
 }
 
 impl RubLaw {
     /// R_H, m.
     pub fn bore_radius_m(&self) -> f64 {
-        self.seal_radius_m + self.contact.clearance_m
+        self.seal_radius_m + self.contact.clearance_m()
     }
 
     /// The slip speed v_slip at `motion` (defined whenever the rub nodes are off-centre, in contact or
@@ -136,8 +146,8 @@ impl RubLaw {
     fn slip_along(&self, motion: &RubKinematics, t: Vector2<f64>) -> f64 {
         let [twist_rate_l, twist_rate_h] = motion.twist_rate_rad_s;
         Vector2::from(motion.velocity_m_s).dot(&t)
-            + (motion.lpr_speed_rad_s + twist_rate_l) * self.seal_radius_m
-            - (motion.hpr_speed_rad_s + twist_rate_h) * self.bore_radius_m()
+            + (motion.inner_speed_rad_s + twist_rate_l) * self.seal_radius_m
+            - (motion.outer_speed_rad_s + twist_rate_h) * self.bore_radius_m()
     }
 
     /// Forces and Jacobians. `approach_speed_m_s` is δ̇⁻, the radial speed when the current contact
@@ -146,7 +156,7 @@ impl RubLaw {
         let d = Vector2::from(motion.displacement_m);
         let d_dot = Vector2::from(motion.velocity_m_s);
         let r = d.norm();
-        let penetration = r - self.contact.clearance_m;
+        let penetration = r - self.contact.clearance_m();
         let mut response = RubResponse {
             in_contact: false,
             penetration_m: penetration,
@@ -155,9 +165,9 @@ impl RubLaw {
             normal_force_n: 0.0,
             friction_force_n: 0.0,
             slip_speed_m_s: 0.0,
-            force_on_lpr_n: [0.0; 2],
-            torque_on_lpr_n_m: 0.0,
-            torque_on_hpr_n_m: 0.0,
+            force_on_inner_n: [0.0; 2],
+            torque_on_inner_n_m: 0.0,
+            torque_on_outer_n_m: 0.0,
             stiffness: SMatrix::zeros(),
             damping: SMatrix::zeros(),
         };
@@ -221,12 +231,12 @@ impl RubLaw {
         response.normal_force_n = force;
         response.friction_force_n = mu * force * s;
         response.slip_speed_m_s = slip;
-        response.force_on_lpr_n = [f.x, f.y];
-        response.torque_on_lpr_n_m = -mu * force * r_l * s;
-        response.torque_on_hpr_n_m = mu * force * r_h * s;
+        response.force_on_inner_n = [f.x, f.y];
+        response.torque_on_inner_n_m = -mu * force * r_l * s;
+        response.torque_on_outer_n_m = mu * force * r_h * s;
 
-        // Assemble the 6×6 Jacobians. Columns: d = q_p − q_h, so ∂/∂q_h = −∂/∂d; rows for the HPR
-        // node's force are the negated LPR rows; torque rows scale by −R_L (LPR) and +R_H (HPR).
+        // Assemble the 6×6 Jacobians. Columns: d = q_p − q_h, so ∂/∂q_h = −∂/∂d; rows for the outer
+        // node's force are the negated inner rows; torque rows scale by −R_L (inner) and +R_H (outer).
         let twist_slope = [r_l, -r_h]; // ∂v_slip/∂θ̇z_p, ∂v_slip/∂θ̇z_h
         let (k, c) = (&mut response.stiffness, &mut response.damping);
         for (row_sign, row0) in [(1.0, 0usize), (-1.0, 3)] {

@@ -204,9 +204,9 @@ pub fn critical_speed_summary(cases: &[CampbellCase]) -> String {
 
     // The paper's Table 2 view: per exciting rotor, the critical speeds without rub (that rotor alone)
     // and with the rub spring (coupled).
-    if let Some(with_rub) = cases.iter().find(|c| c.rub_spring_n_m != 0.0) {
+    if let Some(with_rub) = cases.iter().find(|c| !c.rub_springs_n_m.is_empty()) {
         let _ = writeln!(out, "\nWith and without rubbing (LPR speed, rpm; H marks an HPR-dominated mode)");
-        let title = format!("with rub spring {:.3e} N/m", with_rub.rub_spring_n_m);
+        let title = format!("with {}", with_rub.name);
         let _ = writeln!(out, "{:<16} {:<30} {title}", "excitation", "without rub (rotor alone)");
         let list = |case: &CampbellCase, rotor: RotorId| -> String {
             let coupled = case.diagram.rotors.len() > 1;
@@ -221,8 +221,8 @@ pub fn critical_speed_summary(cases: &[CampbellCase]) -> String {
                 .collect();
             if speeds.is_empty() { "-".into() } else { speeds.join(", ") }
         };
-        for rotor in RotorId::BOTH {
-            let alone = cases.iter().find(|c| c.rub_spring_n_m == 0.0 && c.diagram.rotors == [rotor]);
+        for rotor in with_rub.diagram.rotors.iter().copied() {
+            let alone = cases.iter().find(|c| c.rub_springs_n_m.is_empty() && c.diagram.rotors == [rotor]);
             let without = alone.map_or_else(|| "-".to_string(), |case| list(case, rotor));
             let _ =
                 writeln!(out, "{:<16} {without:<30} {}", format!("{rotor} unbalance"), list(with_rub, rotor));

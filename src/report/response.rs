@@ -124,14 +124,23 @@ pub fn response_svg(history: &TimeHistory, label: &str, title: &str) -> Result<S
             false,
         )?;
 
-        let force = &history.rub.normal_force_n;
-        if force.len() == t.len() {
+        // The normal force of every rub section, in the section colours.
+        let palette = [HPR_COLOR, LPR_COLOR, RGBColor(44, 160, 44), RGBColor(148, 103, 189)];
+        let forces: Vec<(&[f64], &[f64], RGBColor)> = history
+            .rubs
+            .iter()
+            .zip(palette.iter().cycle())
+            .filter(|(rub, _)| rub.normal_force_n.len() == t.len())
+            .map(|(rub, &color)| (t.as_slice(), rub.normal_force_n.as_slice(), color))
+            .collect();
+        if !forces.is_empty() {
+            let names: Vec<&str> = history.rubs.iter().map(|r| r.name.as_str()).collect();
             line_panel(
                 &panels[5],
-                "rub normal force",
+                &format!("rub normal force ({})", names.join(", ")),
                 "time (s)",
                 "F_n (N)",
-                &[(t.as_slice(), force.as_slice(), HPR_COLOR)],
+                &forces,
             )?;
         }
         root.present().map_err(error)?;

@@ -6,47 +6,61 @@ use crate::analysis::sweep::{Direction, RubType, SweepPoint, SweepResult};
 use plotters::prelude::*;
 use std::fmt::Write;
 
-/// One row per speed and direction: rub range and type, motion class and its evidence, main peaks.
+/// One row per speed and direction: the observed disk's motion class and its evidence, each rub
+/// section's range, type and motion class (columns prefixed by the section's name), main peaks.
 pub fn summary_table(result: &SweepResult) -> String {
-    let mut out = String::from(
-        "lpr_speed_rpm,direction,r_min_m,r_max_m,clearance_m,rub_type,rub_code,contact_fraction,\
-         max_normal_force_n,motion,distinct_poincare_points,zero_one_k,poincare_samples,\
-         rub_section_motion,rub_section_distinct_points,rub_section_zero_one_k,\
-         peak1_hz,peak1_amplitude_m,peak2_hz,peak2_amplitude_m,peak3_hz,peak3_amplitude_m,mean_newton_iterations\n",
+    let mut out =
+        String::from("lpr_speed_rpm,direction,motion,distinct_poincare_points,zero_one_k,poincare_samples");
+    for section in &result.sections {
+        let name = &section.name;
+        let _ = write!(
+            out,
+            ",{name}_r_min_m,{name}_r_max_m,{name}_clearance_m,{name}_rub_type,{name}_rub_code,\
+             {name}_contact_fraction,{name}_max_normal_force_n,{name}_motion,{name}_distinct_points,\
+             {name}_zero_one_k"
+        );
+    }
+    out.push_str(
+        ",peak1_hz,peak1_amplitude_m,peak2_hz,peak2_amplitude_m,peak3_hz,peak3_amplitude_m,mean_newton_iterations\n",
     );
     for p in &result.points {
-        let peaks = p.spectrum.peaks(0.01);
-        let mut peak_columns = String::new();
-        for k in 0..3 {
-            match peaks.get(k) {
-                Some((f, a)) => {
-                    let _ = write!(peak_columns, ",{f},{a}");
-                }
-                None => peak_columns.push_str(",,"),
-            }
-        }
-        let _ = writeln!(
+        let _ = write!(
             out,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}{},{}",
+            "{},{},{},{},{},{}",
             p.lpr_speed_rpm,
             p.direction,
-            p.r_min_m,
-            p.r_max_m,
-            result.clearance_m,
-            p.rub.name(),
-            p.rub.code(),
-            p.contact_fraction,
-            p.max_normal_force_n,
             p.motion.motion,
             p.motion.distinct_points,
             p.motion.zero_one_k,
-            p.poincare.len(),
-            p.rub_section_motion.motion,
-            p.rub_section_motion.distinct_points,
-            p.rub_section_motion.zero_one_k,
-            peak_columns,
-            p.mean_iterations
+            p.poincare.len()
         );
+        assert_eq!(p.sections.len(), result.sections.len(), "one entry per rub section");
+        for (point, section) in p.sections.iter().zip(&result.sections) {
+            let _ = write!(
+                out,
+                ",{},{},{},{},{},{},{},{},{},{}",
+                point.r_min_m,
+                point.r_max_m,
+                section.clearance_m,
+                point.rub.name(),
+                point.rub.code(),
+                point.contact_fraction,
+                point.max_normal_force_n,
+                point.motion.motion,
+                point.motion.distinct_points,
+                point.motion.zero_one_k
+            );
+        }
+        let peaks = p.spectrum.peaks(0.01);
+        for k in 0..3 {
+            match peaks.get(k) {
+                Some((f, a)) => {
+                    let _ = write!(out, ",{f},{a}");
+                }
+                None => out.push_str(",,"),
+            }
+        }
+        let _ = writeln!(out, ",{}", p.mean_iterations);
     }
     out
 }
@@ -187,18 +201,19 @@ fn rub_color(rub: RubType) -> RGBColor {
     }
 }
 
-/// Rub-type map: r_max and r_min at the rub section against speed with the clearance, the background
-/// coloured by rub type and the motion classes written along the top (P5 period-5, QP quasi-periodic,
-/// C chaotic, A aperiodic): the observed disk's in the first row, the rub section's relative
-/// displacement in the second; one panel per sweep direction.
-pub fn rub_map_svg(result: &SweepResult, title: &str) -> Result<String, String> {
+/// Rub-type map of rub section `section`: r_max and r_min there against speed with the clearance,
+/// the background coloured by rub type and the motion classes written along the top (P5 period-5,
+/// QP quasi-periodic, C chaotic, A aperiodic): the observed disk's in the first row, the rub
+/// section's relative displacement in the second; one panel per sweep direction.
+pub fn rub_map_svg(result: &SweepResult, section: usize, title: &str) -> Result<String, String> {
     let (s0, s1) = speed_range(result);
     let um = 1e6;
+    let clearance_m = result.sections[section].clearance_m;
     let values: Vec<f64> = result
         .points
         .iter()
-        .flat_map(|p| [p.r_min_m * um, p.r_max_m * um])
-        .chain([result.clearance_m * um])
+        .flat_map(|p| [p.sections[section].r_min_m * um, p.sections[section].r_max_m * um])
+        .chain([clearance_m * um])
         .collect();
     let (_, top) = range_of(&values, true);
     let (v0, v1) = (0.0, top * 1.12);
@@ -247,7 +262,10 @@ pub fn rub_map_svg(result: &SweepResult, title: &str) -> Result<String, String> 
                     0.5 * (points[i + 1].lpr_speed_rpm + p.lpr_speed_rpm)
                 };
                 chart
-                    .draw_series([Rectangle::new([(left, v0), (right, v1)], rub_color(p.rub).filled())])
+                    .draw_series([Rectangle::new(
+                        [(left, v0), (right, v1)],
+                        rub_color(p.sections[section].rub).filled(),
+                    )])
                     .map_err(error)?;
             }
             for rub in [RubType::None, RubType::Intermittent, RubType::Continuous] {
@@ -259,7 +277,7 @@ pub fn rub_map_svg(result: &SweepResult, title: &str) -> Result<String, String> 
                         Rectangle::new([(x, y - 5), (x + 18, y + 5)], rub_color(rub).filled())
                     });
             }
-            let clearance = result.clearance_m * um;
+            let clearance = clearance_m * um;
             chart
                 .draw_series(LineSeries::new([(s0, clearance), (s1, clearance)], BLACK.stroke_width(2)))
                 .map_err(error)?
@@ -269,7 +287,10 @@ pub fn rub_map_svg(result: &SweepResult, title: &str) -> Result<String, String> 
             for dashed in [false, true] {
                 let line: Vec<(f64, f64)> = points
                     .iter()
-                    .map(|p| (p.lpr_speed_rpm, if dashed { p.r_min_m } else { p.r_max_m } * um))
+                    .map(|p| {
+                        let at = &p.sections[section];
+                        (p.lpr_speed_rpm, if dashed { at.r_min_m } else { at.r_max_m } * um)
+                    })
                     .collect();
                 let series = if dashed {
                     chart.draw_series(DashedLineSeries::new(line.clone(), 6, 4, color.stroke_width(2)))
@@ -285,12 +306,12 @@ pub fn rub_map_svg(result: &SweepResult, title: &str) -> Result<String, String> 
             }
             // Two rows of motion classes: the observed disk on top, the rub section below it.
             for (row, motion_of) in [
-                (0.03, (|p: &SweepPoint| p.motion.motion) as fn(&SweepPoint) -> Motion),
-                (0.08, |p: &SweepPoint| p.rub_section_motion.motion),
+                (0.03, (|p: &SweepPoint, _| p.motion.motion) as fn(&SweepPoint, usize) -> Motion),
+                (0.08, |p: &SweepPoint, section| p.sections[section].motion.motion),
             ] {
                 let labels = points.iter().map(|p| {
                     Text::new(
-                        short_motion(motion_of(p)),
+                        short_motion(motion_of(p, section)),
                         (p.lpr_speed_rpm, v1 - row * (v1 - v0)),
                         (FONT, 11).into_font().color(&BLACK),
                     )
@@ -372,12 +393,16 @@ pub fn waterfall_svg(result: &SweepResult, max_order: f64, title: &str) -> Resul
     Ok(svg)
 }
 
-/// r_max at the rub section against speed (up sweeps) for every case of a study, with the clearance.
+/// r_max at the first rub section against speed (up sweeps) for every case of a study, with the
+/// clearance.
 pub fn study_svg(results: &[(String, SweepResult)]) -> Result<String, String> {
+    if results.iter().any(|(_, r)| r.sections.is_empty()) {
+        return Err("a parameter study needs a rub section".into());
+    }
     let speeds: Vec<f64> =
         results.iter().flat_map(|(_, r)| r.points.iter().map(|p| p.lpr_speed_rpm)).collect();
     let values: Vec<f64> =
-        results.iter().flat_map(|(_, r)| r.points.iter().map(|p| p.r_max_m * 1e6)).collect();
+        results.iter().flat_map(|(_, r)| r.points.iter().map(|p| p.sections[0].r_max_m * 1e6)).collect();
     let (s0, s1) = range_of(&speeds, true);
     let (_, v1) = range_of(&values, true);
     let palette = [
@@ -410,7 +435,7 @@ pub fn study_svg(results: &[(String, SweepResult)]) -> Result<String, String> {
             .light_line_style(RGBColor(240, 240, 240))
             .draw()
             .map_err(error)?;
-        let clearance = results[0].1.clearance_m * 1e6;
+        let clearance = results[0].1.sections[0].clearance_m * 1e6;
         chart
             .draw_series(LineSeries::new([(s0, clearance), (s1, clearance)], BLACK.stroke_width(2)))
             .map_err(error)?
@@ -422,7 +447,7 @@ pub fn study_svg(results: &[(String, SweepResult)]) -> Result<String, String> {
                 .points
                 .iter()
                 .filter(|p| p.direction == Direction::Up)
-                .map(|p| (p.lpr_speed_rpm, p.r_max_m * 1e6))
+                .map(|p| (p.lpr_speed_rpm, p.sections[0].r_max_m * 1e6))
                 .collect();
             chart
                 .draw_series(LineSeries::new(line.clone(), color.stroke_width(2)))

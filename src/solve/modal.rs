@@ -53,12 +53,29 @@ use std::f64::consts::PI;
 use std::fmt;
 
 /// How to set up the eigenproblem.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct ModalOptions {
     /// Include the damping matrix C (bearings, Rayleigh); `false` gives the undamped Campbell diagram.
     pub damped: bool,
-    /// Linear rub spring between the rub nodes, N/m (0: no rub spring). Needs both rotors.
-    pub rub_spring_n_m: f64,
+    /// Linear rub springs, N/m, one per rub section of the model (empty: none).
+    pub rub_springs_n_m: Vec<f64>,
+}
+
+impl ModalOptions {
+    /// No rub springs.
+    pub fn without_rub(damped: bool) -> ModalOptions {
+        ModalOptions { damped, rub_springs_n_m: Vec::new() }
+    }
+
+    /// Every rub section of `model` as a linear spring: `stiffness_n_m` for all, or each section's
+    /// own ([`crate::model::RubSite::modal_spring_n_m`]) when `None`.
+    pub fn with_rub_springs(model: &Model, damped: bool, stiffness_n_m: Option<f64>) -> ModalOptions {
+        let rub_springs_n_m = match stiffness_n_m {
+            Some(k) => vec![k; model.rubs.len()],
+            None => model.modal_rub_springs_n_m(),
+        };
+        ModalOptions { damped, rub_springs_n_m }
+    }
 }
 
 /// Why a modal analysis failed.
@@ -89,7 +106,9 @@ impl fmt::Display for ModalError {
                 "the stiffness matrix is singular or indefinite beyond its rigid-body modes \
                  (a rotor without enough bearings?)"
             ),
-            ModalError::NoRubSection => write!(f, "a rub spring needs a model with both rotors"),
+            ModalError::NoRubSection => {
+                write!(f, "rub springs need one stiffness per rub section of the model")
+            }
             ModalError::EigenSolverFailed(reason) => write!(f, "the eigenvalue solver failed: {reason}"),
             ModalError::InvalidSpeed(speed) => write!(f, "the speed must be finite, got {speed} rad/s"),
             ModalError::TooLarge(size) => write!(f, "{size}"),
@@ -289,10 +308,69 @@ pub struct ModalProblem<'a> {
     basis_frequencies_rad_s: Vec<f64>,
     /// Tᵀ C T, or `None` when undamped.
     damping: Option<Mat<f64>>,
+    /// Tᵀ (K − K_s) T, where K_s is the symmetric stiffness the basis was built from (so that
+    /// Tᵀ K_s T = W²): the skew part of a cross-coupled K; `None` when K is symmetric.
+    stiffness_correction: Option<Mat<f64>>,
+    /// With speed-dependent supports: K_s, and the rub springs, to project K(Ω) and C(Ω) at each speed.
+    speed_dependent: Option<SpeedDependence>,
     /// Tᵀ G_L T
     gyroscopic_lpr: Mat<f64>,
     /// Tᵀ G_H T
     gyroscopic_hpr: Mat<f64>,
+}
+
+/// What a model with speed-dependent supports needs at each speed.
+struct SpeedDependence {
+    /// K_s: the symmetric stiffness the basis was built from.
+    basis_stiffness: SparseMatrix,
+    /// The rub springs of the options (zero without).
+    rub_springs: SparseMatrix,
+}
+
+/// Tᵀ A T for a sparse A with few nonzero rows and columns (a support's blocks): only the rows of T
+/// that A touches enter, O(nnz m + r m²) for r such rows instead of O(n m²).
+fn project_sparse(basis: &Mat<f64>, matrix: &SparseMatrix) -> Mat<f64> {
+    let m = basis.ncols();
+    let mut product = Mat::<f64>::zeros(m, m);
+    for i in 0..matrix.size() {
+        let (columns, values) = matrix.row(i);
+        if values.iter().all(|&v| v == 0.0) {
+            continue;
+        }
+        // (A T)_i = Σ_j A_ij T_j; then Tᵀ A T += T_iᵀ (A T)_i.
+        let mut row = vec![0.0; m];
+        for (&j, &a) in columns.iter().zip(values) {
+            for (k, r) in row.iter_mut().enumerate() {
+                *r += a * basis[(j, k)];
+            }
+        }
+        for p in 0..m {
+            let t = basis[(i, p)];
+            if t != 0.0 {
+                for (k, &r) in row.iter().enumerate() {
+                    product[(p, k)] += t * r;
+                }
+            }
+        }
+    }
+    product
+}
+
+/// (A + Aᵀ)/2.
+fn symmetric_part(matrix: &SparseMatrix) -> SparseMatrix {
+    let transpose = {
+        let mut entries = crate::model::sparse::SparseBuilder::new(matrix.size());
+        for (i, j, v) in matrix.iter() {
+            entries.add(j, i, v);
+        }
+        entries.build()
+    };
+    SparseMatrix::linear_combination(&[(0.5, matrix), (0.5, &transpose)])
+}
+
+/// Whether A = Aᵀ exactly.
+fn is_symmetric(matrix: &SparseMatrix) -> bool {
+    matrix.iter().all(|(i, j, v)| matrix.get(j, i) == v)
 }
 
 /// Whirl indices closer to zero than this count as planar.
@@ -304,23 +382,35 @@ impl<'a> ModalProblem<'a> {
     pub fn new(model: &'a Model, options: &ModalOptions) -> Result<Self, ModalError> {
         check_dense_size("modal analysis", model.dof_count(), (MODAL_MAX_DOFS, MODAL_DENSE_MATRICES), "")
             .map_err(ModalError::TooLarge)?;
-        let stiffness = if options.rub_spring_n_m != 0.0 {
-            if model.rub.is_none() {
+        let rub_springs = if !options.rub_springs_n_m.is_empty() {
+            if options.rub_springs_n_m.len() != model.rubs.len() {
                 return Err(ModalError::NoRubSection);
             }
-            model.stiffness_with_rub_spring(options.rub_spring_n_m).to_dense()
+            model.rub_springs(&options.rub_springs_n_m)
         } else {
-            model.stiffness.to_dense()
+            SparseMatrix::zeros(model.dof_count())
         };
+        // The basis comes from a symmetric K: K itself, or (at rest, for speed-dependent supports) its
+        // symmetric part; the rest enters the state matrix as a correction (exact: the basis is
+        // complete).
+        let at_rest = model.stiffness_at([0.0; 2]);
+        let stiffness = SparseMatrix::linear_combination(&[(1.0, &at_rest), (1.0, &rub_springs)]);
+        let symmetric = is_symmetric(&stiffness);
+        let basis_stiffness = if symmetric { stiffness.clone() } else { symmetric_part(&stiffness) };
+        let dense_stiffness = basis_stiffness.to_dense();
         let mass = model.mass.to_dense();
         mass.llt(Side::Lower).map_err(|_| ModalError::MassNotPositiveDefinite)?;
-        let rigid = rigid_body_modes(&stiffness)?;
-        let (basis, basis_frequencies_rad_s) = undamped_modes(&mass, &stiffness, rigid)?;
-        drop((mass, stiffness));
+        let rigid = rigid_body_modes(&dense_stiffness)?;
+        let (basis, basis_frequencies_rad_s) = undamped_modes(&mass, &dense_stiffness, rigid)?;
+        drop((mass, dense_stiffness));
 
         let project = |matrix: &SparseMatrix| -> Mat<f64> { basis.transpose() * matrix.to_dense() * &basis };
+        let skew = SparseMatrix::linear_combination(&[(1.0, &stiffness), (-1.0, &basis_stiffness)]);
+        let speed_dependent = model.has_speed_dependent_supports();
         Ok(ModalProblem {
             model,
+            stiffness_correction: (!symmetric && !speed_dependent).then(|| project_sparse(&basis, &skew)),
+            speed_dependent: speed_dependent.then_some(SpeedDependence { basis_stiffness, rub_springs }),
             damping: options.damped.then(|| project(&model.damping)),
             gyroscopic_lpr: project(&model.gyroscopic_lpr),
             gyroscopic_hpr: project(&model.gyroscopic_hpr),
@@ -333,12 +423,39 @@ impl<'a> ModalProblem<'a> {
         self.model
     }
 
+    /// Tᵀ (K − K_s) T and Tᵀ C T at an LPR speed: constant, or with every speed-dependent support
+    /// at its rotor's speed.
+    fn corrections_at(&self, lpr_speed_rad_s: f64) -> (Option<Mat<f64>>, Option<Mat<f64>>) {
+        let Some(dependence) = &self.speed_dependent else {
+            return (self.stiffness_correction.clone(), self.damping.clone());
+        };
+        let speeds = [lpr_speed_rad_s, self.model.speed_ratio * lpr_speed_rad_s];
+        let stiffness = self.model.stiffness_at(speeds);
+        let delta = SparseMatrix::linear_combination(&[
+            (1.0, &stiffness),
+            (1.0, &dependence.rub_springs),
+            (-1.0, &dependence.basis_stiffness),
+        ]);
+        let damping = self.damping.as_ref().map(|constant| {
+            let delta = SparseMatrix::linear_combination(&[
+                (1.0, &self.model.damping_at(speeds)),
+                (-1.0, &self.model.damping),
+            ]);
+            constant + project_sparse(&self.basis, &delta)
+        });
+        (Some(project_sparse(&self.basis, &delta)), damping)
+    }
+
     /// The first-order matrix A of the module documentation at an LPR speed (the HPR turns at the
     /// model's speed ratio times it).
+    ///
+    /// With z = (W η, η̇), q = T η: ż₁ = W z₂ and ż₂ = −W z₁ − P W⁻¹ z₁ − (D + Ω G) z₂, where
+    /// P = Tᵀ (K − K_s) T is zero for a symmetric, speed-independent K.
     pub fn state_matrix(&self, lpr_speed_rad_s: f64) -> Mat<f64> {
         let m = self.basis_frequencies_rad_s.len();
         let hpr_speed_rad_s = self.model.speed_ratio * lpr_speed_rad_s;
         let w = &self.basis_frequencies_rad_s;
+        let (correction, damping) = self.corrections_at(lpr_speed_rad_s);
         Mat::from_fn(2 * m, 2 * m, |i, j| match (i < m, j < m) {
             (true, true) => 0.0,
             (true, false) => {
@@ -349,15 +466,12 @@ impl<'a> ModalProblem<'a> {
                 }
             }
             (false, true) => {
-                if i - m == j {
-                    -w[j]
-                } else {
-                    0.0
-                }
+                let direct = if i - m == j { -w[j] } else { 0.0 };
+                direct - correction.as_ref().map_or(0.0, |p| p[(i - m, j)] / w[j])
             }
             (false, false) => {
                 let (r, c) = (i - m, j - m);
-                let damping = self.damping.as_ref().map_or(0.0, |d| d[(r, c)]);
+                let damping = damping.as_ref().map_or(0.0, |d| d[(r, c)]);
                 -(damping
                     + lpr_speed_rad_s * self.gyroscopic_lpr[(r, c)]
                     + hpr_speed_rad_s * self.gyroscopic_hpr[(r, c)])
@@ -369,7 +483,8 @@ impl<'a> ModalProblem<'a> {
     fn eigen(&self, lpr_speed_rad_s: f64, vectors: bool) -> Result<(Vec<c64>, Option<Mat<c64>>), ModalError> {
         check_speed(lpr_speed_rad_s)?;
         let a = self.state_matrix(lpr_speed_rad_s);
-        if self.damping.is_some() {
+        // Without damping and with a symmetric K, A is skew (iA Hermitian).
+        if self.damping.is_some() || self.stiffness_correction.is_some() || self.speed_dependent.is_some() {
             return eigen::eigen(a.as_ref(), vectors).map_err(solver_failed);
         }
         // iA is Hermitian; iA v = μ v means A v = −iμ v.
@@ -444,17 +559,22 @@ impl<'a> ModalProblem<'a> {
 
         // Kinetic-energy split: e_i = Re(conj(q̂_i) (M q̂)_i); M couples neither rotors nor lateral/torsion.
         let mut rotor_energy = [0.0; 2];
+        let mut support_energy = 0.0;
         let mut lateral_energy = 0.0;
         for i in 0..n {
             let (columns, values) = model.mass.row(i);
             let m_q: c64 = columns.iter().zip(values).map(|(&j, &mass)| free_shape[j] * mass).sum();
             let e = (free_shape[i].conj() * m_q).re;
-            rotor_energy[model.rotor_of_dof(i).index()] += e;
+            // A pedestal's or a casing's energy counts towards the total only.
+            match model.rotor_of_dof(i) {
+                Some(rotor) => rotor_energy[rotor.index()] += e,
+                None => support_energy += e,
+            }
             if model.dofs.node_dof(i).1.is_lateral() {
                 lateral_energy += e;
             }
         }
-        let total = rotor_energy[0] + rotor_energy[1];
+        let total = rotor_energy[0] + rotor_energy[1] + support_energy;
         let rotor_energy_fraction = rotor_energy.map(|e| e / total);
         let lateral_fraction = lateral_energy / total;
 
@@ -470,7 +590,7 @@ impl<'a> ModalProblem<'a> {
             let slot = info.id.index();
             let (mut turning, mut size) = (0.0, 0.0);
             for node in info.nodes() {
-                let (x, y) = (shape[Dof::X.of_node(node)], shape[Dof::Y.of_node(node)]);
+                let (x, y) = (shape[Dof::X.of_node(*node)], shape[Dof::Y.of_node(*node)]);
                 turning += -2.0 * (x.conj() * y).im;
                 size += x.norm_sqr() + y.norm_sqr();
             }

@@ -109,8 +109,9 @@ pub struct State {
     pub a: Vec<f64>,
     /// Rigid rotation of both rotors (angle, signed speed, acceleration over the last step).
     pub rotors: RotorMotion,
-    /// Radial speed of the rub nodes when the current contact began (`None` out of contact).
-    pub rub_approach_speed_m_s: Option<f64>,
+    /// Per rub section, the radial speed of its nodes when the current contact began (`None` out
+    /// of contact).
+    pub rub_approach_speeds_m_s: Vec<Option<f64>>,
     /// The nonlinear forces on the DOF set S at this state (the condensed Newton starts from them, so
     /// a restored state replays exactly).
     pub nonlinear_forces: Vec<f64>,
@@ -224,7 +225,7 @@ fn shortest_rotor_m(model: &Model) -> f64 {
     model
         .rotors
         .iter()
-        .map(|r| model.nodes[r.nodes().end - 1].z_m - model.nodes[r.first_node].z_m)
+        .map(|r| model.nodes[r.nodes[r.nodes.len() - 1]].z_m - model.nodes[r.nodes[0]].z_m)
         .fold(f64::INFINITY, f64::min)
 }
 
@@ -295,6 +296,8 @@ struct Scratch {
     newton_step: Vec<f64>,
     /// The condensed Newton's last step.
     last_step: Vec<f64>,
+    /// Each rub section's slip at the condensed Newton's last iterate, in contact.
+    last_slips: Vec<Option<f64>>,
     /// For each DOF of S, the DOFs its force depends on (D's sparsity pattern).
     pattern: Vec<Vec<usize>>,
 }
@@ -358,6 +361,7 @@ impl Newmark {
                 newton: NewtonMatrix::new(s),
                 newton_step: vec![0.0; s],
                 last_step: vec![0.0; s],
+                last_slips: vec![None; forces.rub_count()],
                 pattern: forces.pattern(),
             },
             damping,
@@ -390,6 +394,7 @@ impl Newmark {
         let (n, s) = (self.dofs, self.forces.dofs().len());
         let fits = [state.q.len(), state.v.len(), state.a.len()].iter().all(|&len| len == n)
             && state.nonlinear_forces.len() == s
+            && state.rub_approach_speeds_m_s.len() == self.forces.rub_count()
             && (state.newton_jacobian.is_empty() || state.newton_jacobian.len() == s * s)
             && state.newton_fresh_steps <= FRESH_STEPS_AFTER_A_MISS
             && state
@@ -431,10 +436,8 @@ impl Newmark {
     /// the rub nodes and disks within the small deflections of the beam model.
     fn check_validity(&self, time_s: f64) -> Result<(), StepError> {
         let sc = &self.scratch;
-        if let (Some(rub), Some(limit_m)) = (&sc.evaluation.rub, self.forces.rub_penetration_limit_m())
-            && rub.penetration_m > limit_m
-        {
-            return Err(StepError::BeyondContactLaw { time_s, penetration_m: rub.penetration_m, limit_m });
+        if let Some((penetration_m, limit_m)) = self.forces.beyond_contact_law(&sc.evaluation.rubs) {
+            return Err(StepError::BeyondContactLaw { time_s, penetration_m, limit_m });
         }
         for &slot in &self.lateral_slots {
             let displacement_m = sc.q_s[slot];
@@ -460,7 +463,7 @@ impl Newmark {
             &sc.q_s,
             &sc.v_s,
             &sc.a_s,
-            state.rub_approach_speed_m_s,
+            &state.rub_approach_speeds_m_s,
             &mut sc.evaluation,
         );
     }
@@ -489,7 +492,7 @@ impl Newmark {
                 speed_rad_s: speeds_rad_s,
                 acceleration_rad_s2: [0.0; 2],
             },
-            rub_approach_speed_m_s: None,
+            rub_approach_speeds_m_s: vec![None; self.forces.rub_count()],
             nonlinear_forces: vec![0.0; self.forces.dofs().len()],
             newton_jacobian: Vec::new(),
             newton_fresh_steps: 0,
@@ -530,7 +533,7 @@ impl Newmark {
         let result = self.solve_condensed(
             &mut factorization,
             &state.rotors,
-            state.rub_approach_speed_m_s,
+            &state.rub_approach_speeds_m_s,
             (0.0, 0.0),
             Carry::FreshFor(1),
             state.time_s,
@@ -591,7 +594,7 @@ impl Newmark {
         }
         sc.a.copy_from_slice(&state.a);
         let mut factorization = self.factorization.take().expect("ensured");
-        let (c_q, c_v, approach) = (beta * dt * dt, gamma * dt, state.rub_approach_speed_m_s);
+        let (c_q, c_v, approach) = (beta * dt * dt, gamma * dt, &state.rub_approach_speeds_m_s);
         // The condensed path needs J at exactly this step's speeds; otherwise (a run-up between
         // refactorisations) iterate on the full residual.
         let condensed = factorization.speeds == end_speeds_rad_s && !self.reference_path;
@@ -656,10 +659,9 @@ impl Newmark {
             std::mem::swap(&mut self.evaluation, &mut self.scratch.evaluation);
             state.nonlinear_forces.clone_from(&self.evaluation.force);
         }
-        state.rub_approach_speed_m_s = match &self.evaluation.rub {
-            Some(rub) if rub.in_contact => Some(state.rub_approach_speed_m_s.unwrap_or(rub.radial_speed_m_s)),
-            _ => None,
-        };
+        for (approach, rub) in state.rub_approach_speeds_m_s.iter_mut().zip(&self.evaluation.rubs) {
+            *approach = rub.in_contact.then(|| approach.unwrap_or(rub.radial_speed_m_s));
+        }
     }
 
     /// Makes sure the factorisation fits Δt and the speeds; returns whether it was refactored.
@@ -714,7 +716,7 @@ impl Newmark {
         &mut self,
         factorization: &mut Factorization,
         rotors: &RotorMotion,
-        approach_speed: Option<f64>,
+        approach_speeds: &[Option<f64>],
         (c_q, c_v): (f64, f64),
         carry: Carry,
         time_s: f64,
@@ -749,9 +751,8 @@ impl Newmark {
             Carry::FreshFor(_) => false,
         };
         let mut report = StepReport::default();
-        let slip_band = self.forces.slip_regularisation_m_s();
-        // The rub's slip at the last iterate, in contact.
-        let mut last_slip = None;
+        // Each rub section's slip at the last iterate, in contact.
+        sc.last_slips.iter_mut().for_each(|slip| *slip = None);
         for iteration in 1..=self.settings.max_iterations {
             report.iterations = iteration;
             if s == 0 {
@@ -764,24 +765,34 @@ impl Newmark {
                 sc.q_s[k] = sc.q_pred[dof] + c_q * a;
                 sc.v_s[k] = sc.v_pred[dof] + c_v * a;
             }
-            sc.evaluation.rub = self.forces.evaluate_newton(
+            self.forces.evaluate_newton(
                 rotors,
                 &sc.q_s,
                 &sc.v_s,
                 &sc.a_s,
-                approach_speed,
+                approach_speeds,
                 (c_q, c_v),
                 &mut sc.evaluation.force,
                 &mut sc.jacobian,
+                &mut sc.evaluation.rubs,
             );
-            // A step that carried the slip across the friction's regularisation band is taken back
-            // to where the slip crossed zero ([`slip_crossing_fraction`]).
-            let slip = sc.evaluation.rub.as_ref().filter(|r| r.in_contact).map(|r| r.slip_speed_m_s);
-            if let (Some(before), Some(after), Some(band)) = (last_slip, slip, slip_band)
-                && let Some(fraction) = slip_crossing_fraction(before, after, band)
-            {
+            // A step that carried a rub section's slip across the friction's regularisation band is
+            // taken back to where the slip crossed zero ([`slip_crossing_fraction`]), the earliest
+            // crossing when several sections cross.
+            let mut crossing: Option<f64> = None;
+            for (index, (rub, last)) in sc.evaluation.rubs.iter().zip(sc.last_slips.iter_mut()).enumerate() {
+                let slip = rub.in_contact.then_some(rub.slip_speed_m_s);
+                let band = self.forces.slip_regularisation_m_s(index);
+                if let (Some(before), Some(after)) = (*last, slip)
+                    && let Some(fraction) = slip_crossing_fraction(before, after, band)
+                {
+                    crossing = Some(crossing.map_or(fraction, |f| f.min(fraction)));
+                }
+                *last = slip;
+            }
+            if let Some(fraction) = crossing {
                 take_back(&mut sc.force, &sc.last_step, 1.0 - fraction);
-                last_slip = None;
+                sc.last_slips.iter_mut().for_each(|slip| *slip = None);
                 if iteration == self.settings.max_iterations {
                     return Err(StepError::NotConverged {
                         time_s,
@@ -791,7 +802,6 @@ impl Newmark {
                 }
                 continue;
             }
-            last_slip = slip;
             // g(f) = f − F(a_S(f)).
             let mut g_norm = 0.0;
             for ((g, f), force) in sc.newton_step.iter_mut().zip(&sc.force).zip(&sc.evaluation.force) {
@@ -865,7 +875,7 @@ impl Newmark {
         &mut self,
         factorization: &mut Factorization,
         rotors: &RotorMotion,
-        approach_speed: Option<f64>,
+        approach_speeds: &[Option<f64>],
         c_q: f64,
         c_v: f64,
         time_s: f64,
@@ -893,7 +903,7 @@ impl Newmark {
             gather(dofs, &sc.q, &mut sc.q_s);
             gather(dofs, &sc.v, &mut sc.v_s);
             gather(dofs, &sc.a, &mut sc.a_s);
-            self.forces.evaluate(rotors, &sc.q_s, &sc.v_s, &sc.a_s, approach_speed, &mut sc.evaluation);
+            self.forces.evaluate(rotors, &sc.q_s, &sc.v_s, &sc.a_s, approach_speeds, &mut sc.evaluation);
             for (k, &dof) in dofs.iter().enumerate() {
                 sc.residual[dof] -= sc.evaluation.force[k];
             }
@@ -917,21 +927,25 @@ impl Newmark {
             // Against a step across the friction's regularisation band, as in the condensed path: here
             // the step is shortened before it is taken (to where the slip crosses zero), there the
             // part beyond is taken back after.
-            let mut shortened = false;
-            if let (Some(rub), Some(slots)) =
-                (sc.evaluation.rub.as_ref().filter(|r| r.in_contact), self.forces.rub_slots())
-            {
-                for k in slots.into_iter().flatten() {
-                    sc.q_s[k] -= c_q * y[dofs[k]];
-                    sc.v_s[k] -= c_v * y[dofs[k]];
+            let mut crossing: Option<f64> = None;
+            if sc.evaluation.rubs.iter().any(|r| r.in_contact) {
+                // S where the step would take it (re-gathered before it is read again).
+                for (k, &dof) in dofs.iter().enumerate() {
+                    sc.q_s[k] -= c_q * y[dof];
+                    sc.v_s[k] -= c_v * y[dof];
                 }
-                if let (Some(after), Some(band)) =
-                    (self.forces.rub_slip(rotors, &sc.q_s, &sc.v_s), self.forces.slip_regularisation_m_s())
+            }
+            for (index, rub) in sc.evaluation.rubs.iter().enumerate().filter(|(_, r)| r.in_contact) {
+                let band = self.forces.slip_regularisation_m_s(index);
+                if let Some(after) = self.forces.rub_slip(index, rotors, &sc.q_s, &sc.v_s)
                     && let Some(fraction) = slip_crossing_fraction(rub.slip_speed_m_s, after, band)
                 {
-                    y.iter_mut().for_each(|yi| *yi *= fraction);
-                    shortened = true;
+                    crossing = Some(crossing.map_or(fraction, |f| f.min(fraction)));
                 }
+            }
+            let shortened = crossing.is_some();
+            if let Some(fraction) = crossing {
+                y.iter_mut().for_each(|yi| *yi *= fraction);
             }
             // a ← a − Δ
             let mut increment = 0.0;

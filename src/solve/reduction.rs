@@ -98,10 +98,11 @@ pub struct CraigBampton {
 }
 
 impl CraigBampton {
-    /// The DOFs a reduction of `model` should keep physical: x, y, θz of every disk node and both rub
-    /// nodes (the DOFs the nonlinear forces act on are among them).
+    /// The DOFs a reduction of `model` should keep physical: x, y, θz of every disk node and every
+    /// rub section's nodes (the DOFs the nonlinear forces act on are among them).
     pub fn physical_dofs(model: &Model) -> Vec<usize> {
-        let rub_nodes = model.rub.iter().flat_map(|rub| [rub.lpr_node, rub.hpr_node]);
+        let rub_nodes =
+            model.rubs.iter().flat_map(|rub| std::iter::once(rub.inner_node).chain(rub.outer_node));
         let nodes = model.disks.iter().map(|disk| disk.node).chain(rub_nodes);
         let mut dofs: Vec<usize> = nodes
             .flat_map(|node| [Dof::X, Dof::Y, Dof::ThetaZ].map(|dof| model.free_dof(node, dof)))

@@ -126,6 +126,6 @@ pub fn mass_damped_pinned_shaft(alpha_1_s: f64) -> (ModalResult, ModalResult) {
     let undamped = Model::single_rotor(&undamped_config, RotorId::Lpr).unwrap();
     let damped = Model::single_rotor(&damped_config, RotorId::Lpr).unwrap();
     let reference = ModalProblem::new(&undamped, &ModalOptions::default()).unwrap().modes(0.0).unwrap();
-    let options = ModalOptions { damped: true, rub_spring_n_m: 0.0 };
+    let options = ModalOptions::without_rub(true);
     (reference, ModalProblem::new(&damped, &options).unwrap().modes(0.0).unwrap())
 }

@@ -2,7 +2,7 @@
 
 use super::progress::Progress;
 use super::{BenchArgs, checks, load_file};
-use rubsim::analysis::sweep::{SweepResult, SweepSettings, SweepStart, sweep};
+use rubsim::analysis::sweep::{SweepPoint, SweepResult, SweepSettings, SweepStart, sweep};
 use rubsim::model::{Dof, Model};
 use rubsim::solve::newmark::{Newmark, NewmarkSettings, Reduction};
 use rubsim::{Error, rpm_to_rad_s};
@@ -86,7 +86,8 @@ fn stepping(
             advance(steps + done);
         }
         iterations += newmark.step(&mut state, dt, speeds)?.iterations;
-        if let Some(r) = &newmark.forces().rub {
+        // The first rub section (the default rotor's one).
+        if let Some(r) = newmark.forces().rubs.first() {
             rub.contact_fraction += f64::from(u8::from(r.in_contact));
             rub.r_min_m = rub.r_min_m.min(r.radial_displacement_m);
             rub.r_max_m = rub.r_max_m.max(r.radial_displacement_m);
@@ -169,7 +170,7 @@ pub fn run_bench(args: &BenchArgs) -> Result<(), Error> {
     let model = Model::new(&rotor)?;
     let integrator = NewmarkSettings::from(&rotor.integrator);
     let w = rpm_to_rad_s(args.speed_rpm);
-    let speeds = [w, rotor.speed_ratio * w];
+    let speeds = [w, rotor.speed_ratio() * w];
 
     let total = total_steps(args) as usize;
     let progress = Progress::new("bench", total, "steps");
@@ -229,7 +230,10 @@ pub fn run_bench(args: &BenchArgs) -> Result<(), Error> {
             Ok((result, started.elapsed().as_secs_f64()))
         };
     let (full_sweep, full_wall) = timed_sweep(full_settings, 4 * args.steps)?;
-    let rubbing = full_sweep.points.iter().filter(|p| p.max_normal_force_n > 0.0).count();
+    // The first rub section's (the default rotor's one).
+    let first = |p: &SweepPoint| p.sections.first().cloned();
+    let rubbing =
+        full_sweep.points.iter().filter(|p| first(p).is_some_and(|s| s.max_normal_force_n > 0.0)).count();
     progress.suspend(|| {
         println!(
             "  bifurcation sweep: {} speeds 4500–6500 rpm from rest ({rubbing} rubbing), {} + {} revolutions \
@@ -244,8 +248,10 @@ pub fn run_bench(args: &BenchArgs) -> Result<(), Error> {
     if args.reduced_sweep {
         let (reduced_sweep, reduced_wall) = timed_sweep(reduced_settings, 4 * args.steps + steps)?;
         let pairs = full_sweep.points.iter().zip(&reduced_sweep.points);
-        let same_rub = pairs.clone().filter(|(a, b)| a.rub == b.rub).count();
-        let rubbing_pairs = pairs.filter(|(a, _)| a.max_normal_force_n > 0.0);
+        let same_rub =
+            pairs.clone().filter(|(a, b)| first(a).map(|s| s.rub) == first(b).map(|s| s.rub)).count();
+        let rubbing_pairs =
+            pairs.filter_map(|(a, b)| first(a).zip(first(b))).filter(|(a, _)| a.max_normal_force_n > 0.0);
         let r_max_error =
             rubbing_pairs.fold(0.0f64, |m, (a, b)| m.max((b.r_max_m - a.r_max_m).abs() / a.r_max_m));
         progress.suspend(|| println!(

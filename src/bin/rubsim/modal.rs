@@ -5,7 +5,7 @@ use super::progress::Progress;
 use super::{CampbellArgs, ConfigArgs, ModesArgs, System, checks, load};
 use rubsim::analysis::campbell::CampbellSettings;
 use rubsim::analysis::mode_shapes::mode_shapes;
-use rubsim::analysis::study::campbell_study_with_progress;
+use rubsim::analysis::study::{campbell_study_with_progress, springs_text};
 use rubsim::config::{RotorConfig, RotorId};
 use rubsim::model::Model;
 use rubsim::report::{csv, plot};
@@ -35,7 +35,7 @@ pub fn run_campbell(args: &CampbellArgs) -> Result<(), Error> {
 
     let out = &args.common.out;
     let mut written = vec![
-        write(out, "campbell.csv", &csv::campbell_table(&cases, rotor.speed_ratio))?,
+        write(out, "campbell.csv", &csv::campbell_table(&cases, rotor.speed_ratio()))?,
         write(out, "critical_speeds.csv", &csv::crossings_table(&cases))?,
     ];
     if args.damped {
@@ -43,7 +43,7 @@ pub fn run_campbell(args: &CampbellArgs) -> Result<(), Error> {
     }
     for case in &cases {
         let name = format!("campbell_{}.svg", case.key);
-        let title = format!("Campbell diagram: {} (speed ratio {})", case.name, rotor.speed_ratio);
+        let title = format!("Campbell diagram: {} (speed ratio {})", case.name, rotor.speed_ratio());
         written.push(write(out, &name, &picture(plot::campbell_svg(case, &title), &name)?)?);
     }
     print!("{}", csv::critical_speed_summary(&cases));
@@ -71,12 +71,10 @@ pub fn run_modes(args: &ModesArgs) -> Result<(), Error> {
         System::Lpr => Model::single_rotor(&rotor, RotorId::Lpr)?,
         System::Hpr => Model::single_rotor(&rotor, RotorId::Hpr)?,
     };
-    let rub_spring_n_m = match (&model.rub, args.rub_stiffness_n_m) {
-        (Some(_), Some(k)) => k,
-        (Some(rub), None) => rub.modal_spring_n_m(),
-        (None, _) => 0.0,
+    let options = match args.system {
+        System::Coupled => ModalOptions::with_rub_springs(&model, args.damped, args.rub_stiffness_n_m),
+        System::Lpr | System::Hpr => ModalOptions::without_rub(args.damped),
     };
-    let options = ModalOptions { damped: args.damped, rub_spring_n_m };
     let progress = Progress::new("modes", args.count, "mode shapes");
     let problem = ModalProblem::new(&model, &options)?;
     let result = problem.lowest_modes(rpm_to_rad_s(args.speed_rpm), args.count, &|done, total| {
@@ -90,7 +88,8 @@ pub fn run_modes(args: &ModesArgs) -> Result<(), Error> {
 
     let stem = format!("modes_{}rpm", args.speed_rpm);
     let system = match args.system {
-        System::Coupled => format!("coupled, rub spring {rub_spring_n_m:.3e} N/m"),
+        System::Coupled if options.rub_springs_n_m.is_empty() => "whole rotor, no rub section".into(),
+        System::Coupled => format!("whole rotor, {}", springs_text(&options.rub_springs_n_m)),
         System::Lpr => "LPR alone".into(),
         System::Hpr => "HPR alone".into(),
     };

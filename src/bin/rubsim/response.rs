@@ -60,7 +60,7 @@ pub fn run_simulate(args: &SimulateArgs) -> Result<(), Error> {
     }
     let rotor = load(&args.common)?;
     let model = Model::new(&rotor)?;
-    let ratio = rotor.speed_ratio;
+    let ratio = rotor.speed_ratio();
     let points: Vec<(f64, [f64; 2])> = lpr_points
         .iter()
         .map(|&(t, rpm)| {
@@ -160,16 +160,17 @@ pub fn run_simulate(args: &SimulateArgs) -> Result<(), Error> {
         stats.max_newton_iterations,
         stats.factorizations
     );
-    if let Some(r) = history.rub.radial_displacement_m.iter().copied().reduce(f64::max) {
-        let r_min = history.rub.radial_displacement_m.iter().copied().fold(f64::INFINITY, f64::min);
-        let clearance = model.rub.as_ref().map_or(f64::NAN, |rub| rub.law.contact.clearance_m);
-        let contact = history.rub.in_contact.iter().filter(|c| **c).count() as f64
-            / history.rub.in_contact.len() as f64;
+    assert_eq!(history.rubs.len(), model.rubs.len(), "one history per rub section");
+    for (rub, site) in history.rubs.iter().zip(&model.rubs) {
+        let Some(r) = rub.radial_displacement_m.iter().copied().reduce(f64::max) else { continue };
+        let r_min = rub.radial_displacement_m.iter().copied().fold(f64::INFINITY, f64::min);
+        let contact = rub.in_contact.iter().filter(|c| **c).count() as f64 / rub.in_contact.len() as f64;
         println!(
-            "rub section: r from {:.1} to {:.1} µm (clearance {:.1} µm), in contact {:.1} % of the recorded time",
+            "rub section {}: r from {:.1} to {:.1} µm (clearance {:.1} µm), in contact {:.1} % of the recorded time",
+            rub.name,
             r_min * 1e6,
             r * 1e6,
-            clearance * 1e6,
+            site.law.contact.clearance_m() * 1e6,
             100.0 * contact
         );
     }

@@ -118,9 +118,20 @@ fn run_cases(
     results.into_iter().collect()
 }
 
-/// Writes a sweep's tables and pictures into `dir`; returns the paths.
+/// Writes a sweep's tables and pictures into `dir`; returns the paths. Each rub section has its rub
+/// map: `rub_map.svg` for a single one, `rub_map_<name>.svg` among several.
 fn write_sweep(dir: &Path, result: &SweepResult, max_order: f64, title: &str) -> Result<Vec<PathBuf>, Error> {
-    Ok(vec![
+    let mut written = Vec::new();
+    for (index, section) in result.sections.iter().enumerate() {
+        let file = if result.sections.len() == 1 {
+            "rub_map.svg".to_string()
+        } else {
+            format!("rub_map_{}.svg", section.name)
+        };
+        let svg = rub_map_svg(result, index, &format!("Rub type at {} — {title}", section.name));
+        written.push(write(dir, &file, &picture(svg, &file)?)?);
+    }
+    written.extend([
         write(dir, "sweep_summary.csv", &summary_table(result))?,
         write(dir, "sweep_poincare.csv", &poincare_table(result))?,
         write(dir, "waterfall.csv", &waterfall_table(result, max_order))?,
@@ -128,11 +139,6 @@ fn write_sweep(dir: &Path, result: &SweepResult, max_order: f64, title: &str) ->
             dir,
             "bifurcation.svg",
             &picture(bifurcation_svg(result, &format!("Bifurcation diagram — {title}")), "bifurcation.svg")?,
-        )?,
-        write(
-            dir,
-            "rub_map.svg",
-            &picture(rub_map_svg(result, &format!("Rub type — {title}")), "rub_map.svg")?,
         )?,
         write(
             dir,
@@ -146,31 +152,56 @@ fn write_sweep(dir: &Path, result: &SweepResult, max_order: f64, title: &str) ->
                 "waterfall.svg",
             )?,
         )?,
-    ])
+    ]);
+    Ok(written)
 }
 
 /// The per-speed table printed after a sweep.
 fn print_points(result: &SweepResult) {
     println!(
-        "{:>8} {:<5} {:>9} {:>9}  {:<13} {:<15} {:>6}  main peaks (× f_L)",
-        "rpm", "dir", "r_min µm", "r_max µm", "rub", "motion", "0-1 K"
+        "{:>8} {:<5} {:<10} {:>9} {:>9}  {:<13} {:<15} {:>6}  main peaks (× f_L)",
+        "rpm", "dir", "rub", "r_min µm", "r_max µm", "rub type", "motion", "0-1 K"
     );
     for p in &result.points {
         let f_l = p.lpr_speed_rpm / 60.0;
         let peaks: Vec<String> =
             p.spectrum.peaks(0.05).iter().take(4).map(|(f, _)| format!("{:.2}", f / f_l)).collect();
-        println!(
-            "{:>8.0} {:<5} {:>9.1} {:>9.1}  {:<13} {:<15} {:>6.2}  {}",
-            p.lpr_speed_rpm,
-            p.direction.to_string(),
-            p.r_min_m * 1e6,
-            p.r_max_m * 1e6,
-            p.rub.name(),
-            p.motion.motion.to_string(),
-            p.motion.zero_one_k,
-            peaks.join(" ")
-        );
+        let head = format!("{:>8.0} {:<5}", p.lpr_speed_rpm, p.direction.to_string());
+        let tail =
+            format!("{:<15} {:>6.2}  {}", p.motion.motion.to_string(), p.motion.zero_one_k, peaks.join(" "));
+        if p.sections.is_empty() {
+            println!("{head} {:<10} {:>9} {:>9}  {:<13} {tail}", "-", "", "", "");
+        }
+        // One line per rub section; the disk's motion and peaks on each.
+        for (point, section) in p.sections.iter().zip(&result.sections) {
+            println!(
+                "{head} {:<10} {:>9.1} {:>9.1}  {:<13} {tail}",
+                section.name,
+                point.r_min_m * 1e6,
+                point.r_max_m * 1e6,
+                point.rub.name()
+            );
+        }
     }
+}
+
+/// The rub sections' friction (and coating modulus, for Liu's law) for a title.
+fn rub_title(rotor: &RotorConfig) -> String {
+    if rotor.rub.is_empty() {
+        return "no rub section".into();
+    }
+    let sections: Vec<String> = (0..rotor.rub.len())
+        .map(|i| {
+            let rub = &rotor.rub[i];
+            let coating = rub
+                .coating_youngs_modulus_pa
+                .map(|e| format!(", coating E = {e:.3e} Pa"))
+                .unwrap_or_default();
+            let prefix = if rotor.rub.len() > 1 { format!("{}: ", rotor.rub_name(i)) } else { String::new() };
+            format!("{prefix}μ = {}{coating}", rub.friction_coefficient)
+        })
+        .collect();
+    sections.join("; ")
 }
 
 pub fn run_sweep(args: &SweepArgs) -> Result<(), Error> {
@@ -179,10 +210,7 @@ pub fn run_sweep(args: &SweepArgs) -> Result<(), Error> {
     prepare(&args.common.out)?;
     let result = run_one(&rotor, &settings, "sweep")?;
     print_points(&result);
-    let title = format!(
-        "μ = {}, coating E = {:.3e} Pa",
-        rotor.rub.friction_coefficient, rotor.rub.coating_youngs_modulus_pa
-    );
+    let title = rub_title(&rotor);
     let written = write_sweep(&args.common.out, &result, args.sweep.max_order, &title)?;
     println!("wrote:");
     for path in written {
