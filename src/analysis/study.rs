@@ -71,9 +71,12 @@ pub fn campbell_study_with_progress(
             ModalOptions::without_rub(damped),
         ));
         let linked = if config.inter_shaft_bearings.is_empty() { "" } else { " with inter-shaft bearings" };
-        if whole.rubs.is_empty() {
-            cases.push(("coupled", format!("coupled{linked}, no rub"), whole, with_rub));
-        } else {
+        // Inter-shaft bearings couple the rotors with or without rub: that case too, without.
+        if whole.rubs.is_empty() || !linked.is_empty() {
+            let without = ModalOptions::without_rub(damped);
+            cases.push(("coupled", format!("coupled{linked}, no rub"), whole.clone(), without));
+        }
+        if !whole.rubs.is_empty() {
             let name = format!("coupled{linked}, {}", springs_text(&with_rub.rub_springs_n_m));
             cases.push(("coupled_rub", name, whole, with_rub));
         }

@@ -97,7 +97,8 @@ pub struct SweepSettings {
     pub spectrum_samples_per_revolution: usize,
     /// Label of the disk whose motion makes the bifurcation diagram and the waterfall (its lateral
     /// displacement and its twist, the LPR torsion angle for an LPR disk).
-    pub observed_disk: String,
+    /// `None`: the LPR's rear-most disk ([`Model::rear_lpr_disk`]; D4 on the default rotor).
+    pub observed_disk: Option<String>,
     pub max_period: usize,
     /// Periodicity tolerance of the motion classification, a fraction of the orbit size (see
     /// [`classify`]): 5e-3 so that the last 0.1 % of a decaying transient does not read as quasi-periodic.
@@ -108,7 +109,7 @@ pub struct SweepSettings {
 
 impl SweepSettings {
     /// `points` speeds from `min_rpm` to `max_rpm`, 512 steps a revolution, 150 + 100 revolutions,
-    /// observing D4.
+    /// observing the LPR's rear-most disk.
     pub fn new(min_rpm: f64, max_rpm: f64, points: usize, start: SweepStart) -> SweepSettings {
         let points = points.max(1);
         let step = if points > 1 { (max_rpm - min_rpm) / (points - 1) as f64 } else { 0.0 };
@@ -119,7 +120,7 @@ impl SweepSettings {
             transient_revolutions: 150,
             record_revolutions: 100,
             spectrum_samples_per_revolution: 32,
-            observed_disk: "D4".into(),
+            observed_disk: None,
             max_period: 24,
             periodicity_tolerance: 5e-3,
             threads: 0,
@@ -201,11 +202,16 @@ pub fn sweep(
     settings: &SweepSettings,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<SweepResult, SweepError> {
-    let disk = model
-        .disks
-        .iter()
-        .find(|d| d.name == settings.observed_disk)
-        .ok_or_else(|| SweepError::Setup(format!("no disk named \"{}\"", settings.observed_disk)))?;
+    let disk = match &settings.observed_disk {
+        Some(name) => model
+            .disks
+            .iter()
+            .find(|d| d.name == *name)
+            .ok_or_else(|| SweepError::Setup(format!("no disk named \"{name}\"")))?,
+        None => model
+            .rear_lpr_disk()
+            .ok_or_else(|| SweepError::Setup("the LPR has no disk to observe: name one".into()))?,
+    };
     if settings.speeds_rpm.iter().any(|s| !(s.is_finite() && *s > 0.0)) {
         return Err(SweepError::Setup("sweep speeds must be positive".into()));
     }
@@ -316,7 +322,7 @@ pub fn sweep(
             .iter()
             .map(|rub| SweepSection { name: rub.name.clone(), clearance_m: rub.law.contact.clearance_m() })
             .collect(),
-        observed_disk: settings.observed_disk.clone(),
+        observed_disk: disk.name.clone(),
         points,
     })
 }

@@ -113,8 +113,12 @@ pub struct NonlinearForces {
 impl NonlinearForces {
     pub fn new(model: &Model) -> NonlinearForces {
         let mut dofs: Vec<usize> = Vec::new();
-        let mut slots_of = |node: Option<usize>| -> SiteSlots {
+        // x, y, θz of a node in S (θz left out for a support, which has no torque).
+        let mut slots_of = |node: Option<usize>, with_twist: bool| -> SiteSlots {
             SITE_DOFS.map(|dof| {
+                if dof == Dof::ThetaZ && !with_twist {
+                    return None;
+                }
                 let free = model.free_dof(node?, dof)?;
                 Some(match dofs.iter().position(|&d| d == free) {
                     Some(slot) => slot,
@@ -125,17 +129,10 @@ impl NonlinearForces {
                 })
             })
         };
-        let rubs = model
-            .rubs
-            .iter()
-            .map(|site| RubElement {
-                law: site.law,
-                inner: slots_of(Some(site.inner_node)),
-                outer: slots_of(site.outer_node),
-                inner_rotor: site.inner_rotor,
-                outer_rotor: site.outer_rotor,
-            })
-            .collect();
+        // S in the order: unbalanced disks, speed-dependent supports, rub sections as listed. A rub
+        // section added after the others adds its DOFs at the end of S: while it does not touch, its
+        // rows of Newton's matrix are those of the identity, eliminated last, so the others' results
+        // stay the same to the bit.
         let unbalances = model
             .disks
             .iter()
@@ -143,7 +140,7 @@ impl NonlinearForces {
             .map(|disk| UnbalanceElement {
                 unbalance: disk.unbalance(),
                 rotor: disk.rotor,
-                slots: slots_of(Some(disk.node)),
+                slots: slots_of(Some(disk.node), true),
             })
             .collect();
         let supports = model
@@ -152,10 +149,21 @@ impl NonlinearForces {
             .filter_map(|site| match &site.coefficients {
                 SupportCoefficients::Constant(_) => None,
                 SupportCoefficients::SpeedDependent { rotor, table } => {
-                    let [ax, ay, _] = slots_of(Some(site.nodes.0));
-                    let [bx, by, _] = slots_of(site.nodes.1);
+                    let [ax, ay, _] = slots_of(Some(site.nodes.0), false);
+                    let [bx, by, _] = slots_of(site.nodes.1, false);
                     Some(SupportElement { table: (**table).clone(), rotor: *rotor, a: [ax, ay], b: [bx, by] })
                 }
+            })
+            .collect();
+        let rubs = model
+            .rubs
+            .iter()
+            .map(|site| RubElement {
+                law: site.law,
+                inner: slots_of(Some(site.inner_node), true),
+                outer: slots_of(site.outer_node, true),
+                inner_rotor: site.inner_rotor,
+                outer_rotor: site.outer_rotor,
             })
             .collect();
         NonlinearForces { dofs, rubs, unbalances, supports, unbalance_torque: model.unbalance_torque }

@@ -302,6 +302,13 @@ impl Model {
         spring_entries.build()
     }
 
+    /// The LPR's rear-most disk (D4 on the default rotor): the disk a sweep or a time response shows
+    /// unless told otherwise.
+    pub fn rear_lpr_disk(&self) -> Option<&DiskSite> {
+        let z = |d: &&DiskSite| self.nodes[d.node].z_m;
+        self.disks.iter().filter(|d| d.rotor == RotorId::Lpr).max_by(|a, b| z(a).total_cmp(&z(b)))
+    }
+
     /// Whether a support follows a rotor's speed (then K and C depend on the speeds).
     pub fn has_speed_dependent_supports(&self) -> bool {
         self.supports.iter().any(|s| matches!(s.coefficients, SupportCoefficients::SpeedDependent { .. }))

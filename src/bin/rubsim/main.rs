@@ -170,9 +170,10 @@ struct SimulateArgs {
     /// (L10, H5) or rub_lpr / rub_hpr. Default: every disk and both rub nodes.
     #[arg(long, value_delimiter = ',')]
     watch: Vec<String>,
-    /// The recorded node shown in the picture.
-    #[arg(long, default_value = "D4")]
-    node: String,
+    /// The recorded node shown in the picture. Default: the LPR's rear-most disk (D4 on the default
+    /// rotor).
+    #[arg(long)]
+    node: Option<String>,
     #[command(flatten)]
     budget: Budget,
 }
@@ -217,8 +218,9 @@ struct SweepOptions {
     #[arg(long, default_value_t = 512, allow_negative_numbers = true)]
     steps_per_rev: usize,
     /// Disk whose lateral displacement and twist make the bifurcation diagram and the waterfall.
-    #[arg(long, default_value = "D4")]
-    node: String,
+    /// Default: the LPR's rear-most disk (D4 on the default rotor).
+    #[arg(long)]
+    node: Option<String>,
     /// Highest order of the LPR frequency in the waterfall.
     #[arg(long, default_value_t = 4.0, allow_hyphen_values = true)]
     max_order: f64,

@@ -118,9 +118,16 @@ pub fn run_simulate(args: &SimulateArgs) -> Result<(), Error> {
         let names: Vec<&str> = args.watch.iter().map(String::as_str).collect();
         watches_by_name(&model, &names).map_err(|e| Error::Usage(format!("--watch: {e}")))?
     };
-    if !watches.iter().any(|w| w.label == args.node) {
+    let node = match &args.node {
+        Some(node) => node.clone(),
+        None => model.rear_lpr_disk().or(model.disks.first()).map_or_else(
+            || watches.first().map(|w| w.label.clone()).unwrap_or_default(),
+            |disk| disk.name.clone(),
+        ),
+    };
+    if !watches.iter().any(|w| w.label == node) {
         let known: Vec<&str> = watches.iter().map(|w| w.label.as_str()).collect();
-        return Err(Error::Usage(format!("--node {}: not a watched node ({})", args.node, known.join(", "))));
+        return Err(Error::Usage(format!("--node {node}: not a watched node ({})", known.join(", "))));
     }
     let recording = Recording { watches, from_s: args.record_from_s, every: args.record_every };
     prepare(&args.common.out)?;
@@ -135,17 +142,18 @@ pub fn run_simulate(args: &SimulateArgs) -> Result<(), Error> {
 
     let out = &args.common.out;
     let title = format!(
-        "{} — {}",
-        args.node,
-        match &args.run_up {
-            Some(text) => format!("run-up {text} (time:rpm), speed ratio {ratio}"),
-            None => format!("{} rpm LPR, {} rpm HPR", lpr_points[0].1, ratio * lpr_points[0].1),
+        "{node} — {}",
+        match (&args.run_up, rotor.hpr.is_some()) {
+            (Some(text), true) => format!("run-up {text} (time:rpm), speed ratio {ratio}"),
+            (Some(text), false) => format!("run-up {text} (time:rpm)"),
+            (None, true) => format!("{} rpm LPR, {} rpm HPR", lpr_points[0].1, ratio * lpr_points[0].1),
+            (None, false) => format!("{} rpm", lpr_points[0].1),
         }
     );
     let written = [
         write(out, "response.csv", &time_history_table(&history))?,
         write(out, "poincare.csv", &poincare_table(&history))?,
-        write(out, "response.svg", &picture(response_svg(&history, &args.node, &title), "response.svg")?)?,
+        write(out, "response.svg", &picture(response_svg(&history, &node, &title), "response.svg")?)?,
     ];
     let stats = history.stats;
     let wall = progress.elapsed_s();
