@@ -22,6 +22,7 @@ pub mod forces;
 mod material;
 pub mod rub;
 pub mod sparse;
+pub mod squeeze_film;
 pub mod unbalance;
 
 pub use dofs::{Dof, DofMap};
