@@ -49,6 +49,10 @@ fn step_advice(error: &StepError) -> &'static str {
         StepError::BeyondContactLaw { .. } | StepError::BeyondSmallDeflections { .. } => {
             "; the speeds, the unbalances or the friction coefficient are beyond what this rotor can run at"
         }
+        StepError::DamperOnHousing { .. } => {
+            "; the unbalances or the speeds load the damper beyond its clearance: a larger clearance, a stiffer \
+             centring spring or less unbalance"
+        }
         StepError::InvalidStep { .. } => "",
     }
 }

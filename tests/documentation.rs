@@ -46,7 +46,18 @@ fn the_physics_reference_names_every_rotor_file_key() {
     rotor.rub[0].seal_radius_m = Some(rotor.seal_radius_m(0));
     let mut keys = Vec::new();
     collect(&toml::Value::try_from(&rotor).unwrap(), &mut keys);
-    keys.extend(["stiffness_n_m_rad", "damping_n_m_s_rad"].map(String::from));
+    // Every example rotor and every rotor file of the tests (cross-coupled, tabulated, pedestal and
+    // inter-shaft bearings, rotor–stator sections, dampers).
+    let mut files = Vec::new();
+    for dir in ["rotors", "tests/data/topology"] {
+        self::files(dir, &[".toml"], &mut files);
+    }
+    assert!(files.len() >= 8, "{files:?}");
+    for path in &files {
+        let config = RotorConfig::from_file(std::path::Path::new(&format!("{REPOSITORY}/{path}"))).unwrap();
+        collect(&toml::Value::try_from(&config).unwrap(), &mut keys);
+    }
+    keys.extend(["stiffness_n_m_rad", "damping_n_m_s_rad", "film", "modal_eccentricity_ratio"].map(String::from));
     keys.sort_unstable();
     keys.dedup();
     let named = |k: &String| physics.contains(&format!("`{k}`")) || physics.contains(&format!(".{k}`"));

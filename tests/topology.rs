@@ -4,15 +4,28 @@
 
 mod common;
 
-use faer::c64;
+use common::{amplitude_at, harmonic_response};
+use faer::{Mat, c64};
 use rubsim::config::RotorConfig;
 use rubsim::model::{Dof, Model};
 use rubsim::rpm_to_rad_s;
+use rubsim::solve::modal::{ModalOptions, ModalProblem, ModeKind};
 use rubsim::solve::newmark::{Newmark, NewmarkSettings, State};
-use std::f64::consts::{PI, TAU};
+use std::f64::consts::TAU;
+
+fn example(name: &str) -> RotorConfig {
+    RotorConfig::from_file(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("rotors").join(name))
+        .unwrap()
+}
 
 /// Steps `state` at constant speeds with `steps_per_revolution` steps an LPR revolution until `until_s`.
-fn run(newmark: &mut Newmark, state: &mut State, speeds: [f64; 2], steps_per_revolution: usize, until_s: f64) {
+fn run(
+    newmark: &mut Newmark,
+    state: &mut State,
+    speeds: [f64; 2],
+    steps_per_revolution: usize,
+    until_s: f64,
+) {
     let dt = TAU / speeds[0].abs() / steps_per_revolution as f64;
     while state.time_s < until_s - 0.5 * dt {
         newmark.step(state, dt, speeds).unwrap();
@@ -48,7 +61,268 @@ fn a_second_rub_section_that_never_touches_changes_nothing() {
     assert_eq!(q_one.len(), q_two.len());
     let worst = q_one.iter().zip(&q_two).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
     let scale = q_one.iter().map(|a| a.abs()).fold(0.0, f64::max);
-    assert!(q_one.iter().zip(&q_two).all(|(a, b)| a.to_bits() == b.to_bits()), "the displacements differ: {worst:e} of {scale:e}");
+    assert!(
+        q_one.iter().zip(&q_two).all(|(a, b)| a.to_bits() == b.to_bits()),
+        "the displacements differ: {worst:e} of {scale:e}"
+    );
     assert_eq!(rub_one.normal_force_n.to_bits(), rub_two.normal_force_n.to_bits());
     assert_eq!(rub_one.penetration_m.to_bits(), rub_two.penetration_m.to_bits());
+}
+
+#[test]
+fn without_rub_sections_the_supports_follow_the_harmonic_solution() {
+    // The example engine without its rub sections: an inter-shaft bearing, a pedestal, a squeeze-film
+    // damper and (here) an LP turbine bearing whose stiffness follows the speed. The unbalances are cut
+    // to 1e-4 so that the damper's orbit stays within 1e-4 of its clearance, where the film is its
+    // centred linear damping (the harmonic solution takes that: on an orbit of ε the film adds a
+    // stiffness of about 4ε/π of its damping force, 0.6 % at ε = 0.005); no unbalance torque: linear.
+    let mut config = example("engine.toml")
+        .with_overrides(&[
+            "lpr.bearings[lpt_bearing].speeds_rpm=[0.0, 10000.0]",
+            "lpr.bearings[lpt_bearing].stiffness_xx_n_m=[1.0e7, 1.4e7]",
+            "lpr.bearings[lpt_bearing].stiffness_yy_n_m=[1.0e7, 1.2e7]",
+        ])
+        .unwrap();
+    config.rub.clear();
+    config.dynamics.unbalance_torque = false;
+    for disk in config.lpr.disks.iter_mut().chain(config.hpr.as_mut().unwrap().disks.iter_mut()) {
+        disk.unbalance_kg_m *= 1e-4;
+    }
+    let model = Model::new(&config).unwrap();
+    assert!(model.rubs.is_empty() && model.has_speed_dependent_supports() && model.dampers.len() == 1);
+    let w = rpm_to_rad_s(5000.0);
+    let spin = [w, config.speed_ratio() * w];
+    let [(w_l, x_l), (w_h, x_h)] = harmonic_response(&model, spin);
+    let n = model.dof_count();
+    let q0: Vec<f64> = (0..n).map(|i| (x_l[i] + x_h[i]).re).collect();
+    let v0: Vec<f64> =
+        (0..n).map(|i| (x_l[i] * c64::new(0.0, w_l) + x_h[i] * c64::new(0.0, w_h)).re).collect();
+    let mut newmark = Newmark::new(&model, NewmarkSettings::from(&config.integrator)).unwrap();
+    let mut state = newmark.state_at_rest(0.0, spin).unwrap();
+    (state.q, state.v) = (q0, v0);
+    newmark.initialize(&mut state).unwrap();
+    // |λ| = 6/5: 5 LPR revolutions are 6 HPR ones, the common period; sample the last 5 of 15.
+    let per_revolution = 512;
+    let dt = TAU / w_l / per_revolution as f64;
+    let watched: Vec<usize> = model
+        .disks
+        .iter()
+        .flat_map(|d| [Dof::X, Dof::Y].map(|dof| model.free_dof(d.node, dof).unwrap()))
+        .collect();
+    let mut samples: Vec<Vec<(f64, f64)>> = vec![Vec::new(); watched.len()];
+    for step in 0..15 * per_revolution {
+        newmark.step(&mut state, dt, spin).unwrap();
+        if step >= 10 * per_revolution {
+            for (k, &dof) in watched.iter().enumerate() {
+                samples[k].push((state.time_s, state.q[dof]));
+            }
+        }
+    }
+    let eccentricity = newmark.forces().dampers[0];
+    assert!(eccentricity > 0.0 && eccentricity < 1e-4, "the damper's ε {eccentricity}");
+    for (k, &dof) in watched.iter().enumerate() {
+        for (omega, expected) in [(w_l, x_l[dof]), (w_h, x_h[dof])] {
+            let measured = amplitude_at(&samples[k], omega);
+            let relative = (measured - expected).norm() / expected.norm();
+            assert!(
+                relative < 5e-3,
+                "DOF {dof} at {omega:.1} rad/s: {measured:.4e} vs harmonic {expected:.4e}"
+            );
+        }
+    }
+}
+
+/// A Jeffcott rotor in rotor–stator rub: a rigid, light shaft on two equal bearings with half the
+/// mass, unbalance and contact at each end, so that it moves as one mass m on k, c against a rigid
+/// stator of contact stiffness k_c and clearance δ (the cylindrical mode; the conical one is not
+/// excited). The case of topology.md's note: ω_n = √(k/m) = 316.2 rad/s, ζ = 0.05, k_c/k = 20,
+/// δ = 0.1 mm, e_u = 25 µm.
+fn jeffcott(friction: f64) -> RotorConfig {
+    let (mass, stiffness, damping, contact) = (10.0, 1.0e6, 316.227766, 2.0e7);
+    let eccentricity = 25e-6;
+    let end = |z: f64, name: &str| {
+        format!(
+            "[[lpr.disks]]\nname = \"{name}\"\nz_m = {z}\nmass_kg = {}\npolar_inertia_kg_m2 = 1e-4\n\
+             diametral_inertia_kg_m2 = 1e-4\nunbalance_kg_m = {}\n\
+             [[lpr.bearings]]\nz_m = {z}\nstiffness_xx_n_m = {}\nstiffness_yy_n_m = {}\n\
+             damping_xx_n_s_m = {}\ndamping_yy_n_s_m = {}\n\
+             [[rub]]\nname = \"stator_{name}\"\nkind = \"rotor_stator\"\nrotor = \"lpr\"\nz_m = {z}\n\
+             clearance_m = 1.0e-4\nnormal_law = \"linear\"\ncontact_stiffness = {}\n\
+             friction_coefficient = {friction}\nmodal_penetration_m = 0.0\npenetration_limit_m = 1.0e-2\n",
+            mass / 2.0,
+            mass * eccentricity / 2.0,
+            stiffness / 2.0,
+            stiffness / 2.0,
+            damping / 2.0,
+            damping / 2.0,
+            contact / 2.0,
+        )
+    };
+    let text = format!(
+        "[materials.stiff]\nyoungs_modulus_pa = 1.0e12\ndensity_kg_m3 = 100.0\npoisson_ratio = 0.3\n\
+         [dynamics]\nunbalance_torque = false\n\
+         [lpr]\n[[lpr.sections]]\nlength_m = 0.1\nouter_diameter_m = 0.05\nelements = 1\nmaterial = \"stiff\"\n\
+         [lpr.drive]\nz_m = 0.0\nkind = \"fixed\"\n{}{}",
+        end(0.0, "front"),
+        end(0.1, "rear")
+    );
+    RotorConfig::from_toml_str(&text).unwrap()
+}
+
+/// The synchronous forward full rub of topology.md's Jeffcott rotor in closed form: radius r and
+/// lag β behind the unbalance, from [(k − mΩ² + k_c) r − k_c δ]² + [(cΩ + μ k_c) r − μ k_c δ]² = (m e Ω²)²
+/// (the root above δ) and β = atan2(cΩ + μκ, k + κ − mΩ²), κ = k_c (1 − δ/r).
+fn synchronous_full_rub(speed_rad_s: f64, friction: f64) -> (f64, f64) {
+    let (m, k, c, kc, delta, e) = (10.0, 1.0e6, 316.227766, 2.0e7, 1.0e-4, 25e-6);
+    let p = k - m * speed_rad_s * speed_rad_s + kc;
+    let q = c * speed_rad_s + friction * kc;
+    let a = p * p + q * q;
+    let b = kc * delta * (p + friction * q);
+    let c0 = (1.0 + friction * friction) * (kc * delta).powi(2) - (m * e * speed_rad_s * speed_rad_s).powi(2);
+    let r = (b + (b * b - a * c0).sqrt()) / a;
+    let kappa = kc * (1.0 - delta / r);
+    (r, (c * speed_rad_s + friction * kappa).atan2(k + kappa - m * speed_rad_s * speed_rad_s))
+}
+
+/// The whirl radius and the lag behind the unbalance at the end of a long run at `ratio` ω_n, and
+/// the relative spread of the radius over the last 20 revolutions.
+fn jeffcott_orbit(ratio: f64, friction: f64) -> (f64, f64, f64) {
+    let config = jeffcott(friction);
+    let model = Model::new(&config).unwrap();
+    let w = ratio * (1.0e6f64 / 10.0).sqrt();
+    let speeds = [w, 0.0];
+    let mut newmark = Newmark::new(&model, NewmarkSettings::from(&config.integrator)).unwrap();
+    let mut state = newmark.state_at_rest(0.0, speeds).unwrap();
+    let node = model.rubs[0].inner_node;
+    let (x, y) = (model.free_dof(node, Dof::X).unwrap(), model.free_dof(node, Dof::Y).unwrap());
+    let revolution = TAU / w;
+    // 400 revolutions from rest, the last 20 watched.
+    run(&mut newmark, &mut state, speeds, 512, 380.0 * revolution);
+    let (mut smallest, mut largest) = (f64::INFINITY, 0.0f64);
+    let dt = revolution / 512.0;
+    for _ in 0..20 * 512 {
+        newmark.step(&mut state, dt, speeds).unwrap();
+        let r = state.q[x].hypot(state.q[y]);
+        (smallest, largest) = (smallest.min(r), largest.max(r));
+    }
+    let r = state.q[x].hypot(state.q[y]);
+    let lag = (state.rotors.angle_rad[0] - state.q[y].atan2(state.q[x])).rem_euclid(TAU);
+    (r, lag, (largest - smallest) / largest)
+}
+
+#[test]
+fn a_jeffcott_rotor_in_full_rub_on_its_stator_whirls_as_the_closed_form_says() {
+    for ratio in [0.95, 1.10] {
+        let w = ratio * (1.0e6f64 / 10.0).sqrt();
+        let (expected_r, expected_lag) = synchronous_full_rub(w, 0.05);
+        let (r, lag, spread) = jeffcott_orbit(ratio, 0.05);
+        assert!(spread < 1e-3, "Ω/ω_n = {ratio}: the orbit is not circular ({spread:e})");
+        assert!(
+            (r / expected_r - 1.0).abs() < 0.01,
+            "Ω/ω_n = {ratio}: r = {r:e} m, closed form {expected_r:e} m"
+        );
+        assert!(
+            (lag - expected_lag).abs() < 0.01 * expected_lag,
+            "Ω/ω_n = {ratio}: lag {:.4}°, closed form {:.4}°",
+            lag.to_degrees(),
+            expected_lag.to_degrees()
+        );
+    }
+}
+
+#[test]
+fn friction_destabilises_the_synchronous_full_rub_where_the_literature_says() {
+    // topology.md's note: at Ω/ω_n = 1.10 the synchronous rub loses stability (Hopf) between μ = 0.05
+    // and 0.06, and the motion is no longer synchronous from μ = 0.07.
+    let (_, _, steady) = jeffcott_orbit(1.10, 0.04);
+    assert!(steady < 1e-3, "μ = 0.04: the synchronous full rub must hold ({steady:e})");
+    let (_, _, unsteady) = jeffcott_orbit(1.10, 0.08);
+    assert!(unsteady > 0.05, "μ = 0.08: the orbit must leave the synchronous circle ({unsteady:e})");
+}
+
+#[test]
+fn counter_rotating_rotors_on_an_inter_shaft_bearing_have_the_gyroscopic_eigenvalues() {
+    // ROSS cannot turn one rotor against the other with an inter-shaft bearing in one Rotor: here the
+    // undamped eigenproblem built directly from the model's matrices, M q̈ + Ω_L G_L q̇ + Ω_H G_H q̇ + K q
+    // = 0 as [0 I; −M⁻¹K −M⁻¹G] with a general eigensolver, against the modal analysis's (modal basis)
+    // eigenvalues.
+    let config = RotorConfig::from_file(
+        &std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("tests/data/topology/inter_shaft_counter.toml"),
+    )
+    .unwrap();
+    let model = Model::new(&config).unwrap();
+    let n = model.dof_count();
+    let w = rpm_to_rad_s(6000.0);
+    let spin = [w, config.speed_ratio() * w];
+    // With M = L Lᵀ and q = L⁻ᵀ y: ÿ + G̃ ẏ + K̃ y = 0, K̃ = L⁻¹ K L⁻ᵀ, G̃ = L⁻¹ G L⁻ᵀ (scaled so that
+    // the first-order matrix is nearly normal, where a general eigensolver is accurate).
+    use faer::Side;
+    use faer::linalg::triangular_solve::solve_lower_triangular_in_place;
+    let mass = model.mass.to_dense();
+    let llt = mass.llt(Side::Lower).unwrap();
+    let scaled = |matrix: Mat<f64>| {
+        let mut half = matrix;
+        solve_lower_triangular_in_place(llt.L(), half.as_mut(), faer::Par::Seq);
+        let mut both = half.transpose().to_owned();
+        solve_lower_triangular_in_place(llt.L(), both.as_mut(), faer::Par::Seq);
+        both.transpose().to_owned()
+    };
+    let gyroscopic = Mat::from_fn(n, n, |i, j| {
+        spin[0] * model.gyroscopic_lpr[(i, j)] + spin[1] * model.gyroscopic_hpr[(i, j)]
+    });
+    let (stiffness, gyroscopic) = (scaled(model.stiffness.to_dense()), scaled(gyroscopic));
+    let a = Mat::<f64>::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
+        (true, true) => 0.0,
+        (true, false) => f64::from(u8::from(j - n == i)),
+        (false, true) => -stiffness[(i - n, j)],
+        (false, false) => -gyroscopic[(i - n, j - n)],
+    });
+    let mut direct: Vec<f64> =
+        a.eigenvalues().unwrap().iter().map(|l| l.im / TAU).filter(|&f| f > 1.0 && f < 400.0).collect();
+    direct.sort_by(f64::total_cmp);
+    let problem = ModalProblem::new(&model, &ModalOptions::without_rub(false)).unwrap();
+    let ours: Vec<f64> =
+        problem.frequencies_hz(w).unwrap().into_iter().filter(|&f| f > 1.0 && f < 400.0).collect();
+    assert_eq!(ours.len(), direct.len(), "{ours:?}\n{direct:?}");
+    // The direct solution is good to about 1e-6: its matrix spans the stiff shear modes (‖K̃‖ ~ 1e12).
+    for (a, b) in ours.iter().zip(&direct) {
+        assert!((a / b - 1.0).abs() < 5e-6, "{a} Hz vs {b} Hz");
+    }
+    // The link couples the rotors: modes carry both.
+    let modes = problem.modes(w).unwrap().modes;
+    let shared = modes
+        .iter()
+        .filter(|m| m.kind() == ModeKind::Lateral && m.rotor_energy_fraction.iter().all(|&e| e > 0.05))
+        .count();
+    assert!(shared >= 2, "{shared} lateral modes shared by the rotors");
+}
+
+#[test]
+fn rotors_joined_by_an_inter_shaft_bearing_stay_banded() {
+    // Numbered together by axial position, the engine's matrices keep a band of a few nodes, where
+    // rotor-by-rotor numbering would make the link span the whole LPR.
+    let engine = Model::new(&example("engine.toml")).unwrap();
+    let default = Model::new(&RotorConfig::default_rotor()).unwrap();
+    let (lower, upper) = engine.stiffness.bandwidths();
+    let (default_lower, _) = default.stiffness.bandwidths();
+    assert!(lower == upper && lower <= 2 * default_lower, "engine {lower}, default {default_lower}");
+    assert!(engine.dof_count() > 150);
+}
+
+#[test]
+fn a_state_with_a_squeeze_film_journal_on_its_housing_is_refused_with_a_message() {
+    // The film force grows without bound as ε → 1, so a journal is not driven there smoothly; a state
+    // beyond (restored, or reached by a step too long) is outside the model, and the rule every step
+    // obeys refuses it.
+    let config = example("engine.toml");
+    let model = Model::new(&config).unwrap();
+    let mut newmark = Newmark::new(&model, NewmarkSettings::from(&config.integrator)).unwrap();
+    let w = rpm_to_rad_s(6000.0);
+    let mut state = newmark.state_at_rest(0.0, [w, config.speed_ratio() * w]).unwrap();
+    newmark.evaluate_at(&state).unwrap();
+    let journal = model.free_dof(model.dampers[0].nodes.0, Dof::X).unwrap();
+    state.q[journal] = 1.2 * model.dampers[0].damper.clearance_m;
+    let error = newmark.evaluate_at(&state).unwrap_err();
+    assert!(error.to_string().contains("runs on its housing"), "{error}");
 }

@@ -103,6 +103,13 @@ const RANGES: &[(&str, Range)] = &[
     ("bearings.damping_yx_n_s_m", CROSS_DAMPING_N_S_M),
     ("bearings.speeds_rpm", Range::new(0.0, MAX_SPEED_RPM)),
     ("bearings.pedestal.mass_kg", MASS_KG),
+    ("bearings.squeeze_film_damper.radius_m", LENGTH_M),
+    ("bearings.squeeze_film_damper.land_length_m", LENGTH_M),
+    ("bearings.squeeze_film_damper.clearance_m", Range::new(1.0e-6, 1.0e-2)),
+    // From a light oil at high temperature to a heavy one cold, Pa·s.
+    ("bearings.squeeze_film_damper.viscosity_pa_s", Range::new(1.0e-4, 10.0)),
+    // Below 1: on the housing the film model does not hold.
+    ("bearings.squeeze_film_damper.modal_eccentricity_ratio", Range::new(0.0, 0.95)),
     ("drive.stiffness_n_m_rad", Range::new(1.0e-3, 1.0e12)),
     ("drive.damping_n_m_s_rad", Range::new(0.0, 1.0e8)),
     ("rub.clearance_m", Range::new(1.0e-7, 1.0e-2)),

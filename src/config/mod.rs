@@ -29,7 +29,10 @@ mod unknown_keys;
 mod validate;
 
 pub use rub::{CasingConfig, NormalLaw, RubConfig, RubKind};
-pub use supports::{BearingConfig, Coefficient, Coefficients, InterShaftBearingConfig, PedestalConfig};
+pub use supports::{
+    BearingConfig, Coefficient, Coefficients, FilmKind, InterShaftBearingConfig, PedestalConfig,
+    SqueezeFilmConfig,
+};
 
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;

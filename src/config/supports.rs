@@ -109,6 +109,41 @@ pub struct BearingConfig {
     /// The pedestal (or casing mass) the bearing sits on; absent: the bearing is grounded.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub pedestal: Option<PedestalConfig>,
+    /// A squeeze-film damper around the bearing, in parallel with its coefficients (which are then
+    /// the damper's centring spring and any other damping).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub squeeze_film_damper: Option<SqueezeFilmConfig>,
+}
+
+/// Whether the damper's oil film cavitates.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FilmKind {
+    /// Gümbel's π film: the open, vented damper (the usual one).
+    #[default]
+    Cavitated,
+    /// The uncavitated 2π film of a sealed, pressurised damper.
+    Full,
+}
+
+/// A short, open-ended squeeze-film damper land (docs/physics.md section 2.5).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SqueezeFilmConfig {
+    /// Journal radius R, m.
+    pub radius_m: f64,
+    /// Land length L between the open ends, m.
+    pub land_length_m: f64,
+    /// Radial clearance c, m.
+    pub clearance_m: f64,
+    /// Oil dynamic viscosity μ, Pa·s.
+    pub viscosity_pa_s: f64,
+    #[serde(default)]
+    pub film: FilmKind,
+    /// Modal analysis: the film's coefficients on a circular centred orbit of this eccentricity
+    /// ratio, whirling at the rotor speed (0, the default: the centred damper, C = πμRL³/(2c³)).
+    #[serde(default)]
+    pub modal_eccentricity_ratio: f64,
 }
 
 /// A pedestal: a point mass in x and y between a bearing and ground.

@@ -262,6 +262,24 @@ fn check_shaft(c: &mut Checker, config: &RotorConfig, rotor: RotorId) -> bool {
             }
             check_coefficients(c, &path, &pedestal.coefficients, false);
         }
+        if let Some(damper) = &bearing.squeeze_film_damper {
+            let path = format!("{path}.squeeze_film_damper");
+            for (key, value) in [
+                ("radius_m", damper.radius_m),
+                ("land_length_m", damper.land_length_m),
+                ("clearance_m", damper.clearance_m),
+                ("viscosity_pa_s", damper.viscosity_pa_s),
+                ("modal_eccentricity_ratio", damper.modal_eccentricity_ratio),
+            ] {
+                c.bounded(&format!("{path}.{key}"), value);
+            }
+            if damper.land_length_m > damper.radius_m {
+                c.fail(
+                    format!("{path}.land_length_m"),
+                    "must be at most the radius (L/D ≤ 0.5): the short-land film model holds there only",
+                );
+            }
+        }
     }
 
     let drive = &shaft.drive;

@@ -282,7 +282,9 @@ impl Runtime {
             rub.coating_youngs_modulus_pa.map(|e| format!(", coating modulus {e:e} Pa")).unwrap_or_default();
         let cause = match error {
             StepError::InvalidStep { .. } => return format!("{error}; this is a bug, please report it"),
-            StepError::BeyondContactLaw { .. } | StepError::BeyondSmallDeflections { .. } => format!(
+            StepError::BeyondContactLaw { .. }
+            | StepError::BeyondSmallDeflections { .. }
+            | StepError::DamperOnHousing { .. } => format!(
                 "the response left what the model holds: the speeds ({:.1}, {:.1} rad/s), the \
                  unbalances or the friction coefficient ({}) are beyond what this rotor can run at",
                 speeds[0], speeds[1], rub.friction_coefficient

@@ -24,9 +24,12 @@ use super::dofs::{DOF_PER_NODE, Dof, DofMap};
 use super::drive::TorsionalDrive;
 use super::rub::{Hysteresis, RubLaw};
 use super::sparse::{SparseBuilder, SparseMatrix};
-use super::{DiskSite, Model, Node, NodeKind, RotorInfo, RubSite, SupportCoefficients, SupportSite};
+use super::squeeze_film::{Film, SqueezeFilmDamper};
+use super::{
+    DamperSite, DiskSite, Model, Node, NodeKind, RotorInfo, RubSite, SupportCoefficients, SupportSite,
+};
 use crate::config::{
-    Coefficient, Coefficients, ConfigError, DriveKind, FieldError, NormalLaw, RotorConfig, RotorId,
+    Coefficient, Coefficients, ConfigError, DriveKind, FieldError, FilmKind, NormalLaw, RotorConfig, RotorId,
     RubConfig, RubKind,
 };
 use nalgebra::{Matrix2, SMatrix};
@@ -310,6 +313,7 @@ pub(super) fn assemble(config: &RotorConfig, rotors: &[RotorId]) -> Result<Model
     };
     let mut disks = Vec::new();
     let mut supports = Vec::new();
+    let mut dampers = Vec::new();
     // A constant support goes into K and C; a speed-dependent one is added at the speeds
     // ([`Model::stiffness_at`]).
     let mut place_support =
@@ -370,6 +374,24 @@ pub(super) fn assemble(config: &RotorConfig, rotors: &[RotorId]) -> Result<Model
             let path = format!("{}.bearings[{i}]", info.id.key());
             let coefficients = support_coefficients(&bearing_config.coefficients, info.id, &path)?;
             place_support(&mut global, name.clone(), node, pedestal_node, coefficients);
+            if let Some(film) = &bearing_config.squeeze_film_damper {
+                dampers.push(DamperSite {
+                    name: format!("{name}-damper"),
+                    nodes: (node, pedestal_node),
+                    rotor: info.id,
+                    damper: SqueezeFilmDamper {
+                        radius_m: film.radius_m,
+                        land_length_m: film.land_length_m,
+                        clearance_m: film.clearance_m,
+                        viscosity_pa_s: film.viscosity_pa_s,
+                        film: match film.film {
+                            FilmKind::Cavitated => Film::Cavitated,
+                            FilmKind::Full => Film::Full,
+                        },
+                    },
+                    modal_eccentricity_ratio: film.modal_eccentricity_ratio,
+                });
+            }
             if let (Some(pedestal), Some(pedestal_node)) = (&bearing_config.pedestal, pedestal_node) {
                 scatter(&dofs, &mut global.mass, &[pedestal_node], &point_mass_matrix(pedestal.mass_kg));
                 place_support(
@@ -476,6 +498,7 @@ pub(super) fn assemble(config: &RotorConfig, rotors: &[RotorId]) -> Result<Model
         disks,
         supports,
         rubs,
+        dampers,
         unbalance_torque: config.dynamics.unbalance_torque,
     })
 }

@@ -10,6 +10,7 @@
 
 use super::bearing::BearingTable;
 use super::rub::{RubKinematics, RubLaw, RubResponse};
+use super::squeeze_film::SqueezeFilmDamper;
 use super::unbalance::{DiskMotion, Unbalance};
 use super::{Dof, Model, SupportCoefficients};
 use crate::config::RotorId;
@@ -43,6 +44,9 @@ pub struct ForceEvaluation {
     pub d_acceleration: DMatrix<f64>,
     /// Each rub section's detail (forces, penetration, contact), in the model's order.
     pub rubs: Vec<RubResponse>,
+    /// Each squeeze-film damper's eccentricity ratio ε, in the model's order (≥ 1: the journal is on
+    /// its housing, where the film model does not hold).
+    pub dampers: Vec<f64>,
 }
 
 /// x, y, θz of a node as positions in S (`None` where the DOF is constrained or absent).
@@ -89,6 +93,13 @@ struct UnbalanceElement {
     slots: SiteSlots,
 }
 
+/// A squeeze-film damper: the film's force on the journal node a, and its reaction on the housing b.
+struct DamperElement {
+    damper: SqueezeFilmDamper,
+    a: [Option<usize>; 2],
+    b: [Option<usize>; 2],
+}
+
 /// A support whose coefficients follow its rotor's speed: linear in the motion, but with a K and C
 /// that change with the speed, so it is a force on S rather than part of the integrator's matrices
 /// (which then need no refactorisation when the speed changes). `f_a = −K(Ω) d − C(Ω) ḋ`, d = u_a − u_b.
@@ -107,6 +118,7 @@ pub struct NonlinearForces {
     rubs: Vec<RubElement>,
     unbalances: Vec<UnbalanceElement>,
     supports: Vec<SupportElement>,
+    dampers: Vec<DamperElement>,
     unbalance_torque: bool,
 }
 
@@ -155,6 +167,15 @@ impl NonlinearForces {
                 }
             })
             .collect();
+        let dampers = model
+            .dampers
+            .iter()
+            .map(|site| {
+                let [ax, ay, _] = slots_of(Some(site.nodes.0), false);
+                let [bx, by, _] = slots_of(site.nodes.1, false);
+                DamperElement { damper: site.damper, a: [ax, ay], b: [bx, by] }
+            })
+            .collect();
         let rubs = model
             .rubs
             .iter()
@@ -166,7 +187,14 @@ impl NonlinearForces {
                 outer_rotor: site.outer_rotor,
             })
             .collect();
-        NonlinearForces { dofs, rubs, unbalances, supports, unbalance_torque: model.unbalance_torque }
+        NonlinearForces {
+            dofs,
+            rubs,
+            unbalances,
+            supports,
+            dampers,
+            unbalance_torque: model.unbalance_torque,
+        }
     }
 
     /// The free-DOF index of each member of S (or, after [`Self::renumber`], its coordinate).
@@ -207,6 +235,7 @@ impl NonlinearForces {
             d_rate: DMatrix::zeros(s, s),
             d_acceleration: DMatrix::zeros(s, s),
             rubs: Vec::with_capacity(self.rubs.len()),
+            dampers: Vec::with_capacity(self.dampers.len()),
         }
     }
 
@@ -226,13 +255,14 @@ impl NonlinearForces {
         out.d_displacement.fill(0.0);
         out.d_rate.fill(0.0);
         out.d_acceleration.fill(0.0);
-        let mut rubs = std::mem::take(&mut out.rubs);
-        self.visit(rotors, (q, v, a), approach_speeds_m_s, out, &mut rubs);
-        out.rubs = rubs;
+        let (mut rubs, mut dampers) = (std::mem::take(&mut out.rubs), std::mem::take(&mut out.dampers));
+        self.visit(rotors, (q, v, a), approach_speeds_m_s, out, (&mut rubs, &mut dampers));
+        (out.rubs, out.dampers) = (rubs, dampers);
     }
 
     /// What Newton needs, and no more: the forces and D = ∂F/∂a + c_v ∂F/∂q̇ + c_q ∂F/∂q (row-major
-    /// |S| × |S|), written in place, and each rub section's detail into `rubs`.
+    /// |S| × |S|), written in place, and each rub section's detail and each damper's eccentricity
+    /// into `detail`.
     #[allow(clippy::too_many_arguments)]
     pub fn evaluate_newton(
         &self,
@@ -244,12 +274,12 @@ impl NonlinearForces {
         (c_q, c_v): (f64, f64),
         force: &mut [f64],
         jacobian: &mut [f64],
-        rubs: &mut Vec<RubResponse>,
+        detail: (&mut Vec<RubResponse>, &mut Vec<f64>),
     ) {
         force.fill(0.0);
         jacobian.fill(0.0);
         let mut sink = NewtonTerms { force, jacobian, size: self.dofs.len(), c_q, c_v };
-        self.visit(rotors, (q, v, a), approach_speeds_m_s, &mut sink, rubs)
+        self.visit(rotors, (q, v, a), approach_speeds_m_s, &mut sink, detail)
     }
 
     /// Rub section `index`'s slip speed at displacements and rates of S (`None` with the rub nodes
@@ -298,6 +328,9 @@ impl NonlinearForces {
         for element in &self.supports {
             couple(&[element.a, element.b].concat());
         }
+        for element in &self.dampers {
+            couple(&[element.a, element.b].concat());
+        }
         for element in &self.rubs {
             couple(&element.slots());
         }
@@ -307,15 +340,16 @@ impl NonlinearForces {
         pattern
     }
 
-    /// Runs every element, handing its forces and Jacobian entries to `sink` and each rub section's
-    /// detail to `rubs` (cleared first: its storage is reused).
+    /// Runs every element, handing its forces and Jacobian entries to `sink`, each rub section's
+    /// detail to `rubs` and each damper's eccentricity ratio to `dampers` (both cleared first: their
+    /// storage is reused).
     fn visit(
         &self,
         rotors: &RotorMotion,
         (q, v, a): (&[f64], &[f64], &[f64]),
         approach_speeds_m_s: &[Option<f64>],
         sink: &mut impl Sink,
-        rubs: &mut Vec<RubResponse>,
+        (rubs, dampers): (&mut Vec<RubResponse>, &mut Vec<f64>),
     ) {
         debug_assert_eq!(approach_speeds_m_s.len(), self.rubs.len());
         for element in &self.unbalances {
@@ -354,6 +388,24 @@ impl NonlinearForces {
             scatter(sink, &slots, &[fx, fy, -fx, -fy], |i, j| {
                 let s = -sign(i) * sign(j);
                 (s * k[(i % 2, j % 2)], s * c[(i % 2, j % 2)], 0.0)
+            });
+        }
+
+        dampers.clear();
+        for element in &self.dampers {
+            let relative = |x: &[f64], k: usize| value(x, element.a[k]) - value(x, element.b[k]);
+            let (d, d_rate) = ([relative(q, 0), relative(q, 1)], [relative(v, 0), relative(v, 1)]);
+            let eccentricity = element.damper.eccentricity_ratio(d);
+            dampers.push(eccentricity);
+            // On the housing (ε ≥ 1) the film has no force to give: the step is refused after Newton
+            // (the integrator checks the eccentricities), so an iterate there contributes nothing.
+            let Ok(film) = element.damper.evaluate(d, d_rate) else { continue };
+            let [fx, fy] = film.force_n;
+            let slots = [element.a, element.b].concat();
+            let sign = |i: usize| if i < 2 { 1.0 } else { -1.0 };
+            scatter(sink, &slots, &[fx, fy, -fx, -fy], |i, j| {
+                let s = sign(i) * sign(j);
+                (s * film.d_displacement_n_m[(i % 2, j % 2)], s * film.d_rate_n_s_m[(i % 2, j % 2)], 0.0)
             });
         }
 

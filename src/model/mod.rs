@@ -148,25 +148,48 @@ impl SupportSite {
             SupportCoefficients::SpeedDependent { rotor, table } => table.at(speeds_rad_s[rotor.index()]),
         }
     }
+}
 
-    /// Its K (or C, with `damping`) on the free DOFs, as entries of `target`.
-    fn place(
-        &self,
-        dofs: &DofMap,
-        bearing: &bearing::LinearBearing,
-        damping: bool,
-        target: &mut sparse::SparseBuilder,
-    ) {
-        match (self.nodes, damping) {
-            ((a, None), false) => assembly::scatter(dofs, target, &[a], &bearing.grounded_stiffness_matrix()),
-            ((a, None), true) => assembly::scatter(dofs, target, &[a], &bearing.grounded_damping_matrix()),
-            ((a, Some(b)), false) => {
-                assembly::scatter(dofs, target, &[a, b], &bearing.linked_stiffness_matrix())
-            }
-            ((a, Some(b)), true) => {
-                assembly::scatter(dofs, target, &[a, b], &bearing.linked_damping_matrix())
-            }
-        }
+/// A linear support's K (or C, with `damping`) between `nodes` on the free DOFs, as entries of `target`.
+fn place(
+    dofs: &DofMap,
+    nodes: (usize, Option<usize>),
+    bearing: &bearing::LinearBearing,
+    damping: bool,
+    target: &mut sparse::SparseBuilder,
+) {
+    match (nodes, damping) {
+        ((a, None), false) => assembly::scatter(dofs, target, &[a], &bearing.grounded_stiffness_matrix()),
+        ((a, None), true) => assembly::scatter(dofs, target, &[a], &bearing.grounded_damping_matrix()),
+        ((a, Some(b)), false) => assembly::scatter(dofs, target, &[a, b], &bearing.linked_stiffness_matrix()),
+        ((a, Some(b)), true) => assembly::scatter(dofs, target, &[a, b], &bearing.linked_damping_matrix()),
+    }
+}
+
+/// A squeeze-film damper between a bearing's shaft node and ground (or its pedestal): a nonlinear
+/// force in the time response, its linear coefficients on a circular centred orbit at the rotor speed
+/// in the modal analysis.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DamperSite {
+    pub name: String,
+    /// The journal's node and the housing's (`None`: ground).
+    pub nodes: (usize, Option<usize>),
+    /// The rotor whose speed the modal orbit whirls at.
+    pub rotor: RotorId,
+    pub damper: squeeze_film::SqueezeFilmDamper,
+    /// ε of the orbit the modal coefficients are taken on.
+    pub modal_eccentricity_ratio: f64,
+}
+
+impl DamperSite {
+    /// The linear coefficients of the modal analysis at the rotors' signed speeds.
+    pub fn modal_coefficients(&self, speeds_rad_s: [f64; 2]) -> bearing::LinearBearing {
+        let whirl = speeds_rad_s[self.rotor.index()];
+        let linear = self
+            .damper
+            .circular_orbit_coefficients(self.modal_eccentricity_ratio, whirl)
+            .expect("a modal eccentricity below 1 (validated)");
+        bearing::LinearBearing { stiffness_n_m: linear.stiffness_n_m, damping_n_s_m: linear.damping_n_s_m }
     }
 }
 
@@ -219,6 +242,9 @@ pub struct Model {
     pub supports: Vec<SupportSite>,
     /// The rub sections whose nodes are all in the model.
     pub rubs: Vec<RubSite>,
+    /// Squeeze-film dampers (not in K and C: nonlinear in time, linearised by
+    /// [`Model::stiffness_at`] and [`Model::damping_at`]).
+    pub dampers: Vec<DamperSite>,
     /// Whether each unbalance also applies its torque to the disk's twist.
     pub unbalance_torque: bool,
 }
@@ -310,13 +336,19 @@ impl Model {
         self.disks.iter().filter(|d| d.rotor == RotorId::Lpr).max_by(|a, b| z(a).total_cmp(&z(b)))
     }
 
-    /// Whether a support follows a rotor's speed (then K and C depend on the speeds).
+    /// Whether the linear K and C depend on the speeds: a support following a rotor's speed, or a
+    /// squeeze-film damper (its modal coefficients on the orbit whirling at the rotor speed).
     pub fn has_speed_dependent_supports(&self) -> bool {
-        self.supports.iter().any(|s| matches!(s.coefficients, SupportCoefficients::SpeedDependent { .. }))
+        !self.dampers.is_empty()
+            || self
+                .supports
+                .iter()
+                .any(|s| matches!(s.coefficients, SupportCoefficients::SpeedDependent { .. }))
     }
 
     /// K at the rotors' signed speeds (LPR, HPR), rad/s: the model's K with every speed-dependent
-    /// support added at its rotor's speed (the model's K itself when there is none).
+    /// support at its rotor's speed and every squeeze-film damper's modal coefficients added (the
+    /// model's K itself when there is none).
     pub fn stiffness_at(&self, speeds_rad_s: [f64; 2]) -> std::borrow::Cow<'_, SparseMatrix> {
         self.with_speed_dependent(&self.stiffness, speeds_rad_s, false)
     }
@@ -338,8 +370,11 @@ impl Model {
         let mut entries = sparse::SparseBuilder::new(self.dof_count());
         for support in &self.supports {
             if let SupportCoefficients::SpeedDependent { .. } = support.coefficients {
-                support.place(&self.dofs, &support.bearing_at(speeds_rad_s), damping, &mut entries);
+                place(&self.dofs, support.nodes, &support.bearing_at(speeds_rad_s), damping, &mut entries);
             }
+        }
+        for damper in &self.dampers {
+            place(&self.dofs, damper.nodes, &damper.modal_coefficients(speeds_rad_s), damping, &mut entries);
         }
         std::borrow::Cow::Owned(SparseMatrix::linear_combination(&[(1.0, constant), (1.0, &entries.build())]))
     }

@@ -206,11 +206,13 @@ pub fn critical_speed_summary(cases: &[CampbellCase]) -> String {
     // The paper's Table 2 view: per exciting rotor, the critical speeds without rub (the same rotors
     // when inter-shaft bearings couple them, else that rotor alone) and with the rub springs.
     if let Some(with_rub) = cases.iter().find(|c| !c.rub_springs_n_m.is_empty()) {
-        let coupled_without =
-            cases.iter().find(|c| c.rub_springs_n_m.is_empty() && c.diagram.rotors == with_rub.diagram.rotors);
+        let coupled_without = cases
+            .iter()
+            .find(|c| c.rub_springs_n_m.is_empty() && c.diagram.rotors == with_rub.diagram.rotors);
         let _ = writeln!(out, "\nWith and without rubbing (LPR speed, rpm; H marks an HPR-dominated mode)");
         let title = format!("with rubbing ({})", with_rub.name);
-        let without_title = coupled_without.map_or("without rub (rotor alone)".to_string(), |c| format!("without rub ({})", c.name));
+        let without_title = coupled_without
+            .map_or("without rub (rotor alone)".to_string(), |c| format!("without rub ({})", c.name));
         let _ = writeln!(out, "{:<16} {without_title:<30} {title}", "excitation");
         let list = |case: &CampbellCase, rotor: RotorId| -> String {
             let coupled = case.diagram.rotors.len() > 1;
@@ -226,8 +228,9 @@ pub fn critical_speed_summary(cases: &[CampbellCase]) -> String {
             if speeds.is_empty() { "-".into() } else { speeds.join(", ") }
         };
         for rotor in with_rub.diagram.rotors.iter().copied() {
-            let alone = coupled_without
-                .or_else(|| cases.iter().find(|c| c.rub_springs_n_m.is_empty() && c.diagram.rotors == [rotor]));
+            let alone = coupled_without.or_else(|| {
+                cases.iter().find(|c| c.rub_springs_n_m.is_empty() && c.diagram.rotors == [rotor])
+            });
             let without = alone.map_or_else(|| "-".to_string(), |case| list(case, rotor));
             let _ =
                 writeln!(out, "{:<16} {without:<30} {}", format!("{rotor} unbalance"), list(with_rub, rotor));

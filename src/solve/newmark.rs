@@ -171,6 +171,11 @@ pub enum StepError {
         penetration_m: f64,
         limit_m: f64,
     },
+    /// A squeeze-film damper's journal reached its housing (ε ≥ 1), where the film model ends.
+    DamperOnHousing {
+        time_s: f64,
+        eccentricity_ratio: f64,
+    },
 }
 
 impl StepError {
@@ -203,6 +208,11 @@ impl fmt::Display for StepError {
                 "at t = {time_s} s a rub node or a disk moved {displacement_m:.3e} m off the axis, beyond the \
                  {limit_m:.3e} m (a tenth of the shortest rotor) the small-deflection beam model holds to: the \
                  response has left the model"
+            ),
+            StepError::DamperOnHousing { time_s, eccentricity_ratio } => write!(
+                f,
+                "at t = {time_s} s a squeeze-film damper's journal reached {eccentricity_ratio:.3} of its \
+                 clearance: it runs on its housing (the bearing's stop), where the film model does not hold"
             ),
             StepError::BeyondContactLaw { time_s, penetration_m, limit_m } => write!(
                 f,
@@ -438,6 +448,9 @@ impl Newmark {
         let sc = &self.scratch;
         if let Some((penetration_m, limit_m)) = self.forces.beyond_contact_law(&sc.evaluation.rubs) {
             return Err(StepError::BeyondContactLaw { time_s, penetration_m, limit_m });
+        }
+        if let Some(&eccentricity_ratio) = sc.evaluation.dampers.iter().find(|e| **e >= 1.0 || e.is_nan()) {
+            return Err(StepError::DamperOnHousing { time_s, eccentricity_ratio });
         }
         for &slot in &self.lateral_slots {
             let displacement_m = sc.q_s[slot];
@@ -774,7 +787,7 @@ impl Newmark {
                 (c_q, c_v),
                 &mut sc.evaluation.force,
                 &mut sc.jacobian,
-                &mut sc.evaluation.rubs,
+                (&mut sc.evaluation.rubs, &mut sc.evaluation.dampers),
             );
             // A step that carried a rub section's slip across the friction's regularisation band is
             // taken back to where the slip crossed zero ([`slip_crossing_fraction`]), the earliest

@@ -129,3 +129,39 @@ pub fn mass_damped_pinned_shaft(alpha_1_s: f64) -> (ModalResult, ModalResult) {
     let options = ModalOptions::without_rub(true);
     (reference, ModalProblem::new(&damped, &options).unwrap().modes(0.0).unwrap())
 }
+
+/// Complex amplitudes X of the steady unbalance response of the linear model, one per exciting rotor:
+/// (K − Ω²M + iΩ C_t) X = F with Ω the rotor's signed speed, so that q(t) = Re(X e^{iΩt}). K and C
+/// are taken at the speeds (speed-dependent bearings, squeeze-film dampers' centred coefficients).
+pub fn harmonic_response(model: &Model, spin: [f64; 2]) -> [(f64, Vec<faer::c64>); 2] {
+    use faer::{Mat, c64};
+    use rubsim::model::Dof;
+    let n = model.dof_count();
+    let (stiffness, damping) = (model.stiffness_at(spin), model.damping_at(spin));
+    [RotorId::Lpr, RotorId::Hpr].map(|rotor| {
+        let omega = spin[rotor.index()];
+        let dynamic = Mat::<c64>::from_fn(n, n, |i, j| {
+            let damping = damping[(i, j)]
+                + spin[0] * model.gyroscopic_lpr[(i, j)]
+                + spin[1] * model.gyroscopic_hpr[(i, j)];
+            c64::new(stiffness[(i, j)] - omega * omega * model.mass[(i, j)], omega * damping)
+        });
+        let mut force = Mat::<c64>::zeros(n, 1);
+        for disk in model.disks.iter().filter(|d| d.rotor == rotor) {
+            let amplitude = disk.unbalance_kg_m * omega * omega;
+            let phase = c64::new(disk.unbalance_phase_rad.cos(), disk.unbalance_phase_rad.sin());
+            force[(model.free_dof(disk.node, Dof::X).unwrap(), 0)] += phase * amplitude;
+            force[(model.free_dof(disk.node, Dof::Y).unwrap(), 0)] += phase * c64::new(0.0, -amplitude);
+        }
+        use faer::linalg::solvers::Solve;
+        let x = dynamic.partial_piv_lu().solve(&force);
+        (omega, (0..n).map(|i| x[(i, 0)]).collect())
+    })
+}
+
+/// Complex amplitude at `omega` of samples x(t_k) covering whole periods: (2/N) Σ x e^{−iΩt}.
+pub fn amplitude_at(samples: &[(f64, f64)], omega: f64) -> faer::c64 {
+    use faer::c64;
+    let sum: c64 = samples.iter().map(|&(t, x)| c64::new((omega * t).cos(), -(omega * t).sin()) * x).sum();
+    sum * (2.0 / samples.len() as f64)
+}
