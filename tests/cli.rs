@@ -602,3 +602,68 @@ fn a_friction_that_drives_the_rub_out_of_the_model_says_so() {
     assert!(stderr.contains("rub[0].friction_coefficient: must lie in [0, 2], got 50"), "{stderr}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `rotors/<name>`.
+fn example(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("rotors").join(name)
+}
+
+#[test]
+fn the_example_rotors_run_every_analysis() {
+    // (file, expected rub sections with their output names, the Campbell cases)
+    let examples: [(&str, &[&str], &[&str]); 2] = [
+        ("engine.toml", &["seal", "tip"], &["lpr_alone", "hpr_alone", "coupled", "coupled_rub"]),
+        ("single_seal.toml", &["seal"], &["lpr_alone", "lpr_rub"]),
+    ];
+    for (file, sections, cases) in examples {
+        let config = example(file);
+        let out = scratch_dir(&format!("example-{file}"));
+        let ok = |args: &[&str]| {
+            let run =
+                rubsim().args(args).arg("--config").arg(&config).arg("--out").arg(&out).output().unwrap();
+            let (stdout, stderr) =
+                (String::from_utf8_lossy(&run.stdout), String::from_utf8_lossy(&run.stderr));
+            assert!(run.status.success(), "{file} {args:?}: {stdout}{stderr}");
+            stdout.to_string()
+        };
+        ok(&["campbell", "--max-rpm", "8000", "--points", "17"]);
+        for case in cases {
+            assert!(out.join(format!("campbell_{case}.svg")).exists(), "{file}: campbell_{case}.svg");
+        }
+        let simulated = ok(&["simulate", "--speed-rpm", "5500", "--duration-s", "0.2"]);
+        let header = std::fs::read_to_string(out.join("response.csv")).unwrap();
+        let header = header.lines().next().unwrap();
+        for section in sections {
+            assert!(simulated.contains(&format!("rub section {section}:")), "{file}: {simulated}");
+            assert!(header.contains(&format!("{section}_normal_force_n")), "{file}: {header}");
+        }
+        ok(&[
+            "sweep",
+            "--min-rpm",
+            "5000",
+            "--max-rpm",
+            "5500",
+            "--points",
+            "2",
+            "--transient-revs",
+            "5",
+            "--record-revs",
+            "5",
+        ]);
+        let summary = std::fs::read_to_string(out.join("sweep_summary.csv")).unwrap();
+        let rows: Vec<&str> = summary.lines().collect();
+        assert_eq!(rows.len(), 1 + 2 * 2, "{file}: up and down at two speeds");
+        let columns = rows[0].split(',').count();
+        assert!(rows.iter().all(|r| r.split(',').count() == columns));
+        for section in sections {
+            assert!(rows[0].contains(&format!("{section}_rub_type")), "{file}: {}", rows[0]);
+            let map = if sections.len() == 1 {
+                "rub_map.svg".to_string()
+            } else {
+                format!("rub_map_{section}.svg")
+            };
+            assert!(out.join(&map).exists(), "{file}: {map}");
+        }
+        let _ = std::fs::remove_dir_all(&out);
+    }
+}

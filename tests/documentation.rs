@@ -57,7 +57,9 @@ fn the_physics_reference_names_every_rotor_file_key() {
         let config = RotorConfig::from_file(std::path::Path::new(&format!("{REPOSITORY}/{path}"))).unwrap();
         collect(&toml::Value::try_from(&config).unwrap(), &mut keys);
     }
-    keys.extend(["stiffness_n_m_rad", "damping_n_m_s_rad", "film", "modal_eccentricity_ratio"].map(String::from));
+    keys.extend(
+        ["stiffness_n_m_rad", "damping_n_m_s_rad", "film", "modal_eccentricity_ratio"].map(String::from),
+    );
     keys.sort_unstable();
     keys.dedup();
     let named = |k: &String| physics.contains(&format!("`{k}`")) || physics.contains(&format!(".{k}`"));

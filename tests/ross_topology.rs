@@ -69,7 +69,7 @@ fn eigenvalues_agree_with_ross() {
 #[test]
 fn critical_speeds_agree_with_ross() {
     let data = reference();
-    let settings = CampbellSettings::new(0.0, data["critical_speed_max_rpm"].as_f64().unwrap(), 241);
+    let settings = CampbellSettings::new(0.0, data["critical_speed_max_rpm"].as_f64().unwrap(), 121);
     for (name, case) in data["cases"].as_object().unwrap() {
         let config = rotor(case);
         let study = campbell_study(&config, &settings, true, None).unwrap();

@@ -174,29 +174,18 @@ mod tests {
     use super::*;
 
     #[test]
-    fn every_key_is_a_key_of_an_example_rotor_file_or_an_optional_one() {
-        let optional = [
-            "rub.seal_radius_m",
-            "drive.stiffness_n_m_rad",
-            "drive.damping_n_m_s_rad",
-            "bearings.stiffness_xy_n_m",
-            "bearings.stiffness_yx_n_m",
-            "bearings.damping_xy_n_s_m",
-            "bearings.damping_yx_n_s_m",
-            "bearings.speeds_rpm",
-            "bearings.pedestal.mass_kg",
-            "rub.contact_stiffness",
-            "rub.casing.mass_kg",
-            "rub.casing.stiffness_n_m",
-            "rub.casing.damping_n_s_m",
-        ];
+    fn every_key_is_a_key_of_a_rotor_file_of_the_repository_or_an_optional_one() {
+        // The keys no rotor file of the repository sets.
+        let optional = ["drive.stiffness_n_m_rad", "drive.damping_n_m_s_rad"];
         let mut present = Vec::new();
-        let examples = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("rotors");
-        for entry in std::fs::read_dir(examples).unwrap() {
-            let path = entry.unwrap().path();
-            if path.extension().is_some_and(|e| e == "toml") {
-                let rotor = crate::config::RotorConfig::from_file(&path).unwrap();
-                collect(&toml::Value::try_from(rotor).unwrap(), "", &mut present);
+        let repository = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        for dir in ["rotors", "tests/data/topology"] {
+            for entry in std::fs::read_dir(repository.join(dir)).unwrap() {
+                let path = entry.unwrap().path();
+                if path.extension().is_some_and(|e| e == "toml") {
+                    let rotor = crate::config::RotorConfig::from_file(&path).unwrap();
+                    collect(&toml::Value::try_from(rotor).unwrap(), "", &mut present);
+                }
             }
         }
         for (key, range) in RANGES {
