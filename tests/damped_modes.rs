@@ -76,3 +76,48 @@ fn damped_modes_of_the_shipped_rotor_start_with_its_first_vibration_mode() {
     let bending = at_rest.modes.iter().find(|m| m.kind() == ModeKind::Lateral).unwrap();
     assert!((bending.frequency_hz / 82.4 - 1.0).abs() < 2e-3, "first bending {} Hz", bending.frequency_hz);
 }
+
+#[test]
+fn stiffness_proportional_damping_on_the_whole_structure_damps_each_mode_by_its_frequency() {
+    // C = β K with K the whole assembled stiffness (bearings included) keeps the undamped modes:
+    // mode k has s² + β ω_k² s + ω_k² = 0, so ζ_k = β ω_k / 2 and ω_d = ω_k √(1 − ζ_k²). On the
+    // shafts' K alone (the default) the bearings' share is left out and ζ_k falls below β ω_k / 2.
+    let beta = 1e-4;
+    let mut config = RotorConfig::default_rotor();
+    config.rub.clear();
+    for rotor in std::iter::once(&mut config.lpr).chain(config.hpr.as_mut()) {
+        for bearing in &mut rotor.bearings {
+            bearing.coefficients.damping_xx_n_s_m = rubsim::config::Coefficient::Constant(0.0);
+            bearing.coefficients.damping_yy_n_s_m = rubsim::config::Coefficient::Constant(0.0);
+        }
+    }
+    config.damping.stiffness_proportional_s = beta;
+    let undamped = ModalProblem::new(&Model::new(&config).unwrap(), &ModalOptions::without_rub(false))
+        .unwrap()
+        .modes(0.0)
+        .unwrap();
+    let ratios = |on| {
+        let mut config = config.clone();
+        config.damping.stiffness_proportional_on = on;
+        let model = Model::new(&config).unwrap();
+        let problem = ModalProblem::new(&model, &ModalOptions::without_rub(true)).unwrap();
+        problem.modes(0.0).unwrap().modes
+    };
+    let whole = ratios(rubsim::config::RayleighStiffness::Structure);
+    let shafts = ratios(rubsim::config::RayleighStiffness::Shafts);
+    let lateral = |modes: &[rubsim::solve::modal::Mode]| -> Vec<(f64, f64)> {
+        modes
+            .iter()
+            .filter(|m| m.kind() == ModeKind::Lateral && m.frequency_hz < 400.0)
+            .map(|m| (m.frequency_hz, m.damping_ratio))
+            .collect()
+    };
+    let (reference, whole, shafts) = (lateral(&undamped.modes), lateral(&whole), lateral(&shafts));
+    assert!(reference.len() >= 8 && whole.len() == reference.len() && shafts.len() == reference.len());
+    for ((f_n, _), ((f_d, zeta), (_, zeta_shafts))) in reference.iter().zip(whole.iter().zip(&shafts)) {
+        let expected = beta * 2.0 * PI * f_n / 2.0;
+        assert!((zeta / expected - 1.0).abs() < 1e-6, "{f_n} Hz: ζ {zeta} vs β ω/2 = {expected}");
+        assert!((f_d / (f_n * (1.0 - expected * expected).sqrt()) - 1.0).abs() < 1e-6, "{f_n} Hz: {f_d} Hz");
+        assert!(*zeta_shafts < 0.99 * expected, "{f_n} Hz: the shafts' β K alone damps less ({zeta_shafts})");
+    }
+}

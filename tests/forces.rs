@@ -279,6 +279,20 @@ fn gathered_forces_jacobians_match_finite_differences_on_the_default_rotor() {
     forces.evaluate(&rotors, &q, &v, &a, &[None], &mut base);
     assert!(base.rubs[0].in_contact);
 
+    check_jacobians(&forces, &rotors, (&q, &v, &a), &[None]);
+}
+
+/// Every Jacobian of `forces` at (q, v, a) against central differences of its forces.
+fn check_jacobians(
+    forces: &NonlinearForces,
+    rotors: &RotorMotion,
+    (q, v, a): (&[f64], &[f64], &[f64]),
+    approach: &[Option<f64>],
+) {
+    let s = forces.dofs().len();
+    let (q, v, a) = (q.to_vec(), v.to_vec(), a.to_vec());
+    let mut base = forces.new_evaluation();
+    forces.evaluate(rotors, &q, &v, &a, approach, &mut base);
     let mut plus = forces.new_evaluation();
     let mut minus = forces.new_evaluation();
     for (which, h) in [(0usize, 1e-10), (1, 1e-7), (2, 1e-4)] {
@@ -299,8 +313,8 @@ fn gathered_forces_jacobians_match_finite_differences_on_the_default_rotor() {
                     am[col] -= h;
                 }
             }
-            forces.evaluate(&rotors, &qp, &vp, &ap, &[None], &mut plus);
-            forces.evaluate(&rotors, &qm, &vm, &am, &[None], &mut minus);
+            forces.evaluate(rotors, &qp, &vp, &ap, approach, &mut plus);
+            forces.evaluate(rotors, &qm, &vm, &am, approach, &mut minus);
             let jacobian = [&base.d_displacement, &base.d_rate, &base.d_acceleration][which];
             let scale = jacobian.iter().fold(0.0f64, |m, x| m.max(x.abs()));
             for row in 0..s {
@@ -313,4 +327,64 @@ fn gathered_forces_jacobians_match_finite_differences_on_the_default_rotor() {
             }
         }
     }
+}
+
+#[test]
+fn every_kind_of_nonlinear_force_has_the_jacobians_of_its_forces() {
+    // The example engine with a speed-dependent LP turbine bearing and a 10 µm clearance in its
+    // inter-shaft bearing: unbalances, a tabulated bearing, a deadband, a squeeze-film damper, a
+    // rotor–rotor and a rotor–stator rub section on a flexible casing, all on S.
+    let config =
+        RotorConfig::from_file(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("rotors/engine.toml"))
+            .unwrap()
+            .with_overrides(&[
+                "lpr.bearings[lpt_bearing].speeds_rpm=[0.0, 5000.0, 10000.0]",
+                "lpr.bearings[lpt_bearing].stiffness_xx_n_m=[1.0e7, 1.3e7, 1.4e7]",
+                "lpr.bearings[lpt_bearing].damping_yx_n_s_m=[0.0, 50.0, 80.0]",
+                "inter_shaft_bearings[inter_shaft].radial_clearance_m=1e-5",
+                "inter_shaft_bearings[inter_shaft].stiffness_xy_n_m=1e6",
+            ])
+            .unwrap();
+    let model = Model::new(&config).unwrap();
+    let forces = NonlinearForces::new(&model);
+    let s = forces.dofs().len();
+    // Deflections of tens of µm with a pattern, so that the deadband is engaged, the damper off-centre
+    // and both rub sections in contact.
+    let mut q: Vec<f64> = (0..s).map(|k| 2e-5 * ((k as f64) * 2.1).sin()).collect();
+    for (k, &dof) in forces.dofs().iter().enumerate() {
+        let (node, kind) = model.dofs.node_dof(dof);
+        // Each rub section's inner node 40 µm beyond its clearance along x.
+        for rub in &model.rubs {
+            if node == rub.inner_node && kind == rubsim::model::Dof::X {
+                q[k] = rub.law.contact.clearance_m() + 4e-5;
+            }
+        }
+    }
+    let v: Vec<f64> = (0..s).map(|k| 0.01 * ((k as f64) * 0.7).sin()).collect();
+    let a: Vec<f64> = (0..s).map(|k| 5.0 * ((k as f64) * 1.3).cos()).collect();
+    let speed = 2.0 * PI * 5500.0 / 60.0;
+    let rotors = RotorMotion {
+        angle_rad: [0.4, -0.5],
+        speed_rad_s: [speed, -1.2 * speed],
+        acceleration_rad_s2: [0.0; 2],
+    };
+    let mut base = forces.new_evaluation();
+    forces.evaluate(&rotors, &q, &v, &a, &[None, None], &mut base);
+    assert!(
+        base.rubs.iter().all(|r| r.in_contact),
+        "{:?}",
+        base.rubs.iter().map(|r| r.penetration_m).collect::<Vec<_>>()
+    );
+    assert!(base.dampers[0] > 0.05 && base.dampers[0] < 1.0, "damper ε {}", base.dampers[0]);
+    // The deadband engaged: the link's relative displacement beyond its 10 µm.
+    let link = model.supports.iter().find(|s| s.name == "inter_shaft").unwrap();
+    let at = |node: usize, dof| {
+        let free = model.free_dof(node, dof).unwrap();
+        q[forces.dofs().iter().position(|&d| d == free).unwrap()]
+    };
+    let (lpr, hpr) = (link.nodes.0, link.nodes.1.unwrap());
+    let relative = (at(lpr, rubsim::model::Dof::X) - at(hpr, rubsim::model::Dof::X))
+        .hypot(at(lpr, rubsim::model::Dof::Y) - at(hpr, rubsim::model::Dof::Y));
+    assert!(relative > 1.2e-5, "the deadband is open: {relative:e} m");
+    check_jacobians(&forces, &rotors, (&q, &v, &a), &[None, None]);
 }

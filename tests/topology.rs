@@ -326,3 +326,50 @@ fn a_state_with_a_squeeze_film_journal_on_its_housing_is_refused_with_a_message(
     let error = newmark.evaluate_at(&state).unwrap_err();
     assert!(error.to_string().contains("runs on its housing"), "{error}");
 }
+
+#[test]
+fn an_inter_shaft_bearing_with_a_vanishing_clearance_is_the_linear_bearing() {
+    // The default rotor with an inter-shaft bearing at z = 0.75 m (L16, H9): linear, in K and C, or
+    // behind a 1 nm radial clearance, as a force on the nonlinear set; through the first contacts
+    // the two follow each other to the size of the clearance (within ten of it).
+    let linked = |clearance_m: f64| {
+        let mut config = RotorConfig::default_rotor();
+        let constant = rubsim::config::Coefficient::Constant;
+        config.inter_shaft_bearings.push(rubsim::config::InterShaftBearingConfig {
+            name: "link".into(),
+            lpr_node: None,
+            lpr_z_m: Some(0.75),
+            hpr_node: None,
+            hpr_z_m: Some(0.75),
+            coefficients: rubsim::config::Coefficients {
+                stiffness_xx_n_m: constant(3e7),
+                stiffness_yy_n_m: constant(3e7),
+                damping_xx_n_s_m: constant(500.0),
+                damping_yy_n_s_m: constant(500.0),
+                ..Default::default()
+            },
+            radial_clearance_m: clearance_m,
+        });
+        config.validate().unwrap();
+        config
+    };
+    let w = rpm_to_rad_s(5600.0);
+    let mut orbits = Vec::new();
+    for config in [linked(0.0), linked(1e-9)] {
+        let model = Model::new(&config).unwrap();
+        let speeds = [w, config.speed_ratio() * w];
+        let mut newmark = Newmark::new(&model, NewmarkSettings::from(&config.integrator)).unwrap();
+        let mut state = newmark.state_at_rest(0.0, speeds).unwrap();
+        run(&mut newmark, &mut state, speeds, 512, 0.1);
+        let disk = model.disks.iter().find(|d| d.name == "D3").unwrap().node;
+        orbits.push([Dof::X, Dof::Y].map(|dof| state.q[model.free_dof(disk, dof).unwrap()]));
+    }
+    let scale = orbits[0][0].hypot(orbits[0][1]);
+    let difference = (orbits[0][0] - orbits[1][0]).hypot(orbits[0][1] - orbits[1][1]);
+    assert!(
+        scale > 1e-6 && difference < 1e-8,
+        "D3 at {:?} and {:?}: {difference:e} of {scale:e}",
+        orbits[0],
+        orbits[1]
+    );
+}

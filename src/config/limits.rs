@@ -103,6 +103,7 @@ const RANGES: &[(&str, Range)] = &[
     ("bearings.damping_yx_n_s_m", CROSS_DAMPING_N_S_M),
     ("bearings.speeds_rpm", Range::new(0.0, MAX_SPEED_RPM)),
     ("bearings.pedestal.mass_kg", MASS_KG),
+    ("inter_shaft_bearings.radial_clearance_m", Range::new(0.0, 1.0e-2)),
     ("bearings.squeeze_film_damper.radius_m", LENGTH_M),
     ("bearings.squeeze_film_damper.land_length_m", LENGTH_M),
     ("bearings.squeeze_film_damper.clearance_m", Range::new(1.0e-6, 1.0e-2)),

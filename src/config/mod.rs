@@ -64,11 +64,11 @@ pub struct RotorConfig {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub hpr: Option<ShaftConfig>,
     /// Bearings between an LPR node and an HPR node.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    #[serde(default)]
     pub inter_shaft_bearings: Vec<InterShaftBearingConfig>,
     /// Rub sections, rotor–rotor or rotor–stator, any number (`[[rub]]`; a single `[rub]` table is
     /// one section).
-    #[serde(default, deserialize_with = "rub::one_or_many", skip_serializing_if = "Vec::is_empty")]
+    #[serde(default, deserialize_with = "rub::one_or_many")]
     pub rub: Vec<RubConfig>,
     /// Couplings of the time response.
     #[serde(default)]
@@ -87,8 +87,8 @@ pub struct MaterialConfig {
     pub poisson_ratio: f64,
 }
 
-/// Rayleigh damping of the shaft elements: C = α M + β K (bearings and disks excluded from K; disks
-/// included in M).
+/// Rayleigh damping: C = α M + β K, with K the shaft elements' (bearings and disks excluded; the
+/// default) or the whole structure's; disks included in M.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DampingConfig {
@@ -98,6 +98,21 @@ pub struct DampingConfig {
     /// β in C = α M + β K, s.
     #[serde(default)]
     pub stiffness_proportional_s: f64,
+    /// The K that β multiplies: the shaft elements' alone (the default), or the whole assembled K,
+    /// supports included (bearings, pedestals, inter-shaft bearings, casing rings, drive springs).
+    #[serde(default)]
+    pub stiffness_proportional_on: RayleighStiffness,
+}
+
+/// What the stiffness-proportional Rayleigh damping β K acts on: both readings of "C = β K" are in use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RayleighStiffness {
+    /// K of the shaft elements alone.
+    #[default]
+    Shafts,
+    /// The whole assembled K; a speed-dependent bearing adds β K(Ω) at each speed.
+    Structure,
 }
 
 /// One rotor: its mesh (sections), disks, bearings and torsional drive.

@@ -37,10 +37,6 @@ impl Coefficient {
             Coefficient::Table(_) => None,
         }
     }
-
-    fn is_zero(&self) -> bool {
-        *self == Coefficient::Constant(0.0)
-    }
 }
 
 /// The eight coefficients of a linear support, and the speeds they may be tabulated at.
@@ -50,9 +46,9 @@ pub struct Coefficients {
     pub stiffness_xx_n_m: Coefficient,
     pub stiffness_yy_n_m: Coefficient,
     /// Cross-coupled stiffnesses, N/m (a fluid-film bearing's kxy = −kyx destabilises forward whirl).
-    #[serde(default, skip_serializing_if = "Coefficient::is_zero")]
+    #[serde(default)]
     pub stiffness_xy_n_m: Coefficient,
-    #[serde(default, skip_serializing_if = "Coefficient::is_zero")]
+    #[serde(default)]
     pub stiffness_yx_n_m: Coefficient,
     /// Direct dampings, N·s/m.
     #[serde(default)]
@@ -60,9 +56,9 @@ pub struct Coefficients {
     #[serde(default)]
     pub damping_yy_n_s_m: Coefficient,
     /// Cross-coupled dampings, N·s/m.
-    #[serde(default, skip_serializing_if = "Coefficient::is_zero")]
+    #[serde(default)]
     pub damping_xy_n_s_m: Coefficient,
-    #[serde(default, skip_serializing_if = "Coefficient::is_zero")]
+    #[serde(default)]
     pub damping_yx_n_s_m: Coefficient,
     /// Speeds of the bearing's own rotor at which tabulated coefficients are given, rpm, ascending.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -174,4 +170,9 @@ pub struct InterShaftBearingConfig {
     /// Constant coefficients (no `speeds_rpm`).
     #[serde(flatten)]
     pub coefficients: Coefficients,
+    /// Radial clearance of the bearing, m (0, the default: none). With a clearance the bearing carries
+    /// load only when the relative displacement exceeds it (a deadband, nonlinear in the time
+    /// response); the modal analysis takes it engaged, as if the clearance were taken up.
+    #[serde(default)]
+    pub radial_clearance_m: f64,
 }

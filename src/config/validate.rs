@@ -357,6 +357,7 @@ fn check_inter_shaft_bearings(c: &mut Checker, config: &RotorConfig, meshes_vali
     for (i, bearing) in config.inter_shaft_bearings.iter().enumerate() {
         let path = format!("inter_shaft_bearings[{i}]");
         check_coefficients(c, &path, &bearing.coefficients, false);
+        c.bounded(&format!("{path}.radial_clearance_m"), bearing.radial_clearance_m);
         let Some(hpr) = &config.hpr else {
             c.fail(&path, "an inter-shaft bearing needs both rotors: there is no [hpr]");
             continue;

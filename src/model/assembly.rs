@@ -29,8 +29,8 @@ use super::{
     DamperSite, DiskSite, Model, Node, NodeKind, RotorInfo, RubSite, SupportCoefficients, SupportSite,
 };
 use crate::config::{
-    Coefficient, Coefficients, ConfigError, DriveKind, FieldError, FilmKind, NormalLaw, RotorConfig, RotorId,
-    RubConfig, RubKind,
+    Coefficient, Coefficients, ConfigError, DriveKind, FieldError, FilmKind, NormalLaw, RayleighStiffness,
+    RotorConfig, RotorId, RubConfig, RubKind,
 };
 use nalgebra::{Matrix2, SMatrix};
 
@@ -95,10 +95,13 @@ fn linear_bearing(coefficients: &Coefficients) -> LinearBearing {
 
 /// A bearing's coefficients: constant, or tables against its rotor's speed when any coefficient is
 /// tabulated (`path` names the bearing in errors).
+/// `structure_beta_s` is β of a Rayleigh damping on the whole structure (0: on the shafts alone), which
+/// a speed-dependent bearing applies to its K(Ω).
 fn support_coefficients(
     coefficients: &Coefficients,
     rotor: RotorId,
     path: &str,
+    structure_beta_s: f64,
 ) -> Result<SupportCoefficients, ConfigError> {
     if !coefficients.depends_on_speed() {
         return Ok(SupportCoefficients::Constant(linear_bearing(coefficients)));
@@ -120,6 +123,7 @@ fn support_coefficients(
         table: Box::new(BearingTable {
             stiffness_n_m: [table(kxx)?, table(kxy)?, table(kyx)?, table(kyy)?],
             damping_n_s_m: [table(cxx)?, table(cxy)?, table(cyx)?, table(cyy)?],
+            stiffness_proportional_s: structure_beta_s,
         }),
     })
 }
@@ -314,6 +318,10 @@ pub(super) fn assemble(config: &RotorConfig, rotors: &[RotorId]) -> Result<Model
     let mut disks = Vec::new();
     let mut supports = Vec::new();
     let mut dampers = Vec::new();
+    let structure_beta_s = match config.damping.stiffness_proportional_on {
+        RayleighStiffness::Shafts => 0.0,
+        RayleighStiffness::Structure => config.damping.stiffness_proportional_s,
+    };
     // A constant support goes into K and C; a speed-dependent one is added at the speeds
     // ([`Model::stiffness_at`]).
     let mut place_support =
@@ -372,7 +380,8 @@ pub(super) fn assemble(config: &RotorConfig, rotors: &[RotorId]) -> Result<Model
             let pedestal_node =
                 numbering.pedestals.iter().find(|(key, _)| *key == (info.id, i)).map(|&(_, node)| node);
             let path = format!("{}.bearings[{i}]", info.id.key());
-            let coefficients = support_coefficients(&bearing_config.coefficients, info.id, &path)?;
+            let coefficients =
+                support_coefficients(&bearing_config.coefficients, info.id, &path, structure_beta_s)?;
             place_support(&mut global, name.clone(), node, pedestal_node, coefficients);
             if let Some(film) = &bearing_config.squeeze_film_damper {
                 dampers.push(DamperSite {
@@ -418,7 +427,12 @@ pub(super) fn assemble(config: &RotorConfig, rotors: &[RotorId]) -> Result<Model
             config.inter_shaft_bearing_name(i),
             lpr,
             Some(hpr),
-            SupportCoefficients::Constant(linear_bearing(&link.coefficients)),
+            match link.radial_clearance_m {
+                0.0 => SupportCoefficients::Constant(linear_bearing(&link.coefficients)),
+                clearance_m => {
+                    SupportCoefficients::Deadband { bearing: linear_bearing(&link.coefficients), clearance_m }
+                }
+            },
         );
     }
 
@@ -469,18 +483,19 @@ pub(super) fn assemble(config: &RotorConfig, rotors: &[RotorId]) -> Result<Model
         rubs.push(site);
     }
 
-    // Rayleigh damping of the shaft structure, C = C_support + α M + β K_shaft.
+    // Rayleigh damping, C = C_support + α M + β K_shaft, or + β (K_shaft + K_support) on the whole
+    // structure (speed-dependent bearings add their β K(Ω) themselves).
     let alpha = config.damping.mass_proportional_1_s;
     let beta = config.damping.stiffness_proportional_s;
     let mass = global.mass.build();
     let shaft_stiffness = global.shaft_stiffness.build();
     let support_damping = global.support_damping.build();
-    let damping = SparseMatrix::linear_combination(&[
-        (1.0, &support_damping),
-        (alpha, &mass),
-        (beta, &shaft_stiffness),
-    ]);
     let support_stiffness = global.support_stiffness.build();
+    let mut terms = vec![(1.0, &support_damping), (alpha, &mass), (beta, &shaft_stiffness)];
+    if structure_beta_s != 0.0 {
+        terms.push((structure_beta_s, &support_stiffness));
+    }
+    let damping = SparseMatrix::linear_combination(&terms);
     let stiffness = SparseMatrix::linear_combination(&[(1.0, &support_stiffness), (1.0, &shaft_stiffness)]);
 
     let [gyroscopic_lpr, gyroscopic_hpr] = global.gyroscopic.map(SparseBuilder::build);

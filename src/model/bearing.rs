@@ -94,6 +94,8 @@ pub struct BearingTable {
     pub stiffness_n_m: [CoefficientTable; 4],
     /// cxx, cxy, cyx, cyy, N·s/m.
     pub damping_n_s_m: [CoefficientTable; 4],
+    /// β of a Rayleigh damping β K on the whole structure, s (0: the shafts' alone): C(Ω) + β K(Ω).
+    pub stiffness_proportional_s: f64,
 }
 
 impl BearingTable {
@@ -103,9 +105,8 @@ impl BearingTable {
             let [xx, xy, yx, yy] = t.each_ref().map(|c| c.value_at(speed_rad_s));
             Matrix2::new(xx, xy, yx, yy)
         };
-        LinearBearing {
-            stiffness_n_m: matrix(&self.stiffness_n_m),
-            damping_n_s_m: matrix(&self.damping_n_s_m),
-        }
+        let stiffness_n_m = matrix(&self.stiffness_n_m);
+        let damping_n_s_m = matrix(&self.damping_n_s_m) + self.stiffness_proportional_s * stiffness_n_m;
+        LinearBearing { stiffness_n_m, damping_n_s_m }
     }
 }

@@ -8,7 +8,7 @@
 //! S, which is all Newton's method needs (the integrator condenses the linear rest of the system onto
 //! S).
 
-use super::bearing::BearingTable;
+use super::bearing::{BearingTable, LinearBearing};
 use super::rub::{RubKinematics, RubLaw, RubResponse};
 use super::squeeze_film::SqueezeFilmDamper;
 use super::unbalance::{DiskMotion, Unbalance};
@@ -100,6 +100,15 @@ struct DamperElement {
     b: [Option<usize>; 2],
 }
 
+/// A bearing behind a radial clearance δ: with d = u_a − u_b, r = |d|, n = d/r, it carries
+/// f_a = −K (d − δ n) − C ḋ when r > δ and nothing otherwise. ∂(d − δ n)/∂d = I − (δ/r)(I − n nᵀ).
+struct DeadbandElement {
+    bearing: LinearBearing,
+    clearance_m: f64,
+    a: [Option<usize>; 2],
+    b: [Option<usize>; 2],
+}
+
 /// A support whose coefficients follow its rotor's speed: linear in the motion, but with a K and C
 /// that change with the speed, so it is a force on S rather than part of the integrator's matrices
 /// (which then need no refactorisation when the speed changes). `f_a = −K(Ω) d − C(Ω) ḋ`, d = u_a − u_b.
@@ -119,6 +128,7 @@ pub struct NonlinearForces {
     unbalances: Vec<UnbalanceElement>,
     supports: Vec<SupportElement>,
     dampers: Vec<DamperElement>,
+    deadbands: Vec<DeadbandElement>,
     unbalance_torque: bool,
 }
 
@@ -159,12 +169,29 @@ impl NonlinearForces {
             .supports
             .iter()
             .filter_map(|site| match &site.coefficients {
-                SupportCoefficients::Constant(_) => None,
+                SupportCoefficients::Constant(_) | SupportCoefficients::Deadband { .. } => None,
                 SupportCoefficients::SpeedDependent { rotor, table } => {
                     let [ax, ay, _] = slots_of(Some(site.nodes.0), false);
                     let [bx, by, _] = slots_of(site.nodes.1, false);
                     Some(SupportElement { table: (**table).clone(), rotor: *rotor, a: [ax, ay], b: [bx, by] })
                 }
+            })
+            .collect();
+        let deadbands = model
+            .supports
+            .iter()
+            .filter_map(|site| match &site.coefficients {
+                SupportCoefficients::Deadband { bearing, clearance_m } => {
+                    let [ax, ay, _] = slots_of(Some(site.nodes.0), false);
+                    let [bx, by, _] = slots_of(site.nodes.1, false);
+                    Some(DeadbandElement {
+                        bearing: *bearing,
+                        clearance_m: *clearance_m,
+                        a: [ax, ay],
+                        b: [bx, by],
+                    })
+                }
+                _ => None,
             })
             .collect();
         let dampers = model
@@ -193,6 +220,7 @@ impl NonlinearForces {
             unbalances,
             supports,
             dampers,
+            deadbands,
             unbalance_torque: model.unbalance_torque,
         }
     }
@@ -331,6 +359,9 @@ impl NonlinearForces {
         for element in &self.dampers {
             couple(&[element.a, element.b].concat());
         }
+        for element in &self.deadbands {
+            couple(&[element.a, element.b].concat());
+        }
         for element in &self.rubs {
             couple(&element.slots());
         }
@@ -384,6 +415,28 @@ impl NonlinearForces {
                 value(v, element.a[1]) - value(v, element.b[1]),
             ];
             let [fx, fy] = bearing.force_n(d, d_rate);
+            let sign = |i: usize| if i < 2 { 1.0 } else { -1.0 };
+            scatter(sink, &slots, &[fx, fy, -fx, -fy], |i, j| {
+                let s = -sign(i) * sign(j);
+                (s * k[(i % 2, j % 2)], s * c[(i % 2, j % 2)], 0.0)
+            });
+        }
+
+        for element in &self.deadbands {
+            let relative = |x: &[f64], k: usize| value(x, element.a[k]) - value(x, element.b[k]);
+            let d = nalgebra::Vector2::new(relative(q, 0), relative(q, 1));
+            let d_rate = [relative(v, 0), relative(v, 1)];
+            let r = d.norm();
+            if r <= element.clearance_m {
+                continue;
+            }
+            let n = d / r;
+            let engaged = d - element.clearance_m * n;
+            let [fx, fy] = element.bearing.force_n([engaged.x, engaged.y], d_rate);
+            let slope = nalgebra::Matrix2::identity()
+                - (element.clearance_m / r) * (nalgebra::Matrix2::identity() - n * n.transpose());
+            let (k, c) = (element.bearing.stiffness_n_m * slope, element.bearing.damping_n_s_m);
+            let slots = [element.a, element.b].concat();
             let sign = |i: usize| if i < 2 { 1.0 } else { -1.0 };
             scatter(sink, &slots, &[fx, fy, -fx, -fy], |i, j| {
                 let s = -sign(i) * sign(j);

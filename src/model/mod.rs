@@ -132,19 +132,30 @@ pub struct SupportSite {
     pub coefficients: SupportCoefficients,
 }
 
-/// A support's coefficients: constant (in the model's K and C), or following a rotor's speed (added
-/// by [`Model::stiffness_at`] and [`Model::damping_at`]).
+/// A support's coefficients: constant (in the model's K and C), following a rotor's speed, or behind a
+/// radial clearance (both added by [`Model::stiffness_at`] and [`Model::damping_at`], the deadband
+/// engaged; in the time response they are forces on the nonlinear set).
 #[derive(Debug, Clone, PartialEq)]
 pub enum SupportCoefficients {
     Constant(bearing::LinearBearing),
-    SpeedDependent { rotor: RotorId, table: Box<bearing::BearingTable> },
+    SpeedDependent {
+        rotor: RotorId,
+        table: Box<bearing::BearingTable>,
+    },
+    /// Carries load only beyond its radial clearance: f_a = −K (d − δ n) − C ḋ for |d| > δ, else 0.
+    Deadband {
+        bearing: bearing::LinearBearing,
+        clearance_m: f64,
+    },
 }
 
 impl SupportSite {
     /// The coefficients at the rotors' signed speeds (LPR, HPR), rad/s.
     pub fn bearing_at(&self, speeds_rad_s: [f64; 2]) -> bearing::LinearBearing {
         match &self.coefficients {
-            SupportCoefficients::Constant(bearing) => *bearing,
+            SupportCoefficients::Constant(bearing) | SupportCoefficients::Deadband { bearing, .. } => {
+                *bearing
+            }
             SupportCoefficients::SpeedDependent { rotor, table } => table.at(speeds_rad_s[rotor.index()]),
         }
     }
@@ -340,10 +351,7 @@ impl Model {
     /// squeeze-film damper (its modal coefficients on the orbit whirling at the rotor speed).
     pub fn has_speed_dependent_supports(&self) -> bool {
         !self.dampers.is_empty()
-            || self
-                .supports
-                .iter()
-                .any(|s| matches!(s.coefficients, SupportCoefficients::SpeedDependent { .. }))
+            || self.supports.iter().any(|s| !matches!(s.coefficients, SupportCoefficients::Constant(_)))
     }
 
     /// K at the rotors' signed speeds (LPR, HPR), rad/s: the model's K with every speed-dependent
@@ -369,7 +377,7 @@ impl Model {
         }
         let mut entries = sparse::SparseBuilder::new(self.dof_count());
         for support in &self.supports {
-            if let SupportCoefficients::SpeedDependent { .. } = support.coefficients {
+            if !matches!(support.coefficients, SupportCoefficients::Constant(_)) {
                 place(&self.dofs, support.nodes, &support.bearing_at(speeds_rad_s), damping, &mut entries);
             }
         }
