@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="rubsim" guid="{107ff010-49cc-4625-e184-ef098b2ca464}" description="Counter-rotating aero-engine dual rotor with inter-shaft rub-impact: Timoshenko FE, coupled bending-torsion, Liu contact with Coulomb friction, Newmark-beta" author="rubsim" version="0.1.0" generationTool="rubsim 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="rubsim" guid="{17d3e18a-f7b2-e74d-99b4-8acab1fca364}" description="Counter-rotating dual rotor with inter-shaft rub (the PROPOSAL parameter set): Timoshenko FE, coupled bending-torsion, rub contact with Coulomb friction, Newmark-beta" author="rubsim" version="0.1.0" generationTool="rubsim 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="rubsim" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad/s">
@@ -46,7 +46,7 @@
     <ScalarVariable name="hpr_speed" valueReference="1" description="HPR speed Ω_H (signed; negative counter-rotates); used only when hpr_speed_from_ratio is false" causality="input" variability="continuous">
       <Real start="-703.7167544041135" unit="rad/s" displayUnit="rpm" min="-10471.975511965977" max="10471.975511965977"/>
     </ScalarVariable>
-    <ScalarVariable name="rotor_file" valueReference="10" description="Rotor configuration (TOML): a file name in the FMU&apos;s resources/ or an absolute path" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="rotor_file" valueReference="10" description="Rotor configuration (TOML): a file name in the FMU&apos;s resources/ or an absolute path; its disks, rub sections and supports must be those of this FMU&apos;s variables" causality="parameter" variability="fixed" initial="exact">
       <String start="default.toml"/>
     </ScalarVariable>
     <ScalarVariable name="speed_ratio" valueReference="11" description="Ω_H / Ω_L when hpr_speed_from_ratio (rotor file: speed_ratio)" causality="parameter" variability="fixed" initial="exact">
@@ -55,25 +55,28 @@
     <ScalarVariable name="hpr_speed_from_ratio" valueReference="12" description="true: Ω_H = speed_ratio · Ω_L; false: Ω_H is the hpr_speed input" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="friction_coefficient" valueReference="13" description="Coulomb friction μ of the rub (rotor file: rub.friction_coefficient)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="friction_coefficient" valueReference="13" description="Coulomb friction μ of the rub section (rotor file: rub.friction_coefficient)" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.1" min="0.0" max="2.0"/>
     </ScalarVariable>
-    <ScalarVariable name="coating_modulus" valueReference="14" description="Elastic modulus of the HPR coating (rotor file: rub.coating_youngs_modulus_pa)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="coating_modulus" valueReference="14" description="Elastic modulus of the HPR coating of the rub section (rotor file: rub.coating_youngs_modulus_pa)" causality="parameter" variability="fixed" initial="exact">
       <Real start="10000000000.0" unit="Pa" min="1000000.0" max="1200000000000.0"/>
     </ScalarVariable>
     <ScalarVariable name="clearance" valueReference="15" description="Radial clearance ΔR of the rub section; the seal follows it inside the HPR bore unless the rotor file fixes rub.seal_radius_m (rotor file: rub.clearance_m)" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.00012" unit="m" min="1e-7" max="0.01"/>
     </ScalarVariable>
-    <ScalarVariable name="unbalance_D1" valueReference="16" description="Unbalance m·e of D1 (rotor file: disks[D1].unbalance_kg_m, the disk named D1 on either rotor)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="hysteresis_restitution" valueReference="25" description="Restitution c_e of the Lankarani–Nikravesh contact damping of the rub section; 1 is purely elastic contact (rotor file: rub.hysteresis_restitution)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1.0" min="0.0" max="1.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="unbalance_D1" valueReference="16" description="Unbalance m·e of disk D1, on whichever rotor carries it (rotor file: disks[D1].unbalance_kg_m)" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.0001" unit="kg.m" min="0.0" max="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="unbalance_D2" valueReference="17" description="Unbalance m·e of D2 (rotor file: disks[D2].unbalance_kg_m, the disk named D2 on either rotor)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="unbalance_D2" valueReference="17" description="Unbalance m·e of disk D2, on whichever rotor carries it (rotor file: disks[D2].unbalance_kg_m)" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.00015" unit="kg.m" min="0.0" max="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="unbalance_D3" valueReference="18" description="Unbalance m·e of D3 (rotor file: disks[D3].unbalance_kg_m, the disk named D3 on either rotor)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="unbalance_D3" valueReference="18" description="Unbalance m·e of disk D3, on whichever rotor carries it (rotor file: disks[D3].unbalance_kg_m)" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.00015" unit="kg.m" min="0.0" max="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="unbalance_D4" valueReference="19" description="Unbalance m·e of D4 (rotor file: disks[D4].unbalance_kg_m, the disk named D4 on either rotor)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="unbalance_D4" valueReference="19" description="Unbalance m·e of disk D4, on whichever rotor carries it (rotor file: disks[D4].unbalance_kg_m)" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.0001" unit="kg.m" min="0.0" max="1.0"/>
     </ScalarVariable>
     <ScalarVariable name="shaft_damping" valueReference="20" description="Stiffness-proportional Rayleigh damping β of the shafts (rotor file: damping.stiffness_proportional_s)" causality="parameter" variability="fixed" initial="exact">
@@ -88,11 +91,8 @@
     <ScalarVariable name="newmark_beta" valueReference="23" description="Newmark β (rotor file: integrator.newmark_beta)" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.25" min="0.25" max="0.5"/>
     </ScalarVariable>
-    <ScalarVariable name="rub_window" valueReference="24" description="Window over which rub_state judges the rub type" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="rub_window" valueReference="24" description="Window over which each rub section&apos;s state judges the rub type" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.05" unit="s" min="1e-5" max="10.0"/>
-    </ScalarVariable>
-    <ScalarVariable name="hysteresis_restitution" valueReference="25" description="Restitution c_e of the Lankarani–Nikravesh contact damping; 1 is purely elastic contact (rotor file: rub.hysteresis_restitution)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1.0" min="0.0" max="1.0"/>
     </ScalarVariable>
     <ScalarVariable name="reduced_order_model" valueReference="26" description="true: integrate the Craig–Bampton reduction (disk and rub nodes physical); false: the full model (rotor file: integrator.reduction)" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>
@@ -100,77 +100,101 @@
     <ScalarVariable name="reduction_cutoff" valueReference="27" description="Highest fixed-interface mode the reduced-order model keeps (rotor file: integrator.reduction_cutoff_hz)" causality="parameter" variability="fixed" initial="exact">
       <Real start="2000.0" unit="Hz" min="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="D1_x" valueReference="100" description="LP compressor disk D1 (LPR): x" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="D1_x" valueReference="100" description="Disk D1 (LPR in the packaged rotor): x" causality="output" variability="continuous" initial="calculated">
       <Real unit="m" displayUnit="um"/>
     </ScalarVariable>
-    <ScalarVariable name="D1_y" valueReference="101" description="D1: y" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="D1_y" valueReference="101" description="Disk D1 (LPR in the packaged rotor): y" causality="output" variability="continuous" initial="calculated">
       <Real unit="m" displayUnit="um"/>
     </ScalarVariable>
-    <ScalarVariable name="D1_theta_z" valueReference="102" description="D1: twist θz relative to the LPR drive" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="D1_theta_z" valueReference="102" description="Disk D1 (LPR in the packaged rotor): twist θz relative to its rotor&apos;s drive" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="D2_x" valueReference="103" description="HP compressor disk D2 (HPR): x" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="D2_x" valueReference="103" description="Disk D2 (HPR in the packaged rotor): x" causality="output" variability="continuous" initial="calculated">
       <Real unit="m" displayUnit="um"/>
     </ScalarVariable>
-    <ScalarVariable name="D2_y" valueReference="104" description="D2: y" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="D2_y" valueReference="104" description="Disk D2 (HPR in the packaged rotor): y" causality="output" variability="continuous" initial="calculated">
       <Real unit="m" displayUnit="um"/>
     </ScalarVariable>
-    <ScalarVariable name="D2_theta_z" valueReference="105" description="D2: twist θz relative to the HPR drive" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="D2_theta_z" valueReference="105" description="Disk D2 (HPR in the packaged rotor): twist θz relative to its rotor&apos;s drive" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="D3_x" valueReference="106" description="HP turbine disk D3 (HPR): x" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="D3_x" valueReference="106" description="Disk D3 (HPR in the packaged rotor): x" causality="output" variability="continuous" initial="calculated">
       <Real unit="m" displayUnit="um"/>
     </ScalarVariable>
-    <ScalarVariable name="D3_y" valueReference="107" description="D3: y" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="D3_y" valueReference="107" description="Disk D3 (HPR in the packaged rotor): y" causality="output" variability="continuous" initial="calculated">
       <Real unit="m" displayUnit="um"/>
     </ScalarVariable>
-    <ScalarVariable name="D3_theta_z" valueReference="108" description="D3: twist θz relative to the HPR drive" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="D3_theta_z" valueReference="108" description="Disk D3 (HPR in the packaged rotor): twist θz relative to its rotor&apos;s drive" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="D4_x" valueReference="109" description="LP turbine disk D4 (LPR): x" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="D4_x" valueReference="109" description="Disk D4 (LPR in the packaged rotor): x" causality="output" variability="continuous" initial="calculated">
       <Real unit="m" displayUnit="um"/>
     </ScalarVariable>
-    <ScalarVariable name="D4_y" valueReference="110" description="D4: y" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="D4_y" valueReference="110" description="Disk D4 (LPR in the packaged rotor): y" causality="output" variability="continuous" initial="calculated">
       <Real unit="m" displayUnit="um"/>
     </ScalarVariable>
-    <ScalarVariable name="D4_theta_z" valueReference="111" description="D4: twist θz (LPR torsion)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="D4_theta_z" valueReference="111" description="Disk D4 (LPR in the packaged rotor): twist θz relative to its rotor&apos;s drive" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="rub_lpr_x" valueReference="112" description="LPR rub node (seal): x" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="rub_lpr_x" valueReference="112" description="Rub section rub, its LPR node: x" causality="output" variability="continuous" initial="calculated">
       <Real unit="m" displayUnit="um"/>
     </ScalarVariable>
-    <ScalarVariable name="rub_lpr_y" valueReference="113" description="LPR rub node: y" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="rub_lpr_y" valueReference="113" description="Rub section rub, its LPR node: y" causality="output" variability="continuous" initial="calculated">
       <Real unit="m" displayUnit="um"/>
     </ScalarVariable>
-    <ScalarVariable name="rub_lpr_theta_z" valueReference="114" description="LPR rub node: twist θz" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="rub_lpr_theta_z" valueReference="114" description="Rub section rub, its LPR node: twist θz" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="rub_hpr_x" valueReference="115" description="HPR rub node (coated bore): x" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="rub_hpr_x" valueReference="115" description="Rub section rub, its HPR node: x" causality="output" variability="continuous" initial="calculated">
       <Real unit="m" displayUnit="um"/>
     </ScalarVariable>
-    <ScalarVariable name="rub_hpr_y" valueReference="116" description="HPR rub node: y" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="rub_hpr_y" valueReference="116" description="Rub section rub, its HPR node: y" causality="output" variability="continuous" initial="calculated">
       <Real unit="m" displayUnit="um"/>
     </ScalarVariable>
-    <ScalarVariable name="rub_hpr_theta_z" valueReference="117" description="HPR rub node: twist θz" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="rub_hpr_theta_z" valueReference="117" description="Rub section rub, its HPR node: twist θz" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="rub_normal_force" valueReference="120" description="Rub normal force F_n" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="rub_normal_force" valueReference="120" description="Normal force F_n of rub section rub" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="rub_friction_force" valueReference="121" description="Rub friction force μ F_n (signed along the slip)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="rub_friction_force" valueReference="121" description="Friction force μ F_n of rub section rub (signed along the slip)" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="rub_lpr_torque" valueReference="122" description="Friction torque on the LPR about +z (negative brakes it)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="rub_lpr_torque" valueReference="122" description="Friction torque of rub section rub on the LPR about +z (of the sign opposite to the slip)" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="rub_hpr_torque" valueReference="123" description="Friction torque on the HPR about +z (positive brakes a counter-rotating HPR)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="rub_hpr_torque" valueReference="123" description="Friction torque of rub section rub on the HPR about +z (of the sign opposite to the slip)" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="rub_penetration" valueReference="124" description="Penetration δ = r − ΔR (negative: open clearance)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="rub_penetration" valueReference="124" description="Penetration δ = r − ΔR of rub section rub (negative: open clearance)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m" displayUnit="um"/>
     </ScalarVariable>
-    <ScalarVariable name="rub_radial_displacement" valueReference="125" description="Relative radial displacement r of the rub nodes" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="rub_radial_displacement" valueReference="125" description="Relative radial displacement r of the nodes of rub section rub" causality="output" variability="continuous" initial="calculated">
       <Real unit="m" displayUnit="um"/>
+    </ScalarVariable>
+    <ScalarVariable name="B1_force_x" valueReference="500000" description="Force of support B1 on its first node (the shaft&apos;s), along x" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="B1_force_y" valueReference="500001" description="Force of support B1 on its first node (the shaft&apos;s), along y" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="B4_force_x" valueReference="500002" description="Force of support B4 on its first node (the shaft&apos;s), along x" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="B4_force_y" valueReference="500003" description="Force of support B4 on its first node (the shaft&apos;s), along y" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="B2_force_x" valueReference="500004" description="Force of support B2 on its first node (the shaft&apos;s), along x" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="B2_force_y" valueReference="500005" description="Force of support B2 on its first node (the shaft&apos;s), along y" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="B3_force_x" valueReference="500006" description="Force of support B3 on its first node (the shaft&apos;s), along x" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="B3_force_y" valueReference="500007" description="Force of support B3 on its first node (the shaft&apos;s), along y" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
     </ScalarVariable>
     <ScalarVariable name="lpr_angle" valueReference="126" description="LPR rotation angle Θ_L = ∫Ω_L dt" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
@@ -178,10 +202,10 @@
     <ScalarVariable name="hpr_angle" valueReference="127" description="HPR rotation angle Θ_H = ∫Ω_H dt" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="rub_state" valueReference="130" description="Rub type over the last rub_window: 0 none, 1 intermittent, 2 continuous" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="rub_state" valueReference="130" description="Rub type of rub section rub over the last rub_window: 0 none, 1 intermittent, 2 continuous" causality="output" variability="discrete" initial="calculated">
       <Integer min="0" max="2"/>
     </ScalarVariable>
-    <ScalarVariable name="rub_contact" valueReference="131" description="The rub nodes are in contact now" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="rub_contact" valueReference="131" description="The nodes of rub section rub are in contact now" causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
     <ScalarVariable name="newton_iterations" valueReference="132" description="Newton iterations of the last internal step (a diagnostic)" causality="output" variability="discrete" initial="calculated">
@@ -219,6 +243,14 @@
       <Unknown index="47" dependencies=""/>
       <Unknown index="48" dependencies=""/>
       <Unknown index="49" dependencies=""/>
+      <Unknown index="50" dependencies=""/>
+      <Unknown index="51" dependencies=""/>
+      <Unknown index="52" dependencies=""/>
+      <Unknown index="53" dependencies=""/>
+      <Unknown index="54" dependencies=""/>
+      <Unknown index="55" dependencies=""/>
+      <Unknown index="56" dependencies=""/>
+      <Unknown index="57" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="21"/>
@@ -250,6 +282,14 @@
       <Unknown index="47"/>
       <Unknown index="48"/>
       <Unknown index="49"/>
+      <Unknown index="50"/>
+      <Unknown index="51"/>
+      <Unknown index="52"/>
+      <Unknown index="53"/>
+      <Unknown index="54"/>
+      <Unknown index="55"/>
+      <Unknown index="56"/>
+      <Unknown index="57"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -8,13 +8,15 @@ mod c_abi;
 use c_abi::*;
 use rubsim::config::RotorConfig;
 use rubsim::fmi::Slave;
-use rubsim::fmi::model_description::{guid, model_description};
 use rubsim::fmi::types::*;
+use rubsim::fmi::variables::Kind;
 use rubsim::fmi2_exports::*;
 use rubsim::fmu::RotorSlave;
 use rubsim::fmu::variables::*;
+use rubsim::fmu::vr::*;
 use std::ffi::{CStr, CString};
 use std::ptr::{null, null_mut};
+use std::sync::Arc;
 
 #[test]
 fn checked_in_model_description_is_the_generated_one() {
@@ -23,19 +25,96 @@ fn checked_in_model_description_is_the_generated_one() {
         "/modelDescription/modelDescription.xml"
     ))
     .unwrap();
+    let description = default_interface().description();
     assert!(
-        checked_in == model_description::<RotorSlave>(),
+        checked_in == description.xml(),
         "modelDescription/modelDescription.xml is stale: run `cargo run --release --bin package-fmu -- --update-model-description`"
     );
-    assert!(checked_in.contains(&format!("guid=\"{}\"", guid::<RotorSlave>())));
-    // Every value reference is unique and every parameter and input has a start value.
-    let mut refs: Vec<u32> = VARIABLES.iter().map(|v| v.value_reference).collect();
-    refs.sort();
-    refs.dedup();
-    assert_eq!(refs.len(), VARIABLES.len());
-    for v in VARIABLES.iter() {
+    assert!(checked_in.contains(&format!("guid=\"{}\"", description.guid())));
+    // Every parameter and input has a start value (the table refuses shared names and references).
+    for v in description.table.variables() {
         let needs_start = v.causality != rubsim::fmi::variables::Causality::Output;
         assert_eq!(v.kind.has_start(), needs_start, "{}", v.name);
+    }
+}
+
+/// The default rotor's variables as they were before the FMU's table was built from the rotor file
+/// (modelDescription/modelDescription.xml of then): masters that stored a reference keep it.
+const DEFAULT_ROTOR_REFERENCES: [(&str, u32); 49] = [
+    ("lpr_speed", 0),
+    ("hpr_speed", 1),
+    ("rotor_file", 10),
+    ("speed_ratio", 11),
+    ("hpr_speed_from_ratio", 12),
+    ("friction_coefficient", 13),
+    ("coating_modulus", 14),
+    ("clearance", 15),
+    ("unbalance_D1", 16),
+    ("unbalance_D2", 17),
+    ("unbalance_D3", 18),
+    ("unbalance_D4", 19),
+    ("shaft_damping", 20),
+    ("time_step", 21),
+    ("newmark_gamma", 22),
+    ("newmark_beta", 23),
+    ("rub_window", 24),
+    ("hysteresis_restitution", 25),
+    ("reduced_order_model", 26),
+    ("reduction_cutoff", 27),
+    ("D1_x", 100),
+    ("D1_y", 101),
+    ("D1_theta_z", 102),
+    ("D2_x", 103),
+    ("D2_y", 104),
+    ("D2_theta_z", 105),
+    ("D3_x", 106),
+    ("D3_y", 107),
+    ("D3_theta_z", 108),
+    ("D4_x", 109),
+    ("D4_y", 110),
+    ("D4_theta_z", 111),
+    ("rub_lpr_x", 112),
+    ("rub_lpr_y", 113),
+    ("rub_lpr_theta_z", 114),
+    ("rub_hpr_x", 115),
+    ("rub_hpr_y", 116),
+    ("rub_hpr_theta_z", 117),
+    ("rub_normal_force", 120),
+    ("rub_friction_force", 121),
+    ("rub_lpr_torque", 122),
+    ("rub_hpr_torque", 123),
+    ("rub_penetration", 124),
+    ("rub_radial_displacement", 125),
+    ("lpr_angle", 126),
+    ("hpr_angle", 127),
+    ("rub_state", 130),
+    ("rub_contact", 131),
+    ("newton_iterations", 132),
+];
+
+#[test]
+fn the_default_rotor_keeps_its_names_and_references_and_adds_the_bearing_forces() {
+    let table = &default_interface().description().table;
+    for (name, vr) in DEFAULT_ROTOR_REFERENCES {
+        let variable = table.named(name).unwrap_or_else(|| panic!("{name} is gone"));
+        assert_eq!(variable.value_reference, vr, "{name}");
+    }
+    let new: Vec<&str> = table
+        .variables()
+        .iter()
+        .map(|v| v.name.as_str())
+        .filter(|name| DEFAULT_ROTOR_REFERENCES.iter().all(|(old, _)| old != name))
+        .collect();
+    let bearings = ["B1", "B4", "B2", "B3"];
+    let forces: Vec<String> =
+        bearings.iter().flat_map(|b| [format!("{b}_force_x"), format!("{b}_force_y")]).collect();
+    assert_eq!(new, forces, "the only new variables are the bearing forces");
+    for name in &forces {
+        let vr = table.named(name).unwrap().value_reference;
+        assert!(
+            DEFAULT_ROTOR_REFERENCES.iter().all(|(_, old)| *old != vr),
+            "{name} takes a reference of its own"
+        );
     }
 }
 
@@ -78,22 +157,19 @@ fn parameters_read_back_the_rotor_file_in_use() {
     let c = instantiate();
     set_rotor_file(c, &path);
     start(c, None);
-    for entry in ENTRIES.iter() {
-        if let Binding::Key(key) = entry.binding {
+    let interface = default_interface();
+    for variable in interface.description().table.variables() {
+        if let Some(Meaning::Key(key)) = interface.meaning(variable.value_reference) {
             let expected = rotor.value_at(key).unwrap().as_float().unwrap();
-            let advertised = match entry.variable.kind {
-                rubsim::fmi::variables::Kind::Real { start, .. } => start.unwrap(),
+            let advertised = match variable.kind {
+                Kind::Real { start, .. } => start.unwrap(),
                 _ => unreachable!("keys are Real parameters"),
             };
-            assert_eq!(get_real(c, entry.variable.value_reference), expected, "{}", entry.variable.name);
-            if ["newmark_gamma", "newmark_beta"].contains(&entry.variable.name) {
+            assert_eq!(get_real(c, variable.value_reference), expected, "{}", variable.name);
+            if ["newmark_gamma", "newmark_beta"].contains(&variable.name.as_str()) {
                 continue; // the same in both files
             }
-            assert_ne!(
-                expected, advertised,
-                "{}: the file must differ from the start value",
-                entry.variable.name
-            );
+            assert_ne!(expected, advertised, "{}: the file must differ from the start value", variable.name);
         }
     }
     assert_eq!(get_real(c, UNBALANCE), 3e-4, "D1, on the HPR in this file");
@@ -117,7 +193,7 @@ fn platform_version_and_guid() {
     }
     assert!(instantiate_with("{00000000-0000-0000-0000-000000000000}").is_null(), "wrong GUID");
     let name = CString::new("x").unwrap();
-    let g = CString::new(guid::<RotorSlave>()).unwrap();
+    let g = CString::new(default_interface().description().guid()).unwrap();
     let functions = callbacks();
     unsafe {
         assert!(
@@ -315,7 +391,7 @@ fn two_instances_in_two_threads_are_independent() {
 fn every_variable_can_be_read_with_its_type() {
     let c = instantiate();
     start(c, None);
-    for v in RotorSlave::variables() {
+    for v in default_interface().description().table.variables() {
         let vr = v.value_reference;
         unsafe {
             let status = match v.kind.type_name() {
@@ -342,10 +418,12 @@ fn every_variable_can_be_read_with_its_type() {
         }
     }
     // The wrong type is refused.
-    for v in RotorSlave::variables().iter().filter(|v| v.kind.type_name() != "Real") {
+    for v in
+        default_interface().description().table.variables().iter().filter(|v| v.kind.type_name() != "Real")
+    {
         let mut x = 0.0;
         let vr = v.value_reference;
-        expect_error_and_reset(c, unsafe { fmi2GetReal(c, &vr, 1, &mut x) }, v.name);
+        expect_error_and_reset(c, unsafe { fmi2GetReal(c, &vr, 1, &mut x) }, &v.name);
         start(c, None);
     }
     unsafe { fmi2FreeInstance(c) };
@@ -378,11 +456,9 @@ fn the_reduced_order_model_is_a_parameter() {
         .zip(&b)
         .flat_map(|(x, y)| node_outputs.clone().map(move |i| (x[i] - y[i]).abs()))
         .fold(0.0f64, f64::max);
-    let real_outputs = VARIABLES
-        .iter()
-        .filter(|v| v.causality == rubsim::fmi::variables::Causality::Output && v.kind.type_name() == "Real");
-    let force = real_outputs.clone().position(|v| v.value_reference == RUB_NORMAL_FORCE).unwrap();
-    assert!(real_outputs.take(18).all(|v| (NODE_OUTPUTS..NODE_OUTPUTS + 18).contains(&v.value_reference)));
+    let real_outputs = real_outputs(&default_interface().description().table);
+    let force = real_outputs.iter().position(|vr| *vr == RUB_NORMAL_FORCE).unwrap();
+    assert!(real_outputs[..18].iter().all(|vr| (NODE_OUTPUTS..NODE_OUTPUTS + 18).contains(vr)));
     assert!(a.iter().filter(|o| o[force] > 0.0).count() > 10, "the run rubs");
     assert!(deviation < 5e-3 * scale, "outputs differ by {deviation:e} of {scale:e}");
 
@@ -445,8 +521,9 @@ fn a_refused_state_restore_leaves_the_instance_as_it_was() {
     impl rubsim::fmi::Log for Quiet {
         fn log(&mut self, _: rubsim::fmi::LogCategory, _: &str) {}
     }
-    let values = rubsim::fmi::values::Values::new(RotorSlave::variables());
-    let mut slave = RotorSlave::instantiate(None);
+    let interface = Arc::new(default_interface().clone());
+    let values = rubsim::fmi::values::Values::new(interface.description().table.clone());
+    let mut slave = RotorSlave::instantiate(interface, None);
     slave.initialize(&values, 0.0, &mut Quiet).unwrap();
     slave.do_step(&values, 0.0, 0.01, &mut Quiet).unwrap();
     let before = slave.save();

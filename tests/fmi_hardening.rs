@@ -9,7 +9,7 @@ use c_abi::*;
 use rubsim::config::limits::MAX_SPEED_RAD_S;
 use rubsim::fmi::types::*;
 use rubsim::fmi2_exports::*;
-use rubsim::fmu::variables::*;
+use rubsim::fmu::vr::*;
 use std::ptr::null_mut;
 
 /// Steps of `h` until one does not return fmi2OK or `steps` are done; the status and the time

@@ -4,49 +4,51 @@
 
 use rubsim::fmi::ffi;
 use rubsim::fmi::logger::capture_panics;
-use rubsim::fmi::model_description::guid;
+use rubsim::fmi::model_description::Description;
 use rubsim::fmi::types::*;
 use rubsim::fmi::values::{Value, Values};
-use rubsim::fmi::variables::{Causality, Kind, Unit, ValueRef, Variability, Variable};
-use rubsim::fmi::{Log, ModelInfo, Slave, StepFailure};
+use rubsim::fmi::variables::{Causality, Kind, Table, ValueRef, Variability, Variable};
+use rubsim::fmi::{Candidate, Log, ModelInfo, Slave, StepFailure};
 use std::ffi::CString;
 use std::ptr::{null, null_mut};
+use std::sync::Arc;
 
 struct Panicky;
 
-static INFO: ModelInfo = ModelInfo {
-    model_name: "panicky",
-    model_identifier: "panicky",
-    description: "steps panic on a negative input",
-    author: "tests",
-    version: "0",
-    generation_tool: "tests",
-    start_time: 0.0,
-    stop_time: 1.0,
-    step_size: 0.1,
-};
-
-static VARIABLES: [Variable; 1] = [Variable {
-    name: "u",
-    value_reference: 0,
-    description: "input",
-    causality: Causality::Input,
-    variability: Variability::Continuous,
-    kind: Kind::Real { start: Some(1.0), unit: None, display_unit: None, min: None, max: None },
-}];
+/// One input u.
+fn description() -> Description {
+    let info = ModelInfo {
+        model_name: "panicky".into(),
+        model_identifier: "panicky".into(),
+        description: "steps panic on a negative input".into(),
+        author: "tests".into(),
+        version: "0".into(),
+        generation_tool: "tests".into(),
+        start_time: 0.0,
+        stop_time: 1.0,
+        step_size: 0.1,
+    };
+    let u = Variable {
+        name: "u".into(),
+        value_reference: 0,
+        description: "input".into(),
+        causality: Causality::Input,
+        variability: Variability::Continuous,
+        kind: Kind::Real { start: Some(1.0), unit: None, display_unit: None, min: None, max: None },
+    };
+    Description::new(info, &[], Table::new(vec![u]).unwrap())
+}
 
 impl Slave for Panicky {
     type State = ();
-    fn info() -> &'static ModelInfo {
-        &INFO
+    type Interface = Description;
+    fn description(interface: &Description) -> &Description {
+        interface
     }
-    fn variables() -> &'static [Variable] {
-        &VARIABLES
+    fn interfaces(_: Option<&std::path::Path>) -> Vec<Candidate<Description>> {
+        vec![Candidate { source: "the test".into(), interface: Ok(description()) }]
     }
-    fn units() -> &'static [Unit] {
-        &[]
-    }
-    fn instantiate(_: Option<std::path::PathBuf>) -> Self {
+    fn instantiate(_: Arc<Description>, _: Option<std::path::PathBuf>) -> Self {
         Panicky
     }
     fn initialize(&mut self, _: &Values, _: f64, _: &mut dyn Log) -> Result<(), String> {
@@ -77,7 +79,7 @@ fn panic_through_the_c_functions() -> [fmi2Status; 3] {
         step_finished: None,
         component_environment: null_mut(),
     };
-    let (name, id) = (CString::new("p").unwrap(), CString::new(guid::<Panicky>()).unwrap());
+    let (name, id) = (CString::new("p").unwrap(), CString::new(description().guid()).unwrap());
     unsafe {
         let c = ffi::instantiate::<Panicky>(
             name.as_ptr(),

@@ -10,7 +10,7 @@ use c_abi::*;
 use rubsim::fmi::fmu_states::{PAYLOAD_OFFSET, checksum};
 use rubsim::fmi::types::*;
 use rubsim::fmi2_exports::*;
-use rubsim::fmu::variables::*;
+use rubsim::fmu::vr::*;
 use std::ptr::null_mut;
 
 /// xorshift64*: a fixed seed makes every run the same.

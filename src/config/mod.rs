@@ -466,6 +466,31 @@ impl RotorConfig {
         let count = self.rub.len();
         named(&self.rub[index].name, || if count == 1 { "rub".into() } else { format!("rub{}", index + 1) })
     }
+
+    /// A copy in which every disk, bearing, inter-shaft bearing and rub section has its name: an
+    /// unnamed one its default name, so that a dotted path can pick it by name (`rub[rub2]`).
+    pub fn with_default_names(&self) -> RotorConfig {
+        let mut named = self.clone();
+        for rotor in self.rotors() {
+            let shaft = match rotor {
+                RotorId::Lpr => &mut named.lpr,
+                RotorId::Hpr => named.hpr.as_mut().expect("present"),
+            };
+            for (i, disk) in shaft.disks.iter_mut().enumerate() {
+                disk.name = self.disk_name(rotor, i);
+            }
+            for (i, bearing) in shaft.bearings.iter_mut().enumerate() {
+                bearing.name = self.bearing_name(rotor, i);
+            }
+        }
+        for (i, bearing) in named.inter_shaft_bearings.iter_mut().enumerate() {
+            bearing.name = self.inter_shaft_bearing_name(i);
+        }
+        for (i, rub) in named.rub.iter_mut().enumerate() {
+            rub.name = self.rub_name(i);
+        }
+        named
+    }
 }
 
 /// A name as given, or the default when none is.

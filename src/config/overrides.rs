@@ -4,8 +4,10 @@
 //! A path is a chain of keys, each optionally indexed: `rub[0].friction_coefficient`,
 //! `lpr.disks[1].unbalance_kg_m` (by position, 0-based), `lpr.disks[D1].unbalance_kg_m` (the entry
 //! whose `name` is D1) or `disks[D1].unbalance_kg_m` (the disk named D1, on whichever rotor). A list
-//! of one entry may go without its index: `rub.friction_coefficient` when there is one rub section. On the command line the value is read as TOML (a number, a boolean, a quoted
-//! string; a bare word is taken as a string). The result is validated like a file.
+//! of one entry may go without its index: `rub.friction_coefficient` when there is one rub section.
+//! An entry the file leaves unnamed goes by its default name (`rub[rub2]`, `disks[lpr-disk1]`), and
+//! the result names it so. On the command line the value is read as TOML (a number, a boolean, a
+//! quoted string; a bare word is taken as a string). The result is validated like a file.
 //!
 //! ```
 //! use rubsim::config::RotorConfig;
@@ -150,7 +152,7 @@ impl RotorConfig {
         &self,
         values: impl IntoIterator<Item = (&'a str, Value)>,
     ) -> Result<RotorConfig, ConfigError> {
-        let mut root = Value::try_from(self).expect("a configuration serializes");
+        let mut root = Value::try_from(self.with_default_names()).expect("a configuration serializes");
         for (path, value) in values {
             walk(&mut root, path, Some(&value))?;
         }
@@ -163,7 +165,7 @@ impl RotorConfig {
 
     /// The value at a dotted path, as the rotor file would hold it.
     pub fn value_at(&self, path: &str) -> Result<Value, ConfigError> {
-        let mut root = Value::try_from(self).expect("a configuration serializes");
+        let mut root = Value::try_from(self.with_default_names()).expect("a configuration serializes");
         walk(&mut root, path, None).cloned()
     }
 }

@@ -7,12 +7,12 @@
 
 use super::instance::{Instance, Mask, Outcome, Problem, error, masks};
 use super::logger::{Logger, capture_panics};
-use super::model_description::guid;
 use super::types::*;
 use super::values::Value;
-use super::{LogCategory, Slave};
+use super::{Candidate, LogCategory, Slave};
 use std::ffi::{CStr, CString, c_char, c_int, c_void};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 /// Runs `body` on the instance behind `c` as `function`, allowed in the states of `mask`.
 ///
@@ -74,6 +74,24 @@ pub fn resource_directory(uri: &str) -> Option<PathBuf> {
     Some(PathBuf::from(String::from_utf8(decoded).ok()?))
 }
 
+/// The interface whose model description has the GUID `given`, among those the FMU's resources
+/// offer; the error names each candidate's GUID, or why it could not be made.
+fn interface_of<S: Slave>(given: Option<&str>, resources: Option<&Path>) -> Result<S::Interface, String> {
+    let candidates = S::interfaces(resources);
+    let mut seen = Vec::with_capacity(candidates.len());
+    for Candidate { source, interface } in candidates {
+        match interface {
+            Ok(interface) if Some(S::description(&interface).guid()) == given => return Ok(interface),
+            Ok(interface) => seen.push(format!("{source}: {}", S::description(&interface).guid())),
+            Err(reason) => seen.push(format!("{source}: {reason}")),
+        }
+    }
+    Err(format!(
+        "wrong GUID {given:?}: no interface this FMU can serve has it (the FMU's resources offer {})",
+        if seen.is_empty() { "none".to_string() } else { seen.join("; ") }
+    ))
+}
+
 pub fn get_types_platform() -> fmi2String {
     c"default".as_ptr()
 }
@@ -112,10 +130,6 @@ pub unsafe fn instantiate<S: Slave>(
         if fmu_type != FMI2_COSIMULATION {
             return Err(format!("this FMU supports co-simulation only (fmuType {fmu_type})"));
         }
-        let expected = guid::<S>();
-        if given_guid != Some(expected.as_str()) {
-            return Err(format!("wrong GUID {given_guid:?}, expected {expected}"));
-        }
         let resources = location.and_then(resource_directory);
         if resources.is_none() {
             logger.send(
@@ -123,11 +137,12 @@ pub unsafe fn instantiate<S: Slave>(
                 LogCategory::Warning,
                 &format!(
                     "fmi2Instantiate: the resource location {location:?} is not a file: URI of this machine; \
-                     rotor files must be given as absolute paths"
+                     the FMU works without its resources directory"
                 ),
             );
         }
-        Ok(Box::into_raw(Box::new(Instance::<S>::new(logger.clone(), resources))))
+        let interface = interface_of::<S>(given_guid, resources.as_deref())?;
+        Ok(Box::into_raw(Box::new(Instance::<S>::new(logger.clone(), resources, Arc::new(interface)))))
     });
     match made {
         Ok(Ok(instance)) => instance as fmi2Component,

@@ -21,12 +21,13 @@ use super::fmu_states::{self, FmuStates, Freed};
 use super::logger::{Logger, capture_panics};
 use super::types::Status;
 use super::values::{Value, Values};
-use super::variables::{ValueRef, Variable};
+use super::variables::{Table, ValueRef, Variable};
 use super::{LogCategory, Slave, StepFailure};
 use serde::{Deserialize, Serialize};
 use std::collections::{BTreeMap, HashSet};
 use std::ffi::{CString, c_void};
 use std::path::PathBuf;
+use std::sync::Arc;
 
 /// Co-simulation states (as bits, so that masks can be made of them).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -116,6 +117,9 @@ pub struct Instance<S: Slave> {
     logger: Logger,
     state: State,
     resources: Option<PathBuf>,
+    interface: Arc<S::Interface>,
+    /// The interface's variable table: what this instance serves.
+    table: Arc<Table>,
     slave: S,
     values: Values,
     time: f64,
@@ -129,13 +133,16 @@ pub struct Instance<S: Slave> {
 }
 
 impl<S: Slave> Instance<S> {
-    pub fn new(logger: Logger, resources: Option<PathBuf>) -> Instance<S> {
+    pub fn new(logger: Logger, resources: Option<PathBuf>, interface: Arc<S::Interface>) -> Instance<S> {
+        let table = S::description(&interface).table.clone();
         Instance {
             logger,
             state: State::Instantiated,
-            slave: S::instantiate(resources.clone()),
+            slave: S::instantiate(interface.clone(), resources.clone()),
             resources,
-            values: Values::new(S::variables()),
+            interface,
+            values: Values::new(table.clone()),
+            table,
             time: 0.0,
             start_time: 0.0,
             stop_time: None,
@@ -227,8 +234,8 @@ impl<S: Slave> Instance<S> {
     /// fmi2Reset: back to the state right after fmi2Instantiate, every value at its start. FMU states
     /// handed out stay valid.
     pub fn reset(&mut self) -> Outcome {
-        self.slave = S::instantiate(self.resources.clone());
-        self.values = Values::new(S::variables());
+        self.slave = S::instantiate(self.interface.clone(), self.resources.clone());
+        self.values = Values::new(self.table.clone());
         self.state = State::Instantiated;
         self.time = 0.0;
         self.start_time = 0.0;
@@ -237,10 +244,9 @@ impl<S: Slave> Instance<S> {
         Ok(())
     }
 
-    fn variable(vr: ValueRef, type_name: &str) -> Outcome<&'static Variable> {
-        let variable = S::variables()
-            .iter()
-            .find(|v| v.value_reference == vr)
+    fn variable<'t>(table: &'t Table, vr: ValueRef, type_name: &str) -> Outcome<&'t Variable> {
+        let variable = table
+            .find(vr)
             .ok_or_else(|| error(format!("no {type_name} variable with value reference {vr}")))?;
         if variable.kind.type_name() != type_name {
             return Err(error(format!(
@@ -254,7 +260,7 @@ impl<S: Slave> Instance<S> {
 
     /// fmi2Set*: one value, checked for the state it may be set in and by [`Values::check`].
     pub fn set(&mut self, vr: ValueRef, value: Value) -> Outcome {
-        let variable = Self::variable(vr, value.type_name())?;
+        let variable = Self::variable(&self.table, vr, value.type_name())?;
         let settable = match self.state {
             State::Instantiated | State::InitializationMode => variable.settable_before_start(),
             State::StepComplete => variable.settable_while_stepping(),
@@ -269,14 +275,14 @@ impl<S: Slave> Instance<S> {
                 self.state
             )));
         }
-        Values::check(variable, &value, S::check).map_err(error)?;
+        Values::check(variable, &value, |vr, v| self.slave.check(vr, v)).map_err(error)?;
         self.values.set(vr, value);
         Ok(())
     }
 
     /// fmi2Get*: the model's value, or the value set, or the start value.
     pub fn get(&self, vr: ValueRef, type_name: &str) -> Outcome<Value> {
-        Self::variable(vr, type_name)?;
+        Self::variable(&self.table, vr, type_name)?;
         self.slave
             .get(&self.values, vr)
             .or_else(|| self.values.value(vr))
@@ -363,7 +369,7 @@ impl<S: Slave> Instance<S> {
     /// The clock, instance state and values of a saved state, checked: the values by the rules
     /// that setting them obeys, the instance state against the model's (a state before
     /// initialization has no model, a stepping one has; a failed or terminated one is terminated).
-    fn checked_values(saved: &SavedState<S::State>) -> Result<Values, String> {
+    fn checked_values(&self, saved: &SavedState<S::State>) -> Result<Values, String> {
         if !saved.time.is_finite()
             || !saved.start_time.is_finite()
             || saved.stop_time.is_some_and(|stop| !stop.is_finite() || stop < saved.start_time)
@@ -396,7 +402,7 @@ impl<S: Slave> Instance<S> {
                 saved.start_time
             ));
         }
-        Values::restored(S::variables(), saved.values.clone(), S::check)
+        Values::restored(self.table.clone(), saved.values.clone(), |vr, v| self.slave.check(vr, v))
     }
 
     /// fmi2GetFMUstate: saves into `reuse` when it is a live state of this instance (as the standard
@@ -415,7 +421,7 @@ impl<S: Slave> Instance<S> {
             .get(handle)
             .ok_or_else(|| error("fmi2SetFMUstate: not an FMU state of this instance"))?
             .clone();
-        let values = Self::checked_values(&saved).map_err(|m| error(format!("fmi2SetFMUstate: {m}")))?;
+        let values = self.checked_values(&saved).map_err(|m| error(format!("fmi2SetFMUstate: {m}")))?;
         self.slave
             .restore(&values, saved.time, &saved.model, &mut self.logger)
             .map_err(|m| error(format!("fmi2SetFMUstate: {m}")))?;
@@ -462,7 +468,7 @@ impl<S: Slave> Instance<S> {
     pub fn deserialize_fmu_state(&mut self, bytes: &[u8], reuse: *const c_void) -> Outcome<*mut c_void> {
         let fail = |m: String| error(format!("fmi2DeSerializeFMUstate: {m}"));
         let saved: SavedState<S::State> = fmu_states::deserialize(bytes).map_err(fail)?;
-        Self::checked_values(&saved).map_err(fail)?;
+        self.checked_values(&saved).map_err(fail)?;
         Ok(self.fmu_states.store(reuse, saved))
     }
 }

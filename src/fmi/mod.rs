@@ -1,8 +1,10 @@
 //! An FMI 2.0 Co-Simulation layer that knows nothing of rotors.
 //!
-//! A model plugs in through the [`Slave`] trait: its variable table ([`variables`]), how to start,
-//! step and read it, and how to save and restore its state. This module does the rest, after the
-//! FMI 2.0.5 standard and the way the Reference FMUs (modelica/Reference-FMUs) do it:
+//! A model plugs in through the [`Slave`] trait: the interfaces it can have (each a model description
+//! with its variable table, [`model_description::Description`]), how to start, step and read it, and
+//! how to save and restore its state. The variable table comes in at fmi2Instantiate, the one whose
+//! GUID the master gives, and the instance serves exactly that table. This module does the rest,
+//! after the FMI 2.0.5 standard and the way the Reference FMUs (modelica/Reference-FMUs) do it:
 //!
 //! - [`instance`]: one FMU instance — the co-simulation state machine, each transition a method
 //!   with the states it may be called in, and the one error policy ([`instance::Instance::call`]);
@@ -16,7 +18,7 @@
 //! - [`ffi`]: the 34 C functions, each checking its pointers and calling one instance method inside
 //!   `catch_unwind`, generated for a concrete model by [`export_fmi2!`](crate::export_fmi2);
 //! - [`model_description`]: `modelDescription.xml` written from the same variable table, so the two
-//!   can never drift;
+//!   can never drift, and its GUID;
 //! - [`types`]: the C types of fmi2TypesPlatform.h and fmi2FunctionTypes.h.
 
 pub mod ffi;
@@ -28,10 +30,13 @@ pub mod types;
 pub mod values;
 pub mod variables;
 
+use model_description::Description;
 use serde::Serialize;
 use serde::de::DeserializeOwned;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
 use values::{Value, Values};
-use variables::{Unit, ValueRef, Variable};
+use variables::ValueRef;
 
 /// Categories of log messages, declared in the model description.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -74,15 +79,15 @@ pub trait Log {
     fn log(&mut self, category: LogCategory, message: &str);
 }
 
-/// The static facts of a model that the model description states.
+/// The facts of a model that the model description states besides its variables.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ModelInfo {
-    pub model_name: &'static str,
-    pub model_identifier: &'static str,
-    pub description: &'static str,
-    pub author: &'static str,
-    pub version: &'static str,
-    pub generation_tool: &'static str,
+    pub model_name: String,
+    pub model_identifier: String,
+    pub description: String,
+    pub author: String,
+    pub version: String,
+    pub generation_tool: String,
     /// DefaultExperiment.
     pub start_time: f64,
     pub stop_time: f64,
@@ -100,26 +105,40 @@ pub enum StepFailure {
     Ended { reached_s: f64, reason: String },
 }
 
+/// One interface an FMU may have been packaged with: where it comes from (for messages), and the
+/// interface or why it could not be made.
+pub struct Candidate<I> {
+    pub source: String,
+    pub interface: Result<I, String>,
+}
+
 /// A model served as an FMI 2.0 co-simulation slave.
 ///
 /// The instance keeps the values the master set ([`Values`]) and checks each one (its type,
-/// range, the state it may be set in, and [`Slave::check`]) before the model sees it; the model
-/// reads them when it starts and steps.
+/// range, the state it may be set in, and [`Slave::check`]) against the interface's variable table
+/// before the model sees it; the model reads them when it starts and steps.
 pub trait Slave: Sized + Send {
     /// What fmi2GetFMUstate saves besides the instance's clock and the values: the model's
     /// evolving state. Serialized through serde.
     type State: Clone + Send + Serialize + DeserializeOwned;
 
-    fn info() -> &'static ModelInfo;
-    fn variables() -> &'static [Variable];
-    fn units() -> &'static [Unit];
+    /// The model's interface: its model description, and what the model needs to serve it (what
+    /// each variable stands for). Shared by the instances made from it.
+    type Interface: Send + Sync + 'static;
 
-    /// A fresh model; `resources` is the FMU's resources directory, if the master gave one.
-    fn instantiate(resources: Option<std::path::PathBuf>) -> Self;
+    fn description(interface: &Self::Interface) -> &Description;
+
+    /// The interfaces the FMU can have, from its resources directory (`None`: the master gave
+    /// none); fmi2Instantiate takes the one whose description has the GUID the master gives.
+    fn interfaces(resources: Option<&Path>) -> Vec<Candidate<Self::Interface>>;
+
+    /// A fresh model of `interface`; `resources` is the FMU's resources directory, if the master
+    /// gave one.
+    fn instantiate(interface: Arc<Self::Interface>, resources: Option<PathBuf>) -> Self;
 
     /// The model's own rule for a value, beyond the type and range the table gives (on set and on
     /// restore alike).
-    fn check(_vr: ValueRef, _value: &Value) -> Result<(), String> {
+    fn check(&self, _vr: ValueRef, _value: &Value) -> Result<(), String> {
         Ok(())
     }
 

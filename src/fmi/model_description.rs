@@ -1,20 +1,37 @@
-//! `modelDescription.xml`, written with quick-xml from a [`Slave`]'s variable table, units and model
-//! info; the GUID is a hash of the rest of the document, so any change of the interface changes it.
+//! `modelDescription.xml`, written with quick-xml from a model's [`Description`]: its facts, units and
+//! variable table; the GUID is a hash of the rest of the document, so any change of the interface
+//! changes it, and fmi2Instantiate recognises the interface a master asks for by it.
 
-use super::variables::{Causality, Kind};
-use super::{LogCategory, Slave};
+use super::variables::{Causality, Kind, Table, Unit};
+use super::{LogCategory, ModelInfo};
 use quick_xml::Writer;
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
+use std::sync::Arc;
 
-/// The model description of `S`.
-pub fn model_description<S: Slave>() -> String {
-    let without_guid = write_document::<S>("");
-    write_document::<S>(&guid_of(&without_guid))
+/// A model's interface as its model description states it.
+#[derive(Debug, Clone)]
+pub struct Description {
+    pub info: ModelInfo,
+    pub units: &'static [Unit],
+    pub table: Arc<Table>,
+    guid: String,
 }
 
-/// The GUID of `S`'s model description (what fmi2Instantiate checks).
-pub fn guid<S: Slave>() -> String {
-    guid_of(&write_document::<S>(""))
+impl Description {
+    pub fn new(info: ModelInfo, units: &'static [Unit], table: Table) -> Description {
+        let guid = guid_of(&write_document(&info, units, &table, ""));
+        Description { info, units, table: Arc::new(table), guid }
+    }
+
+    /// The GUID of the model description (what fmi2Instantiate is given).
+    pub fn guid(&self) -> &str {
+        &self.guid
+    }
+
+    /// `modelDescription.xml`.
+    pub fn xml(&self) -> String {
+        write_document(&self.info, self.units, &self.table, &self.guid)
+    }
 }
 
 /// A GUID-shaped 128-bit FNV-1a hash of the text.
@@ -36,29 +53,28 @@ fn real(value: f64) -> String {
     format!("{value:?}")
 }
 
-fn write_document<S: Slave>(guid: &str) -> String {
-    let info = S::info();
+fn write_document(info: &ModelInfo, units: &[Unit], table: &Table, guid: &str) -> String {
     let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
     let emit = |w: &mut Writer<Vec<u8>>, event: Event| w.write_event(event).expect("writing to memory");
     emit(&mut w, Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)));
 
     let mut root = BytesStart::new("fmiModelDescription");
     root.push_attribute(("fmiVersion", "2.0"));
-    root.push_attribute(("modelName", info.model_name));
+    root.push_attribute(("modelName", info.model_name.as_str()));
     if !guid.is_empty() {
         root.push_attribute(("guid", guid));
     }
-    root.push_attribute(("description", info.description));
-    root.push_attribute(("author", info.author));
-    root.push_attribute(("version", info.version));
-    root.push_attribute(("generationTool", info.generation_tool));
+    root.push_attribute(("description", info.description.as_str()));
+    root.push_attribute(("author", info.author.as_str()));
+    root.push_attribute(("version", info.version.as_str()));
+    root.push_attribute(("generationTool", info.generation_tool.as_str()));
     root.push_attribute(("variableNamingConvention", "flat"));
     root.push_attribute(("numberOfEventIndicators", "0"));
     emit(&mut w, Event::Start(root));
 
     let mut cs = BytesStart::new("CoSimulation");
     for (name, value) in [
-        ("modelIdentifier", info.model_identifier),
+        ("modelIdentifier", info.model_identifier.as_str()),
         ("needsExecutionTool", "false"),
         ("canHandleVariableCommunicationStepSize", "true"),
         ("canInterpolateInputs", "false"),
@@ -75,7 +91,7 @@ fn write_document<S: Slave>(guid: &str) -> String {
     emit(&mut w, Event::Empty(cs));
 
     emit(&mut w, Event::Start(BytesStart::new("UnitDefinitions")));
-    for unit in S::units() {
+    for unit in units {
         let mut element = BytesStart::new("Unit");
         element.push_attribute(("name", unit.name));
         emit(&mut w, Event::Start(element));
@@ -110,11 +126,11 @@ fn write_document<S: Slave>(guid: &str) -> String {
     emit(&mut w, Event::Empty(experiment));
 
     emit(&mut w, Event::Start(BytesStart::new("ModelVariables")));
-    for variable in S::variables() {
+    for variable in table.variables() {
         let mut element = BytesStart::new("ScalarVariable");
-        element.push_attribute(("name", variable.name));
+        element.push_attribute(("name", variable.name.as_str()));
         element.push_attribute(("valueReference", variable.value_reference.to_string().as_str()));
-        element.push_attribute(("description", variable.description));
+        element.push_attribute(("description", variable.description.as_str()));
         element.push_attribute(("causality", variable.causality.name()));
         element.push_attribute(("variability", variable.variability.name()));
         if let Some(initial) = variable.initial() {
@@ -122,22 +138,22 @@ fn write_document<S: Slave>(guid: &str) -> String {
         }
         emit(&mut w, Event::Start(element));
         let mut kind = BytesStart::new(variable.kind.type_name());
-        match variable.kind {
+        match &variable.kind {
             Kind::Real { start, unit, display_unit, min, max } => {
                 if let Some(start) = start {
-                    kind.push_attribute(("start", real(start).as_str()));
+                    kind.push_attribute(("start", real(*start).as_str()));
                 }
                 if let Some(unit) = unit {
-                    kind.push_attribute(("unit", unit));
+                    kind.push_attribute(("unit", *unit));
                 }
                 if let Some(display) = display_unit {
-                    kind.push_attribute(("displayUnit", display));
+                    kind.push_attribute(("displayUnit", *display));
                 }
                 if let Some(min) = min {
-                    kind.push_attribute(("min", real(min).as_str()));
+                    kind.push_attribute(("min", real(*min).as_str()));
                 }
                 if let Some(max) = max {
-                    kind.push_attribute(("max", real(max).as_str()));
+                    kind.push_attribute(("max", real(*max).as_str()));
                 }
             }
             Kind::Integer { start, min, max } => {
@@ -153,12 +169,12 @@ fn write_document<S: Slave>(guid: &str) -> String {
             }
             Kind::Boolean { start } => {
                 if let Some(start) = start {
-                    kind.push_attribute(("start", if start { "true" } else { "false" }));
+                    kind.push_attribute(("start", if *start { "true" } else { "false" }));
                 }
             }
             Kind::String { start } => {
                 if let Some(start) = start {
-                    kind.push_attribute(("start", start));
+                    kind.push_attribute(("start", start.as_str()));
                 }
             }
         }
@@ -168,7 +184,8 @@ fn write_document<S: Slave>(guid: &str) -> String {
     emit(&mut w, Event::End(BytesEnd::new("ModelVariables")));
 
     // Outputs have no direct feedthrough from the inputs (they follow the state), so no dependencies.
-    let outputs: Vec<usize> = S::variables()
+    let outputs: Vec<usize> = table
+        .variables()
         .iter()
         .enumerate()
         .filter(|(_, v)| v.causality == Causality::Output)

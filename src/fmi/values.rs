@@ -3,9 +3,10 @@
 //! [`Values::check`] is the one rule a value must pass: on fmi2Set* and again when a saved state
 //! brings values back, so a restored state can hold nothing a setter would have refused.
 
-use super::variables::{Causality, Kind, ValueRef, Variable};
+use super::variables::{Causality, Kind, Table, ValueRef, Variable};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
+use std::sync::Arc;
 
 /// A value of one of the four FMI 2.0 types.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -46,27 +47,26 @@ impl Value {
 /// The values the master set (parameters and inputs), over the start values of the table.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Values {
-    table: &'static [Variable],
+    table: Arc<Table>,
     set: BTreeMap<ValueRef, Value>,
 }
 
 impl Values {
     /// No value set: every variable at its start value.
-    pub fn new(table: &'static [Variable]) -> Values {
+    pub fn new(table: Arc<Table>) -> Values {
         Values { table, set: BTreeMap::new() }
     }
 
     /// The values in `set` over the start values, each checked as a setter would check it (and by
     /// `model_check`, the model's own rule).
     pub fn restored(
-        table: &'static [Variable],
+        table: Arc<Table>,
         set: BTreeMap<ValueRef, Value>,
         model_check: impl Fn(ValueRef, &Value) -> Result<(), String>,
     ) -> Result<Values, String> {
         for (vr, value) in &set {
             let variable = table
-                .iter()
-                .find(|v| v.value_reference == *vr)
+                .find(*vr)
                 .ok_or_else(|| format!("a value for value reference {vr}, which this FMU does not have"))?;
             if variable.causality == Causality::Output {
                 return Err(format!("a value for the output {}", variable.name));
@@ -114,6 +114,11 @@ impl Values {
         }
     }
 
+    /// The table the values are of.
+    pub fn table(&self) -> &Table {
+        &self.table
+    }
+
     /// Records a value (the caller checked it with [`Values::check`]).
     pub fn set(&mut self, vr: ValueRef, value: Value) {
         self.set.insert(vr, value);
@@ -134,12 +139,12 @@ impl Values {
         if let Some(value) = self.set.get(&vr) {
             return Some(value.clone());
         }
-        let variable = self.table.iter().find(|v| v.value_reference == vr)?;
-        match variable.kind {
+        let variable = self.table.find(vr)?;
+        match &variable.kind {
             Kind::Real { start, .. } => start.map(Value::Real),
             Kind::Integer { start, .. } => start.map(Value::Integer),
             Kind::Boolean { start } => start.map(Value::Boolean),
-            Kind::String { start } => start.map(|s| Value::String(s.to_string())),
+            Kind::String { start } => start.clone().map(Value::String),
         }
     }
 

@@ -1,5 +1,8 @@
 //! The description of a model's variables: the one table from which both `modelDescription.xml` and
-//! the get/set checks are made.
+//! the get/set checks are made. A model hands a [`Table`] in (built when the FMU is packaged and again
+//! when it is instantiated, by the same code); the layer serves exactly what it lists.
+
+use std::collections::HashMap;
 
 /// fmi2ValueReference.
 pub type ValueRef = u32;
@@ -43,7 +46,7 @@ impl Variability {
 }
 
 /// The type of a variable, with its start value (parameters and inputs) or none (outputs).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum Kind {
     Real {
         start: Option<f64>,
@@ -61,7 +64,7 @@ pub enum Kind {
         start: Option<bool>,
     },
     String {
-        start: Option<&'static str>,
+        start: Option<String>,
     },
 }
 
@@ -86,11 +89,11 @@ impl Kind {
 }
 
 /// One variable of the model.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Variable {
-    pub name: &'static str,
+    pub name: String,
     pub value_reference: ValueRef,
-    pub description: &'static str,
+    pub description: String,
     pub causality: Causality,
     pub variability: Variability,
     pub kind: Kind,
@@ -126,4 +129,47 @@ pub struct Unit {
     pub base: &'static [(&'static str, i32)],
     /// (name, factor): display = factor · value.
     pub display: &'static [(&'static str, f64)],
+}
+
+/// The variables of a model, in the order of the model description, found by value reference.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Table {
+    variables: Vec<Variable>,
+    by_reference: HashMap<ValueRef, usize>,
+}
+
+impl Table {
+    /// The table of `variables`; refused when two share a name or a value reference (the model
+    /// description would be invalid, and a get or set ambiguous).
+    pub fn new(variables: Vec<Variable>) -> Result<Table, String> {
+        let mut by_reference = HashMap::with_capacity(variables.len());
+        let mut names = HashMap::with_capacity(variables.len());
+        for (index, variable) in variables.iter().enumerate() {
+            if let Some(other) = by_reference.insert(variable.value_reference, index) {
+                return Err(format!(
+                    "{} and {} have the same value reference {}",
+                    variables[other].name, variable.name, variable.value_reference
+                ));
+            }
+            if names.insert(variable.name.as_str(), index).is_some() {
+                return Err(format!("two variables are named {}", variable.name));
+            }
+        }
+        Ok(Table { variables, by_reference })
+    }
+
+    /// The variables in the order of the model description.
+    pub fn variables(&self) -> &[Variable] {
+        &self.variables
+    }
+
+    /// The variable of value reference `vr`.
+    pub fn find(&self, vr: ValueRef) -> Option<&Variable> {
+        self.by_reference.get(&vr).map(|&index| &self.variables[index])
+    }
+
+    /// The variable named `name`.
+    pub fn named(&self, name: &str) -> Option<&Variable> {
+        self.variables.iter().find(|v| v.name == name)
+    }
 }

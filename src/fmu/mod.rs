@@ -1,43 +1,43 @@
-//! The dual rotor as an FMI 2.0 co-simulation slave: the [`crate::fmi::Slave`] the FMU exports.
+//! The rotor as an FMI 2.0 co-simulation slave: the [`crate::fmi::Slave`] the FMU exports.
 //!
-//! Life of an instance: the master sets parameters and inputs (the FMI layer keeps and checks them);
-//! at fmi2ExitInitializationMode the rotor file is read ([`rotor_file`]), the parameters the master
-//! set are applied to it as `--set` would apply them ([`variables::Binding`]), the model is built and
-//! the rotors start at rest at the input speeds ([`runtime`]). fmi2DoStep integrates exactly to
+//! An FMU is packaged for one rotor file: its variables are that rotor's ([`interface`], built from
+//! its [`layout`] by [`variables`]), and fmi2Instantiate builds the same table again from the file in
+//! the FMU's resources. Life of an instance: the master sets parameters and inputs (the FMI layer
+//! keeps and checks them); at fmi2ExitInitializationMode the rotor file is read ([`rotor_file`]), the
+//! parameters the master set are applied to it as `--set` would apply them
+//! ([`variables::Meaning::Key`]), its layout is checked against the variables', the model is built
+//! and the rotors start at rest at the input speeds ([`runtime`]). fmi2DoStep integrates exactly to
 //! t + h in equal Newmark substeps no longer than `time_step`, with the speed inputs held over the
 //! communication step (a change of input applies at the start of the step, the accelerations made
 //! consistent). The outputs are read off the state after each step.
 //!
-//! rub_state judges the rub type over the last `rub_window` seconds from two times: the last substep
-//! in contact and the last one out of contact (none: no contact in the window; continuous: no gap in
+//! Each rub section's state judges the rub type over the last `rub_window` seconds from two times: the
+//! last substep in contact and the last one out of contact (none: no contact in the window; continuous: no gap in
 //! it; intermittent: both).
 
+pub mod interface;
+pub mod layout;
+mod outputs;
 pub mod rotor_file;
 pub mod runtime;
+pub mod sites;
 pub mod variables;
+pub mod vr;
 
-use crate::config::{RotorConfig, RotorId, limits};
+use crate::config::{RotorConfig, limits};
+use crate::fmi::model_description::Description;
 use crate::fmi::values::{Value, Values};
-use crate::fmi::variables::{Causality, Unit, ValueRef, Variable};
-use crate::fmi::{Log, LogCategory, ModelInfo, Slave, StepFailure};
-use crate::model::rub::RubResponse;
+use crate::fmi::variables::{Causality, Kind, ValueRef};
+use crate::fmi::{Candidate, Log, LogCategory, Slave, StepFailure};
+use crate::model::Model;
+use interface::RotorInterface;
+use layout::Layout;
 use runtime::{Dynamics, Runtime};
+use sites::Sites;
 use std::collections::BTreeMap;
-use std::path::PathBuf;
-use variables::*;
-
-static INFO: ModelInfo = ModelInfo {
-    model_name: "rubsim",
-    model_identifier: "rubsim",
-    description: "Counter-rotating aero-engine dual rotor with inter-shaft rub-impact: Timoshenko FE, \
-                  coupled bending-torsion, Liu contact with Coulomb friction, Newmark-beta",
-    author: "rubsim",
-    version: env!("CARGO_PKG_VERSION"),
-    generation_tool: concat!("rubsim ", env!("CARGO_PKG_VERSION")),
-    start_time: 0.0,
-    stop_time: 1.0,
-    step_size: 1e-4,
-};
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use variables::{MAX_SUBSTEPS, Meaning, Output};
 
 /// The built model, with the parameter values it was built from.
 struct Built {
@@ -47,6 +47,7 @@ struct Built {
 
 /// The FMU's model.
 pub struct RotorSlave {
+    interface: Arc<RotorInterface>,
     resources: Option<PathBuf>,
     built: Option<Built>,
 }
@@ -56,34 +57,20 @@ fn parameters_of(values: &Values) -> BTreeMap<ValueRef, Value> {
     values
         .set_values()
         .iter()
-        .filter(|(vr, _)| {
-            VARIABLES.iter().any(|v| v.value_reference == **vr && v.causality == Causality::Parameter)
-        })
+        .filter(|(vr, _)| values.table().find(**vr).is_some_and(|v| v.causality == Causality::Parameter))
         .map(|(vr, value)| (*vr, value.clone()))
         .collect()
 }
 
-/// The parameters the master set, as rotor-file values at their keys.
-fn overrides(values: &Values) -> Vec<(&'static str, toml::Value)> {
-    values
-        .set_values()
-        .iter()
-        .filter_map(|(vr, value)| match (binding(*vr), value) {
-            (Binding::Key(key), Value::Real(v)) => Some((key, toml::Value::Float(*v))),
-            (Binding::Choice { key, when_true, when_false }, Value::Boolean(on)) => {
-                Some((key, toml::Value::String(if *on { when_true } else { when_false }.to_string())))
-            }
-            _ => None,
-        })
-        .collect()
-}
-
-/// Signed rotor speeds from the inputs; the HPR's, when it follows the ratio, checked against the
-/// range the inputs have.
+/// Signed rotor speeds from the inputs (the HPR's 0 without an HPR); the HPR's, when it follows the
+/// ratio, checked against the range the inputs have.
 fn speeds(values: &Values, config: &RotorConfig) -> Result<[f64; 2], String> {
-    let lpr = values.real(LPR_SPEED);
-    if !values.boolean(HPR_SPEED_FROM_RATIO) {
-        return Ok([lpr, values.real(HPR_SPEED)]);
+    let lpr = values.real(vr::LPR_SPEED);
+    if config.hpr.is_none() {
+        return Ok([lpr, 0.0]);
+    }
+    if !values.boolean(vr::HPR_SPEED_FROM_RATIO) {
+        return Ok([lpr, values.real(vr::HPR_SPEED)]);
     }
     let hpr = config.speed_ratio() * lpr;
     if hpr.abs() > limits::MAX_SPEED_RAD_S {
@@ -96,46 +83,90 @@ fn speeds(values: &Values, config: &RotorConfig) -> Result<[f64; 2], String> {
 }
 
 impl RotorSlave {
-    /// The rotor file with the parameters the master set applied, built at `time_s`.
+    /// The parameters the master set, as rotor-file values at their keys.
+    fn overrides<'a>(&'a self, values: &Values) -> Vec<(&'a str, toml::Value)> {
+        values
+            .set_values()
+            .iter()
+            .filter_map(|(vr, value)| match (self.interface.meaning(*vr)?, value) {
+                (Meaning::Key(key), Value::Real(v)) => Some((key.as_str(), toml::Value::Float(*v))),
+                (Meaning::Choice { key, when_true, when_false }, Value::Boolean(on)) => {
+                    Some((*key, toml::Value::String(if *on { when_true } else { when_false }.to_string())))
+                }
+                _ => None,
+            })
+            .collect()
+    }
+
+    /// The rotor file with the parameters the master set applied, built at `time_s`; refused when its
+    /// layout is not the one of the FMU's variables.
     fn build(&self, values: &Values, time_s: f64, log: &mut dyn Log) -> Result<Built, String> {
-        let (rotor, source) = rotor_file::load(self.resources.as_deref(), &values.string(ROTOR_FILE))?;
-        let config = rotor.with_values(overrides(values)).map_err(|e| e.to_string())?;
+        let (rotor, source) = rotor_file::load(self.resources.as_deref(), &values.string(vr::ROTOR_FILE))?;
+        let config = rotor.with_values(self.overrides(values)).map_err(|e| e.to_string())?;
         log.log(LogCategory::Events, &format!("rotor file: {source}"));
         for warning in config.warnings() {
             log.log(LogCategory::Warning, &format!("rotor file: {warning}"));
         }
+        let model = Model::new(&config).map_err(|e| e.to_string())?;
+        let layout = self.interface.layout();
+        if let Some(difference) = layout.difference(&Layout::of(&config, &model)) {
+            return Err(format!("rotor file {source} does not fit this FMU's variables: {difference}"));
+        }
+        let sites = Sites::resolve(layout, &model)?;
         let speeds = speeds(values, &config)?;
-        let runtime = Runtime::build(config, time_s, speeds)?;
+        let runtime = Runtime::build(config, model, sites, time_s, speeds)?;
         Ok(Built { parameters: parameters_of(values), runtime })
     }
 
     fn runtime(&self) -> Option<&Runtime> {
         self.built.as_ref().map(|b| &b.runtime)
     }
+
+    /// An output read off the state reached (zero before the model is built).
+    fn output(&self, values: &Values, output: &Output, kind: &Kind) -> Value {
+        match (self.runtime(), kind) {
+            (Some(runtime), _) => runtime.output(output, values.real(vr::RUB_WINDOW)),
+            (None, Kind::Integer { .. }) => Value::Integer(0),
+            (None, Kind::Boolean { .. }) => Value::Boolean(false),
+            (None, _) => Value::Real(0.0),
+        }
+    }
+
+    /// A parameter bound to the rotor file, read back from the configuration in use.
+    fn parameter_in_use(&self, meaning: &Meaning) -> Option<Value> {
+        let config = &self.runtime()?.config;
+        match meaning {
+            Meaning::Key(key) => {
+                let value = config.value_at(key).ok()?;
+                value.as_float().or_else(|| value.as_integer().map(|i| i as f64)).map(Value::Real)
+            }
+            Meaning::Choice { key, when_true, .. } => {
+                Some(Value::Boolean(config.value_at(key).ok()?.as_str() == Some(*when_true)))
+            }
+            Meaning::Own | Meaning::Output(_) => None,
+        }
+    }
 }
 
 impl Slave for RotorSlave {
     type State = Option<Dynamics>;
+    type Interface = RotorInterface;
 
-    fn info() -> &'static ModelInfo {
-        &INFO
+    fn description(interface: &RotorInterface) -> &Description {
+        interface.description()
     }
 
-    fn variables() -> &'static [Variable] {
-        &*VARIABLES
+    fn interfaces(resources: Option<&Path>) -> Vec<Candidate<RotorInterface>> {
+        RotorInterface::candidates(resources)
     }
 
-    fn units() -> &'static [Unit] {
-        &UNITS
+    fn instantiate(interface: Arc<RotorInterface>, resources: Option<PathBuf>) -> Self {
+        RotorSlave { interface, resources, built: None }
     }
 
-    fn instantiate(resources: Option<PathBuf>) -> Self {
-        RotorSlave { resources, built: None }
-    }
-
-    fn check(vr: ValueRef, value: &Value) -> Result<(), String> {
+    fn check(&self, vr: ValueRef, value: &Value) -> Result<(), String> {
         match (vr, value) {
-            (ROTOR_FILE, Value::String(name)) => rotor_file::check_name(name),
+            (vr::ROTOR_FILE, Value::String(name)) => rotor_file::check_name(name),
             _ => Ok(()),
         }
     }
@@ -147,7 +178,7 @@ impl Slave for RotorSlave {
             &format!(
                 "built the model: {}, internal step {} s",
                 built.runtime.describe(),
-                values.real(TIME_STEP)
+                values.real(vr::TIME_STEP)
             ),
         );
         self.built = Some(built);
@@ -163,7 +194,7 @@ impl Slave for RotorSlave {
     ) -> Result<(), StepFailure> {
         let built =
             self.built.as_mut().ok_or_else(|| StepFailure::Refused("the model is not built".into()))?;
-        let time_step = values.real(TIME_STEP);
+        let time_step = values.real(vr::TIME_STEP);
         let substeps = (step / time_step - 1e-9).ceil().max(1.0);
         if substeps > MAX_SUBSTEPS {
             return Err(StepFailure::Refused(format!(
@@ -181,31 +212,12 @@ impl Slave for RotorSlave {
     }
 
     fn get(&self, values: &Values, vr: ValueRef) -> Option<Value> {
-        // Outputs (all at NODE_OUTPUTS and above) first: masters read them at every step.
-        if vr < NODE_OUTPUTS {
-            return self.parameter_in_use(vr);
-        }
-        let runtime = self.runtime();
-        let rub = runtime.and_then(|r| r.rub());
-        let rub_real = |f: fn(&RubResponse) -> f64| Some(Value::Real(rub.map_or(0.0, f)));
-        let real = |v: f64| Some(Value::Real(v));
-        match vr {
-            v if (NODE_OUTPUTS..NODE_OUTPUTS + 18).contains(&v) => {
-                let k = (v - NODE_OUTPUTS) as usize;
-                real(runtime.map_or(0.0, |r| r.node_output(k / 3, k % 3)))
+        match self.interface.meaning(vr)? {
+            Meaning::Output(output) => {
+                let variable = values.table().find(vr)?;
+                Some(self.output(values, output, &variable.kind))
             }
-            RUB_NORMAL_FORCE => rub_real(|r| r.normal_force_n),
-            RUB_FRICTION_FORCE => rub_real(|r| r.friction_force_n),
-            RUB_LPR_TORQUE => rub_real(|r| r.torque_on_inner_n_m),
-            RUB_HPR_TORQUE => rub_real(|r| r.torque_on_outer_n_m),
-            RUB_PENETRATION => rub_real(|r| r.penetration_m),
-            RUB_RADIAL_DISPLACEMENT => rub_real(|r| r.radial_displacement_m),
-            LPR_ANGLE => real(runtime.map_or(0.0, |r| r.angle_rad(RotorId::Lpr))),
-            HPR_ANGLE => real(runtime.map_or(0.0, |r| r.angle_rad(RotorId::Hpr))),
-            RUB_STATE => Some(Value::Integer(runtime.map_or(0, |r| r.rub_state(values.real(RUB_WINDOW))))),
-            NEWTON_ITERATIONS => Some(Value::Integer(runtime.map_or(0, |r| r.dynamics.newton_iterations))),
-            RUB_CONTACT => Some(Value::Boolean(rub.is_some_and(|r| r.in_contact))),
-            _ => None,
+            meaning => self.parameter_in_use(meaning),
         }
     }
 
@@ -245,22 +257,5 @@ impl Slave for RotorSlave {
         built.runtime.adopt(dynamics).map_err(misfit)?;
         self.built = Some(built);
         Ok(())
-    }
-}
-
-impl RotorSlave {
-    /// A parameter bound to the rotor file, read back from the configuration in use.
-    fn parameter_in_use(&self, vr: ValueRef) -> Option<Value> {
-        let config = &self.runtime()?.config;
-        match binding(vr) {
-            Binding::Key(key) => {
-                let value = config.value_at(key).ok()?;
-                value.as_float().or_else(|| value.as_integer().map(|i| i as f64)).map(Value::Real)
-            }
-            Binding::Choice { key, when_true, .. } => {
-                Some(Value::Boolean(config.value_at(key).ok()?.as_str() == Some(when_true)))
-            }
-            Binding::Own => None,
-        }
     }
 }

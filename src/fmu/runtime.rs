@@ -8,11 +8,11 @@
 //! Where even the shortest piece fails, the simulation ends at the last piece that succeeded, with a
 //! message that says what happened and what to change.
 
-use super::variables::WATCHED;
-use crate::config::{RotorConfig, RotorId, RubKind};
+use super::sites::Sites;
+use crate::config::{RotorConfig, RotorId};
 use crate::fmi::{Log, LogCategory};
+use crate::model::Model;
 use crate::model::rub::RubResponse;
-use crate::model::{Dof, Model};
 use crate::solve::newmark::{Newmark, NewmarkSettings, State, StepError};
 use serde::{Deserialize, Serialize};
 
@@ -24,9 +24,10 @@ pub const MAX_HALVINGS: u32 = 4;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Dynamics {
     pub state: State,
-    /// Time of the last internal step in contact (−∞ before the first) and out of contact, s.
-    pub last_contact_s: f64,
-    pub last_gap_s: f64,
+    /// Time of the last internal step in contact (−∞ before the first) and out of contact of each
+    /// rub section of the model, s.
+    pub last_contact_s: Vec<f64>,
+    pub last_gap_s: Vec<f64>,
     pub newton_iterations: i32,
 }
 
@@ -46,9 +47,8 @@ impl Dynamics {
             && finite(&s.nonlinear_forces)
             && finite(&s.newton_jacobian)
             && s.force_history.iter().all(|(_, forces)| finite(forces))
-            && !self.last_contact_s.is_nan()
-            && self.last_contact_s < f64::INFINITY
-            && self.last_gap_s.is_finite()
+            && self.last_contact_s.iter().all(|t| !t.is_nan() && *t < f64::INFINITY)
+            && finite(&self.last_gap_s)
             && self.newton_iterations >= 0
     }
 }
@@ -71,60 +71,34 @@ pub struct Runtime {
     pub config: RotorConfig,
     pub model: Model,
     newmark: Newmark,
-    /// Free DOFs (x, y, θz) of the watched nodes, in [`WATCHED`] order.
-    watched: [[Option<usize>; 3]; 6],
+    /// Where the FMU's outputs are read.
+    pub sites: Sites,
     pub dynamics: Dynamics,
 }
 
 impl Runtime {
-    /// Builds the model of `config` and its state at rest at `time_s`, the rotors at `speeds`.
-    pub fn build(config: RotorConfig, time_s: f64, speeds: [f64; 2]) -> Result<Runtime, String> {
-        let model = Model::new(&config).map_err(|e| e.to_string())?;
-        // The variables are the default rotor's: four disks and one rotor–rotor rub section.
-        let (inner, outer) = match model.rubs.as_slice() {
-            [rub] if rub.kind == RubKind::RotorRotor => {
-                (rub.inner_node, rub.outer_node.expect("an HPR node"))
-            }
-            rubs => {
-                let kinds: Vec<String> = rubs.iter().map(|r| format!("{} ({:?})", r.name, r.kind)).collect();
-                return Err(format!(
-                    "the FMU reports one rotor–rotor rub section; the rotor file has {}: {}",
-                    rubs.len(),
-                    if kinds.is_empty() { "none".into() } else { kinds.join(", ") }
-                ));
-            }
-        };
-        let mut watched = [[None; 3]; 6];
-        for (k, name) in WATCHED.iter().enumerate() {
-            let node = match *name {
-                "rub_lpr" => inner,
-                "rub_hpr" => outer,
-                disk => {
-                    model
-                        .disks
-                        .iter()
-                        .find(|d| d.name == disk)
-                        .ok_or_else(|| {
-                            let names: Vec<&str> = model.disks.iter().map(|d| d.name.as_str()).collect();
-                            format!("the FMU reports disks D1 to D4; the rotor file has {}", names.join(", "))
-                        })?
-                        .node
-                }
-            };
-            watched[k] = [Dof::X, Dof::Y, Dof::ThetaZ].map(|dof| model.free_dof(node, dof));
-        }
+    /// The integrator of `model` (built from `config`, its outputs read at `sites`) and its state at
+    /// rest at `time_s`, the rotors at `speeds`.
+    pub fn build(
+        config: RotorConfig,
+        model: Model,
+        sites: Sites,
+        time_s: f64,
+        speeds: [f64; 2],
+    ) -> Result<Runtime, String> {
         let mut newmark =
             Newmark::new(&model, NewmarkSettings::from(&config.integrator)).map_err(|e| e.to_string())?;
         let state = newmark.state_at_rest(time_s, speeds).map_err(|e| e.to_string())?;
+        let rubs = model.rubs.len();
         let mut runtime = Runtime {
             config,
             model,
             newmark,
-            watched,
+            sites,
             dynamics: Dynamics {
                 state,
-                last_contact_s: f64::NEG_INFINITY,
-                last_gap_s: time_s,
+                last_contact_s: vec![f64::NEG_INFINITY; rubs],
+                last_gap_s: vec![time_s; rubs],
                 newton_iterations: 0,
             },
         };
@@ -151,9 +125,17 @@ impl Runtime {
             return Err("the saved state holds non-finite numbers".into());
         }
         let now = dynamics.state.time_s;
-        if dynamics.last_contact_s > now || dynamics.last_gap_s > now {
+        let rubs = self.model.rubs.len();
+        if dynamics.last_contact_s.len() != rubs || dynamics.last_gap_s.len() != rubs {
             return Err(format!(
-                "the saved contact times ({} s, {} s) are later than the state's time {now} s",
+                "the saved state has contact times of {} and {} rub sections, the model {rubs}",
+                dynamics.last_contact_s.len(),
+                dynamics.last_gap_s.len()
+            ));
+        }
+        if dynamics.last_contact_s.iter().chain(&dynamics.last_gap_s).any(|&t| t > now) {
+            return Err(format!(
+                "the saved contact times ({:?} s, {:?} s) are later than the state's time {now} s",
                 dynamics.last_contact_s, dynamics.last_gap_s
             ));
         }
@@ -169,10 +151,24 @@ impl Runtime {
         Ok(())
     }
 
-    /// A coordinate of a watched node: `k` in [`WATCHED`] order, `component` x, y or θz.
-    pub fn node_output(&self, k: usize, component: usize) -> f64 {
-        self.watched[k][component]
-            .map_or(0.0, |dof| self.newmark.coordinates().value(&self.dynamics.state.q, dof))
+    /// The value of free DOF `dof` in the state reached (0 for a constrained one); its rate with
+    /// `rate`.
+    pub fn dof_value(&self, dof: Option<usize>, rate: bool) -> f64 {
+        let state = &self.dynamics.state;
+        let vector = if rate { &state.v } else { &state.q };
+        dof.map_or(0.0, |dof| self.newmark.coordinates().value(vector, dof))
+    }
+
+    /// The force support `j` (of [`Sites::supports`]) exerts on its first node, N.
+    pub fn support_force_n(&self, j: usize) -> [f64; 2] {
+        let site = &self.sites.supports[j];
+        let relative = |rate: bool| {
+            let at = |dofs: [Option<usize>; 2]| dofs.map(|dof| self.dof_value(dof, rate));
+            let (a, b) = (at(site.first), site.second.map_or([0.0; 2], at));
+            [a[0] - b[0], a[1] - b[1]]
+        };
+        let bearing = self.model.supports[site.index].bearing_at(self.dynamics.state.rotors.speed_rad_s);
+        bearing.force_n(relative(false), relative(true))
     }
 
     /// The rotor angles Θ_L, Θ_H, rad.
@@ -180,11 +176,12 @@ impl Runtime {
         self.dynamics.state.rotors.angle_rad[rotor.index()]
     }
 
-    /// rub_state over the window ending now: 0 none, 1 intermittent, 2 continuous.
-    pub fn rub_state(&self, window_s: f64) -> i32 {
+    /// The state of rub section `index` (of the model) over the window ending now: 0 none, 1
+    /// intermittent, 2 continuous.
+    pub fn rub_state(&self, index: usize, window_s: f64) -> i32 {
         let d = &self.dynamics;
         let window_start = d.state.time_s - window_s;
-        match (d.last_contact_s >= window_start, d.last_gap_s >= window_start) {
+        match (d.last_contact_s[index] >= window_start, d.last_gap_s[index] >= window_start) {
             (false, _) => 0,
             (true, true) => 1,
             (true, false) => 2,
@@ -276,21 +273,31 @@ impl Runtime {
     /// What happened, and what to change, after a piece of `h`, the shortest tried, failed.
     fn explain(&self, error: &StepError, h: f64) -> String {
         let speeds = self.dynamics.state.rotors.speed_rad_s;
-        // The FMU's one rub section (checked when built).
-        let rub = &self.config.rub[0];
-        let coating =
-            rub.coating_youngs_modulus_pa.map(|e| format!(", coating modulus {e:e} Pa")).unwrap_or_default();
+        let rubs: Vec<String> = (0..self.config.rub.len())
+            .map(|i| {
+                let rub = &self.config.rub[i];
+                let coating = rub
+                    .coating_youngs_modulus_pa
+                    .map(|e| format!(", coating modulus {e:e} Pa"))
+                    .unwrap_or_default();
+                format!(
+                    "{}: friction coefficient {}{coating}",
+                    self.config.rub_name(i),
+                    rub.friction_coefficient
+                )
+            })
+            .collect();
+        let rubs = if rubs.is_empty() { "no rub section".to_string() } else { rubs.join("; ") };
         let cause = match error {
             StepError::InvalidStep { .. } => return format!("{error}; this is a bug, please report it"),
             StepError::BeyondContactLaw { .. } | StepError::BeyondSmallDeflections { .. } => format!(
-                "the response left what the model holds: the speeds ({:.1}, {:.1} rad/s), the \
-                 unbalances or the friction coefficient ({}) are beyond what this rotor can run at",
-                speeds[0], speeds[1], rub.friction_coefficient
+                "the response left what the model holds: the speeds ({:.1}, {:.1} rad/s), the unbalances or the \
+                 friction ({rubs}) are beyond what this rotor can run at",
+                speeds[0], speeds[1]
             ),
             _ => format!(
-                "the response has no solution the iteration can find here (friction coefficient {}{coating}, \
-                 speeds {:.1}, {:.1} rad/s)",
-                rub.friction_coefficient, speeds[0], speeds[1]
+                "the response has no solution the iteration can find here ({rubs}; speeds {:.1}, {:.1} rad/s)",
+                speeds[0], speeds[1]
             ),
         };
         format!(
@@ -300,19 +307,19 @@ impl Runtime {
         )
     }
 
-    /// The rub (forces, penetration, contact) at the state reached.
-    pub fn rub(&self) -> Option<&RubResponse> {
-        self.newmark.forces().rubs.first()
+    /// Rub section `index` of the model (forces, penetration, contact) at the state reached.
+    pub fn rub(&self, index: usize) -> Option<&RubResponse> {
+        self.newmark.forces().rubs.get(index)
     }
 
     /// The contact times of the state just reached.
     fn record_rub(&mut self) {
         let d = &mut self.dynamics;
-        if let Some(rub) = self.newmark.forces().rubs.first() {
+        for (k, rub) in self.newmark.forces().rubs.iter().enumerate() {
             if rub.in_contact {
-                d.last_contact_s = d.state.time_s;
+                d.last_contact_s[k] = d.state.time_s;
             } else {
-                d.last_gap_s = d.state.time_s;
+                d.last_gap_s[k] = d.state.time_s;
             }
         }
     }

@@ -1,52 +1,26 @@
-//! The FMU's variables: the one table from which `modelDescription.xml` is written, against which
-//! every get and set is checked, and which says what each parameter is in the rotor file.
+//! The FMU's variables: the one table, built from a rotor's layout by [`entries`], from which
+//! `modelDescription.xml` is written when the FMU is packaged and which the library builds again at
+//! fmi2Instantiate to serve every get and set. Each entry says what its variable stands for
+//! ([`Meaning`]).
 //!
-//! A parameter bound to a rotor-file key ([`Binding::Key`]) takes its start value from the default
-//! rotor and its range from [`crate::config::limits`]; when the master sets it, the value is applied
-//! to the rotor file by the same path as `--set key=value` and validated by the same rules, and it
-//! reads back from the configuration in use. So the FMU has no validity rule and no default of its
-//! own for them.
+//! A parameter bound to a rotor-file key ([`Meaning::Key`]) takes its start value from the rotor the
+//! table is built from and its range from [`crate::config::limits`]; when the master sets it, the
+//! value is applied to the rotor file by the same path as `--set key=value` and validated by the same
+//! rules, and it reads back from the configuration in use. So the FMU has no validity rule and no
+//! default of its own for them.
+//!
+//! Names: `<disk>_x`, `_y`, `_theta_z` and `unbalance_<disk>` for each disk; for each rub section
+//! `<rub>_normal_force`, `_friction_force`, `_<rotor>_torque` for each rotor it acts on,
+//! `_penetration`, `_radial_displacement`, `_state`, `_contact`, and its nodes' `<rub>_<rotor>_x`,
+//! `_y`, `_theta_z` (a flexible casing ring's `<rub>_casing_x`, `_y`); its parameters are
+//! `friction_coefficient`, `clearance`, `coating_modulus` (Liu's law) and `hysteresis_restitution`,
+//! prefixed `<rub>_` when there are several sections; `<support>_force_x`, `_force_y` for each
+//! support. Value references: [`super::vr`].
 
-use crate::config::{RotorConfig, limits};
+use super::layout::{Layout, RubSection};
+use super::vr::{self, Body, RubOutput, RubParameter};
+use crate::config::{RotorConfig, RotorId, RubKind, limits};
 use crate::fmi::variables::{Causality, Kind, Unit, ValueRef, Variability, Variable};
-use std::sync::LazyLock;
-
-// Inputs.
-pub const LPR_SPEED: ValueRef = 0;
-pub const HPR_SPEED: ValueRef = 1;
-// Parameters.
-pub const ROTOR_FILE: ValueRef = 10;
-pub const SPEED_RATIO: ValueRef = 11;
-pub const HPR_SPEED_FROM_RATIO: ValueRef = 12;
-pub const FRICTION: ValueRef = 13;
-pub const COATING_MODULUS: ValueRef = 14;
-pub const CLEARANCE: ValueRef = 15;
-/// Unbalance of D1 … D4: UNBALANCE + 0 … 3.
-pub const UNBALANCE: ValueRef = 16;
-pub const SHAFT_DAMPING: ValueRef = 20;
-pub const TIME_STEP: ValueRef = 21;
-pub const NEWMARK_GAMMA: ValueRef = 22;
-pub const NEWMARK_BETA: ValueRef = 23;
-pub const RUB_WINDOW: ValueRef = 24;
-pub const HYSTERESIS_RESTITUTION: ValueRef = 25;
-pub const REDUCED_ORDER_MODEL: ValueRef = 26;
-pub const REDUCTION_CUTOFF: ValueRef = 27;
-/// x, y, θz of D1 … D4, then of the LPR and the HPR rub node: NODE_OUTPUTS + 3 k + {0, 1, 2}.
-pub const NODE_OUTPUTS: ValueRef = 100;
-pub const RUB_NORMAL_FORCE: ValueRef = 120;
-pub const RUB_FRICTION_FORCE: ValueRef = 121;
-pub const RUB_LPR_TORQUE: ValueRef = 122;
-pub const RUB_HPR_TORQUE: ValueRef = 123;
-pub const RUB_PENETRATION: ValueRef = 124;
-pub const RUB_RADIAL_DISPLACEMENT: ValueRef = 125;
-pub const LPR_ANGLE: ValueRef = 126;
-pub const HPR_ANGLE: ValueRef = 127;
-pub const RUB_STATE: ValueRef = 130;
-pub const RUB_CONTACT: ValueRef = 131;
-pub const NEWTON_ITERATIONS: ValueRef = 132;
-
-/// The watched nodes, in the order of [`NODE_OUTPUTS`]: the four disks by name, then the rub nodes.
-pub const WATCHED: [&str; 6] = ["D1", "D2", "D3", "D4", "rub_lpr", "rub_hpr"];
 
 /// The default LPR speed: 5600 rpm (continuous rub on the default rotor), rad/s.
 pub const DEFAULT_LPR_SPEED: f64 = 5600.0 * std::f64::consts::PI / 30.0;
@@ -68,437 +42,482 @@ pub const RUB_WINDOW_MAX_S: f64 = 10.0;
 /// rotor; a longer communication step is refused, with a message.
 pub const MAX_SUBSTEPS: f64 = 1e7;
 
-/// What a parameter stands for.
+/// Where an output is read, by its index in the table's [`Layout`].
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Binding {
-    /// Kept by the FMU itself: inputs, outputs, and the parameters of the FMU alone.
+pub enum Output {
+    /// x, y or θz (component 0, 1, 2) of disk `disk`.
+    Disk {
+        disk: usize,
+        component: u32,
+    },
+    /// An output of rub section `section`.
+    Rub {
+        section: usize,
+        output: RubOutput,
+    },
+    /// The force support `support` exerts on its first node along x (axis 0) or y (1), N.
+    SupportForce {
+        support: usize,
+        axis: u32,
+    },
+    Angle(RotorId),
+    NewtonIterations,
+}
+
+/// What a variable stands for.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Meaning {
+    /// Kept by the FMU itself: the inputs and the parameters of the FMU alone.
     Own,
     /// A rotor-file key (`rub.friction_coefficient`): applied like `--set key=value` when set, read
     /// back from the configuration in use.
-    Key(&'static str),
+    Key(String),
     /// A Boolean standing for the two values of a rotor-file key.
-    Choice { key: &'static str, when_true: &'static str, when_false: &'static str },
+    Choice {
+        key: &'static str,
+        when_true: &'static str,
+        when_false: &'static str,
+    },
+    Output(Output),
 }
 
 /// One variable and what it stands for.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Entry {
     pub variable: Variable,
-    pub binding: Binding,
+    pub meaning: Meaning,
 }
 
-/// A Real parameter bound to a rotor-file key: start from the default rotor, range from the limits.
+fn variable(name: String, vr: ValueRef, description: String, causality: Causality, kind: Kind) -> Variable {
+    let variability = match (&causality, &kind) {
+        (Causality::Input, _) | (Causality::Output, Kind::Real { .. }) => Variability::Continuous,
+        (Causality::Output, _) => Variability::Discrete,
+        (Causality::Parameter, _) => Variability::Fixed,
+    };
+    Variable { name, value_reference: vr, description, causality, variability, kind }
+}
+
+/// A Real parameter bound to a rotor-file key: its start from `rotor`, its range from the limits.
 fn key_parameter(
     rotor: &RotorConfig,
-    name: &'static str,
-    value_reference: ValueRef,
-    description: &'static str,
-    key: &'static str,
+    name: String,
+    vr: ValueRef,
+    description: String,
+    key: String,
     unit: Option<&'static str>,
-) -> Entry {
-    let value = rotor.value_at(key).expect("every FMU key is in the default rotor");
-    let start = value.as_float().or_else(|| value.as_integer().map(|i| i as f64)).expect("a number");
-    let range = limits::range_of(key).expect("every FMU key has a range");
+) -> Result<Entry, String> {
+    let value = rotor.value_at(&key).map_err(|e| format!("the parameter {name}: {e}"))?;
+    let start = value
+        .as_float()
+        .or_else(|| value.as_integer().map(|i| i as f64))
+        .ok_or_else(|| format!("the parameter {name}: {key} is not a number"))?;
+    let range = limits::range_of(&key).ok_or_else(|| format!("the parameter {name}: {key} has no range"))?;
+    let kind = Kind::Real {
+        start: Some(start),
+        unit,
+        display_unit: None,
+        min: Some(range.min),
+        max: range.max.is_finite().then_some(range.max),
+    };
+    let description = format!("{description} (rotor file: {key})");
+    Ok(Entry {
+        variable: variable(name, vr, description, Causality::Parameter, kind),
+        meaning: Meaning::Key(key),
+    })
+}
+
+fn own(name: &str, vr: ValueRef, description: &str, causality: Causality, kind: Kind) -> Entry {
+    Entry { variable: variable(name.into(), vr, description.into(), causality, kind), meaning: Meaning::Own }
+}
+
+fn real_range(start: f64, unit: &'static str, min: f64, max: f64) -> Kind {
+    Kind::Real { start: Some(start), unit: Some(unit), display_unit: None, min: Some(min), max: Some(max) }
+}
+
+fn speed_input(name: &str, vr: ValueRef, description: &str, start: f64) -> Entry {
+    let kind = Kind::Real {
+        start: Some(start),
+        unit: Some("rad/s"),
+        display_unit: Some("rpm"),
+        min: Some(-limits::MAX_SPEED_RAD_S),
+        max: Some(limits::MAX_SPEED_RAD_S),
+    };
+    own(name, vr, description, Causality::Input, kind)
+}
+
+fn output(name: String, vr: ValueRef, description: String, kind: Kind, output: Output) -> Entry {
     Entry {
-        variable: Variable {
-            name,
-            value_reference,
-            description,
-            causality: Causality::Parameter,
-            variability: Variability::Fixed,
-            kind: Kind::Real {
-                start: Some(start),
-                unit,
-                display_unit: None,
-                min: Some(range.min),
-                max: range.max.is_finite().then_some(range.max),
-            },
-        },
-        binding: Binding::Key(key),
+        variable: variable(name, vr, description, Causality::Output, kind),
+        meaning: Meaning::Output(output),
     }
 }
 
-/// A Boolean parameter standing for a rotor-file key's two values: start from the default rotor.
-fn choice_parameter(
-    rotor: &RotorConfig,
-    name: &'static str,
-    value_reference: ValueRef,
-    description: &'static str,
-    binding: Binding,
-) -> Entry {
-    let Binding::Choice { key, when_true, .. } = binding else { unreachable!("a choice") };
-    let value = rotor.value_at(key).expect("every FMU key is in the default rotor");
-    Entry {
-        variable: Variable {
-            name,
-            value_reference,
-            description,
-            causality: Causality::Parameter,
-            variability: Variability::Fixed,
-            kind: Kind::Boolean { start: Some(value.as_str() == Some(when_true)) },
-        },
-        binding,
-    }
-}
-
-/// A parameter kept by the FMU.
-fn own_parameter(
-    name: &'static str,
-    value_reference: ValueRef,
-    description: &'static str,
-    kind: Kind,
-) -> Entry {
-    Entry {
-        variable: Variable {
-            name,
-            value_reference,
-            description,
-            causality: Causality::Parameter,
-            variability: Variability::Fixed,
-            kind,
-        },
-        binding: Binding::Own,
-    }
-}
-
-fn input(name: &'static str, value_reference: ValueRef, description: &'static str, start: f64) -> Entry {
-    Entry {
-        variable: Variable {
-            name,
-            value_reference,
-            description,
-            causality: Causality::Input,
-            variability: Variability::Continuous,
-            kind: Kind::Real {
-                start: Some(start),
-                unit: Some("rad/s"),
-                display_unit: Some("rpm"),
-                min: Some(-limits::MAX_SPEED_RAD_S),
-                max: Some(limits::MAX_SPEED_RAD_S),
-            },
-        },
-        binding: Binding::Own,
-    }
-}
-
-fn output(
-    name: &'static str,
-    value_reference: ValueRef,
-    description: &'static str,
-    variability: Variability,
-    kind: Kind,
-) -> Entry {
-    Entry {
-        variable: Variable {
-            name,
-            value_reference,
-            description,
-            causality: Causality::Output,
-            variability,
-            kind,
-        },
-        binding: Binding::Own,
-    }
-}
-
-fn real_output(
-    name: &'static str,
-    value_reference: ValueRef,
-    description: &'static str,
-    unit: &'static str,
-) -> Entry {
+fn real_output(name: String, vr: ValueRef, description: String, unit: &'static str, what: Output) -> Entry {
     let display_unit = (unit == "m").then_some("um");
-    let kind = Kind::Real { start: None, unit: Some(unit), display_unit, min: None, max: None };
-    output(name, value_reference, description, Variability::Continuous, kind)
+    output(
+        name,
+        vr,
+        description,
+        Kind::Real { start: None, unit: Some(unit), display_unit, min: None, max: None },
+        what,
+    )
 }
 
-/// x, y, θz of the watched node `k`.
-fn node_outputs(k: u32, names: [&'static str; 3], descriptions: [&'static str; 3]) -> [Entry; 3] {
-    let vr = NODE_OUTPUTS + 3 * k;
+const COMPONENTS: [(&str, &str, &str); 3] =
+    [("x", "x", "m"), ("y", "y", "m"), ("theta_z", "twist θz", "rad")];
+
+/// The inputs and the global parameters, those of the HPR only with one.
+fn globals(rotor: &RotorConfig, layout: &Layout, rotor_file: &str) -> Result<Vec<Entry>, String> {
+    let has_hpr = layout.rotors.contains(&RotorId::Hpr);
+    let mut entries = vec![speed_input(
+        "lpr_speed",
+        vr::LPR_SPEED,
+        "LPR speed Ω_L (signed, +z); held over a communication step",
+        DEFAULT_LPR_SPEED,
+    )];
+    if has_hpr {
+        entries.push(speed_input(
+            "hpr_speed",
+            vr::HPR_SPEED,
+            "HPR speed Ω_H (signed; negative counter-rotates); used only when hpr_speed_from_ratio is false",
+            rotor.speed_ratio() * DEFAULT_LPR_SPEED,
+        ));
+    }
+    entries.push(own(
+        "rotor_file",
+        vr::ROTOR_FILE,
+        "Rotor configuration (TOML): a file name in the FMU's resources/ or an absolute path; its disks, rub \
+         sections and supports must be those of this FMU's variables",
+        Causality::Parameter,
+        Kind::String { start: Some(rotor_file.to_string()) },
+    ));
+    if has_hpr {
+        entries.push(key_parameter(
+            rotor,
+            "speed_ratio".into(),
+            vr::SPEED_RATIO,
+            "Ω_H / Ω_L when hpr_speed_from_ratio".into(),
+            "speed_ratio".into(),
+            None,
+        )?);
+        entries.push(own(
+            "hpr_speed_from_ratio",
+            vr::HPR_SPEED_FROM_RATIO,
+            "true: Ω_H = speed_ratio · Ω_L; false: Ω_H is the hpr_speed input",
+            Causality::Parameter,
+            Kind::Boolean { start: Some(true) },
+        ));
+    }
+    Ok(entries)
+}
+
+/// The parameters of rub section `i` (unprefixed when it is the only one, as the default rotor's).
+fn rub_parameters(rotor: &RotorConfig, layout: &Layout, i: usize) -> Result<Vec<Entry>, String> {
+    let section = &layout.rubs[i];
+    let single = layout.rubs.len() == 1;
+    let name = |base: &str| if single { base.to_string() } else { format!("{}_{base}", section.name) };
+    let key =
+        |field: &str| if single { format!("rub.{field}") } else { format!("rub[{}].{field}", section.name) };
+    let which = if single { "the rub section".to_string() } else { format!("rub section {}", section.name) };
+    let follows = match section.kind {
+        RubKind::RotorRotor => format!(
+            "; the seal follows it inside the HPR bore unless the rotor file fixes {}",
+            key("seal_radius_m")
+        ),
+        RubKind::RotorStator => "; the casing ring's radius follows it".to_string(),
+    };
+    let mut entries = vec![key_parameter(
+        rotor,
+        name("friction_coefficient"),
+        vr::rub_parameter(i, RubParameter::Friction),
+        format!("Coulomb friction μ of {which}"),
+        key("friction_coefficient"),
+        None,
+    )?];
+    if section.liu {
+        let surface = match section.kind {
+            RubKind::RotorRotor => "the HPR coating",
+            RubKind::RotorStator => "the casing coating",
+        };
+        entries.push(key_parameter(
+            rotor,
+            name("coating_modulus"),
+            vr::rub_parameter(i, RubParameter::CoatingModulus),
+            format!("Elastic modulus of {surface} of {which}"),
+            key("coating_youngs_modulus_pa"),
+            Some("Pa"),
+        )?);
+    }
+    entries.push(key_parameter(
+        rotor,
+        name("clearance"),
+        vr::rub_parameter(i, RubParameter::Clearance),
+        format!("Radial clearance ΔR of {which}{follows}"),
+        key("clearance_m"),
+        Some("m"),
+    )?);
+    entries.push(key_parameter(
+        rotor,
+        name("hysteresis_restitution"),
+        vr::rub_parameter(i, RubParameter::HysteresisRestitution),
+        format!("Restitution c_e of the Lankarani–Nikravesh contact damping of {which}; 1 is purely elastic contact"),
+        key("hysteresis_restitution"),
+        None,
+    )?);
+    Ok(entries)
+}
+
+/// The parameters of the model and the integrator.
+fn model_parameters(rotor: &RotorConfig, layout: &Layout) -> Result<Vec<Entry>, String> {
+    let mut entries = vec![
+        key_parameter(
+            rotor,
+            "shaft_damping".into(),
+            vr::SHAFT_DAMPING,
+            "Stiffness-proportional Rayleigh damping β of the shafts".into(),
+            "damping.stiffness_proportional_s".into(),
+            Some("s"),
+        )?,
+        own(
+            "time_step",
+            vr::TIME_STEP,
+            "Largest internal Newmark step; fmi2DoStep takes equal substeps up to it (and shorter ones where \
+             Newton needs them)",
+            Causality::Parameter,
+            real_range(TIME_STEP_START_S, "s", TIME_STEP_MIN_S, TIME_STEP_MAX_S),
+        ),
+        key_parameter(
+            rotor,
+            "newmark_gamma".into(),
+            vr::NEWMARK_GAMMA,
+            "Newmark γ".into(),
+            "integrator.newmark_gamma".into(),
+            None,
+        )?,
+        key_parameter(
+            rotor,
+            "newmark_beta".into(),
+            vr::NEWMARK_BETA,
+            "Newmark β".into(),
+            "integrator.newmark_beta".into(),
+            None,
+        )?,
+    ];
+    if !layout.rubs.is_empty() {
+        entries.push(own(
+            "rub_window",
+            vr::RUB_WINDOW,
+            "Window over which each rub section's state judges the rub type",
+            Causality::Parameter,
+            real_range(RUB_WINDOW_START_S, "s", RUB_WINDOW_MIN_S, RUB_WINDOW_MAX_S),
+        ));
+    }
+    let (key, when_true, when_false) = ("integrator.reduction", "craig_bampton", "full");
+    let value = rotor.value_at(key).map_err(|e| e.to_string())?;
+    entries.push(Entry {
+        variable: variable(
+            "reduced_order_model".into(),
+            vr::REDUCED_ORDER_MODEL,
+            format!(
+                "true: integrate the Craig–Bampton reduction (disk and rub nodes physical); false: the full model \
+                 (rotor file: {key})"
+            ),
+            Causality::Parameter,
+            Kind::Boolean { start: Some(value.as_str() == Some(when_true)) },
+        ),
+        meaning: Meaning::Choice { key, when_true, when_false },
+    });
+    entries.push(key_parameter(
+        rotor,
+        "reduction_cutoff".into(),
+        vr::REDUCTION_CUTOFF,
+        "Highest fixed-interface mode the reduced-order model keeps".into(),
+        "integrator.reduction_cutoff_hz".into(),
+        Some("Hz"),
+    )?);
+    Ok(entries)
+}
+
+/// x, y, θz of rub section `i`'s node on each body it has.
+fn rub_motion(layout: &Layout, i: usize) -> Vec<Entry> {
+    let section = &layout.rubs[i];
+    let mut bodies: Vec<(Body, String, &str)> =
+        section.rotors.iter().map(|&r| (Body::Rotor(r), r.key().to_string(), r.name())).collect();
+    if section.casing {
+        bodies.push((Body::Casing, "casing".into(), "casing ring"));
+    }
+    let mut entries = Vec::new();
+    for (body, key, label) in bodies {
+        // A casing ring moves in x and y only.
+        let components = if body == Body::Casing { &COMPONENTS[..2] } else { &COMPONENTS[..] };
+        for (c, (suffix, what, unit)) in components.iter().enumerate() {
+            let output = RubOutput::Motion(body, c as u32);
+            entries.push(real_output(
+                format!("{}_{key}_{suffix}", section.name),
+                vr::rub_output(i, output),
+                format!("Rub section {}, its {label} node: {what}", section.name),
+                unit,
+                Output::Rub { section: i, output },
+            ));
+        }
+    }
+    entries
+}
+
+/// The forces, torques and gap of rub section `i`.
+fn rub_forces(section: &RubSection, i: usize) -> Vec<Entry> {
+    let name = &section.name;
+    let mut quantities = vec![
+        (
+            RubOutput::NormalForce,
+            "normal_force".to_string(),
+            format!("Normal force F_n of rub section {name}"),
+            "N",
+        ),
+        (
+            RubOutput::FrictionForce,
+            "friction_force".into(),
+            format!("Friction force μ F_n of rub section {name} (signed along the slip)"),
+            "N",
+        ),
+    ];
+    for &rotor in &section.rotors {
+        quantities.push((
+            RubOutput::Torque(rotor),
+            format!("{}_torque", rotor.key()),
+            format!(
+                "Friction torque of rub section {name} on the {} about +z (of the sign opposite to the slip)",
+                rotor.name()
+            ),
+            "N.m",
+        ));
+    }
+    quantities.push((
+        RubOutput::Penetration,
+        "penetration".into(),
+        format!("Penetration δ = r − ΔR of rub section {name} (negative: open clearance)"),
+        "m",
+    ));
+    quantities.push((
+        RubOutput::RadialDisplacement,
+        "radial_displacement".into(),
+        format!("Relative radial displacement r of the nodes of rub section {name}"),
+        "m",
+    ));
+    quantities
+        .into_iter()
+        .map(|(output, suffix, description, unit)| {
+            let what = Output::Rub { section: i, output };
+            real_output(format!("{name}_{suffix}"), vr::rub_output(i, output), description, unit, what)
+        })
+        .collect()
+}
+
+/// The state and the contact flag of rub section `i`.
+fn rub_status(section: &RubSection, i: usize) -> [Entry; 2] {
     [
-        real_output(names[0], vr, descriptions[0], "m"),
-        real_output(names[1], vr + 1, descriptions[1], "m"),
-        real_output(names[2], vr + 2, descriptions[2], "rad"),
+        output(
+            format!("{}_state", section.name),
+            vr::rub_output(i, RubOutput::State),
+            format!(
+                "Rub type of rub section {} over the last rub_window: 0 none, 1 intermittent, 2 continuous",
+                section.name
+            ),
+            Kind::Integer { start: None, min: Some(0), max: Some(2) },
+            Output::Rub { section: i, output: RubOutput::State },
+        ),
+        output(
+            format!("{}_contact", section.name),
+            vr::rub_output(i, RubOutput::Contact),
+            format!("The nodes of rub section {} are in contact now", section.name),
+            Kind::Boolean { start: None },
+            Output::Rub { section: i, output: RubOutput::Contact },
+        ),
     ]
 }
 
-fn unbalance(
-    rotor: &RotorConfig,
-    k: u32,
-    name: &'static str,
-    key: &'static str,
-    description: &'static str,
-) -> Entry {
-    key_parameter(rotor, name, UNBALANCE + k, description, key, Some("kg.m"))
-}
-
-/// Variables in the table.
-pub const VARIABLE_COUNT: usize = 49;
-
-/// The table, in the order of the model description. Held in place, not on the heap: a library
-/// unloaded by dlclose frees no static, so a static must leave nothing allocated.
-pub static ENTRIES: LazyLock<[Entry; VARIABLE_COUNT]> = LazyLock::new(entries);
-
-/// The variables of [`ENTRIES`], as the FMI layer takes them.
-pub static VARIABLES: LazyLock<[Variable; VARIABLE_COUNT]> = LazyLock::new(|| ENTRIES.map(|e| e.variable));
-
-fn entries() -> [Entry; VARIABLE_COUNT] {
-    let rotor = &RotorConfig::default_rotor();
-    let speed_ratio = rotor.speed_ratio();
-    let mut entries = vec![
-        input(
-            "lpr_speed",
-            LPR_SPEED,
-            "LPR speed Ω_L (signed, +z); held over a communication step",
-            DEFAULT_LPR_SPEED,
-        ),
-        input(
-            "hpr_speed",
-            HPR_SPEED,
-            "HPR speed Ω_H (signed; negative counter-rotates); used only when hpr_speed_from_ratio is false",
-            speed_ratio * DEFAULT_LPR_SPEED,
-        ),
-        own_parameter(
-            "rotor_file",
-            ROTOR_FILE,
-            "Rotor configuration (TOML): a file name in the FMU's resources/ or an absolute path",
-            Kind::String { start: Some("default.toml") },
-        ),
-        key_parameter(
+/// The variable table of `rotor`, whose layout is `layout`, shipped as `rotor_file` (the start value
+/// of the rotor_file parameter), in the order of the model description.
+pub fn entries(rotor: &RotorConfig, layout: &Layout, rotor_file: &str) -> Result<Vec<Entry>, String> {
+    if layout.disks.len() > vr::MAX_DISKS
+        || layout.rubs.len() > vr::MAX_RUB_SECTIONS
+        || layout.supports.len() > vr::MAX_SUPPORTS
+    {
+        return Err(format!(
+            "the FMU takes at most {} disks, {} rub sections and {} supports",
+            vr::MAX_DISKS,
+            vr::MAX_RUB_SECTIONS,
+            vr::MAX_SUPPORTS
+        ));
+    }
+    let mut entries = globals(rotor, layout, rotor_file)?;
+    for i in 0..layout.rubs.len() {
+        entries.extend(rub_parameters(rotor, layout, i)?);
+    }
+    for (k, disk) in layout.disks.iter().enumerate() {
+        entries.push(key_parameter(
             rotor,
-            "speed_ratio",
-            SPEED_RATIO,
-            "Ω_H / Ω_L when hpr_speed_from_ratio (rotor file: speed_ratio)",
-            "speed_ratio",
-            None,
-        ),
-        own_parameter(
-            "hpr_speed_from_ratio",
-            HPR_SPEED_FROM_RATIO,
-            "true: Ω_H = speed_ratio · Ω_L; false: Ω_H is the hpr_speed input",
-            Kind::Boolean { start: Some(true) },
-        ),
-        key_parameter(
-            rotor,
-            "friction_coefficient",
-            FRICTION,
-            "Coulomb friction μ of the rub (rotor file: rub.friction_coefficient)",
-            "rub.friction_coefficient",
-            None,
-        ),
-        key_parameter(
-            rotor,
-            "coating_modulus",
-            COATING_MODULUS,
-            "Elastic modulus of the HPR coating (rotor file: rub.coating_youngs_modulus_pa)",
-            "rub.coating_youngs_modulus_pa",
-            Some("Pa"),
-        ),
-        key_parameter(
-            rotor,
-            "clearance",
-            CLEARANCE,
-            "Radial clearance ΔR of the rub section; the seal follows it inside the HPR bore unless the \
-             rotor file fixes rub.seal_radius_m (rotor file: rub.clearance_m)",
-            "rub.clearance_m",
-            Some("m"),
-        ),
-        unbalance(
-            rotor,
-            0,
-            "unbalance_D1",
-            "disks[D1].unbalance_kg_m",
-            "Unbalance m·e of D1 (rotor file: disks[D1].unbalance_kg_m, the disk named D1 on either rotor)",
-        ),
-        unbalance(
-            rotor,
-            1,
-            "unbalance_D2",
-            "disks[D2].unbalance_kg_m",
-            "Unbalance m·e of D2 (rotor file: disks[D2].unbalance_kg_m, the disk named D2 on either rotor)",
-        ),
-        unbalance(
-            rotor,
-            2,
-            "unbalance_D3",
-            "disks[D3].unbalance_kg_m",
-            "Unbalance m·e of D3 (rotor file: disks[D3].unbalance_kg_m, the disk named D3 on either rotor)",
-        ),
-        unbalance(
-            rotor,
-            3,
-            "unbalance_D4",
-            "disks[D4].unbalance_kg_m",
-            "Unbalance m·e of D4 (rotor file: disks[D4].unbalance_kg_m, the disk named D4 on either rotor)",
-        ),
-        key_parameter(
-            rotor,
-            "shaft_damping",
-            SHAFT_DAMPING,
-            "Stiffness-proportional Rayleigh damping β of the shafts (rotor file: damping.stiffness_proportional_s)",
-            "damping.stiffness_proportional_s",
-            Some("s"),
-        ),
-        own_parameter(
-            "time_step",
-            TIME_STEP,
-            "Largest internal Newmark step; fmi2DoStep takes equal substeps up to it (and shorter ones \
-             where Newton needs them)",
-            Kind::Real {
-                start: Some(TIME_STEP_START_S),
-                unit: Some("s"),
-                display_unit: None,
-                min: Some(TIME_STEP_MIN_S),
-                max: Some(TIME_STEP_MAX_S),
-            },
-        ),
-        key_parameter(
-            rotor,
-            "newmark_gamma",
-            NEWMARK_GAMMA,
-            "Newmark γ (rotor file: integrator.newmark_gamma)",
-            "integrator.newmark_gamma",
-            None,
-        ),
-        key_parameter(
-            rotor,
-            "newmark_beta",
-            NEWMARK_BETA,
-            "Newmark β (rotor file: integrator.newmark_beta)",
-            "integrator.newmark_beta",
-            None,
-        ),
-        own_parameter(
-            "rub_window",
-            RUB_WINDOW,
-            "Window over which rub_state judges the rub type",
-            Kind::Real {
-                start: Some(RUB_WINDOW_START_S),
-                unit: Some("s"),
-                display_unit: None,
-                min: Some(RUB_WINDOW_MIN_S),
-                max: Some(RUB_WINDOW_MAX_S),
-            },
-        ),
-        key_parameter(
-            rotor,
-            "hysteresis_restitution",
-            HYSTERESIS_RESTITUTION,
-            "Restitution c_e of the Lankarani–Nikravesh contact damping; 1 is purely elastic contact \
-             (rotor file: rub.hysteresis_restitution)",
-            "rub.hysteresis_restitution",
-            None,
-        ),
-        choice_parameter(
-            rotor,
-            "reduced_order_model",
-            REDUCED_ORDER_MODEL,
-            "true: integrate the Craig–Bampton reduction (disk and rub nodes physical); false: the full model \
-             (rotor file: integrator.reduction)",
-            Binding::Choice { key: "integrator.reduction", when_true: "craig_bampton", when_false: "full" },
-        ),
-        key_parameter(
-            rotor,
-            "reduction_cutoff",
-            REDUCTION_CUTOFF,
-            "Highest fixed-interface mode the reduced-order model keeps (rotor file: integrator.reduction_cutoff_hz)",
-            "integrator.reduction_cutoff_hz",
-            Some("Hz"),
-        ),
-    ];
-    entries.extend(node_outputs(
-        0,
-        ["D1_x", "D1_y", "D1_theta_z"],
-        ["LP compressor disk D1 (LPR): x", "D1: y", "D1: twist θz relative to the LPR drive"],
+            format!("unbalance_{}", disk.name),
+            vr::unbalance(k),
+            format!("Unbalance m·e of disk {}, on whichever rotor carries it", disk.name),
+            format!("disks[{}].unbalance_kg_m", disk.name),
+            Some("kg.m"),
+        )?);
+    }
+    entries.extend(model_parameters(rotor, layout)?);
+    for (k, disk) in layout.disks.iter().enumerate() {
+        for (c, (suffix, what, unit)) in COMPONENTS.iter().enumerate() {
+            let relative = if c == 2 { " relative to its rotor's drive" } else { "" };
+            entries.push(real_output(
+                format!("{}_{suffix}", disk.name),
+                vr::disk_motion(k, c as u32),
+                format!("Disk {} ({} in the packaged rotor): {what}{relative}", disk.name, disk.rotor.name()),
+                unit,
+                Output::Disk { disk: k, component: c as u32 },
+            ));
+        }
+    }
+    for i in 0..layout.rubs.len() {
+        entries.extend(rub_motion(layout, i));
+    }
+    for (i, section) in layout.rubs.iter().enumerate() {
+        entries.extend(rub_forces(section, i));
+    }
+    for (j, support) in layout.supports.iter().enumerate() {
+        for (axis, along) in ["x", "y"].into_iter().enumerate() {
+            entries.push(real_output(
+                format!("{support}_force_{along}"),
+                vr::support_force(j, axis as u32),
+                format!("Force of support {support} on its first node (the shaft's), along {along}"),
+                "N",
+                Output::SupportForce { support: j, axis: axis as u32 },
+            ));
+        }
+    }
+    for &rotor in &layout.rotors {
+        let (vr, symbol) = match rotor {
+            RotorId::Lpr => (vr::LPR_ANGLE, "Θ_L = ∫Ω_L dt"),
+            RotorId::Hpr => (vr::HPR_ANGLE, "Θ_H = ∫Ω_H dt"),
+        };
+        entries.push(real_output(
+            format!("{}_angle", rotor.key()),
+            vr,
+            format!("{} rotation angle {symbol}", rotor.name()),
+            "rad",
+            Output::Angle(rotor),
+        ));
+    }
+    for (i, section) in layout.rubs.iter().enumerate() {
+        entries.extend(rub_status(section, i));
+    }
+    entries.push(output(
+        "newton_iterations".into(),
+        vr::NEWTON_ITERATIONS,
+        "Newton iterations of the last internal step (a diagnostic)".into(),
+        Kind::Integer { start: None, min: None, max: None },
+        Output::NewtonIterations,
     ));
-    entries.extend(node_outputs(
-        1,
-        ["D2_x", "D2_y", "D2_theta_z"],
-        ["HP compressor disk D2 (HPR): x", "D2: y", "D2: twist θz relative to the HPR drive"],
-    ));
-    entries.extend(node_outputs(
-        2,
-        ["D3_x", "D3_y", "D3_theta_z"],
-        ["HP turbine disk D3 (HPR): x", "D3: y", "D3: twist θz relative to the HPR drive"],
-    ));
-    entries.extend(node_outputs(
-        3,
-        ["D4_x", "D4_y", "D4_theta_z"],
-        ["LP turbine disk D4 (LPR): x", "D4: y", "D4: twist θz (LPR torsion)"],
-    ));
-    entries.extend(node_outputs(
-        4,
-        ["rub_lpr_x", "rub_lpr_y", "rub_lpr_theta_z"],
-        ["LPR rub node (seal): x", "LPR rub node: y", "LPR rub node: twist θz"],
-    ));
-    entries.extend(node_outputs(
-        5,
-        ["rub_hpr_x", "rub_hpr_y", "rub_hpr_theta_z"],
-        ["HPR rub node (coated bore): x", "HPR rub node: y", "HPR rub node: twist θz"],
-    ));
-    entries.extend([
-        real_output("rub_normal_force", RUB_NORMAL_FORCE, "Rub normal force F_n", "N"),
-        real_output(
-            "rub_friction_force",
-            RUB_FRICTION_FORCE,
-            "Rub friction force μ F_n (signed along the slip)",
-            "N",
-        ),
-        real_output(
-            "rub_lpr_torque",
-            RUB_LPR_TORQUE,
-            "Friction torque on the LPR about +z (negative brakes it)",
-            "N.m",
-        ),
-        real_output(
-            "rub_hpr_torque",
-            RUB_HPR_TORQUE,
-            "Friction torque on the HPR about +z (positive brakes a counter-rotating HPR)",
-            "N.m",
-        ),
-        real_output(
-            "rub_penetration",
-            RUB_PENETRATION,
-            "Penetration δ = r − ΔR (negative: open clearance)",
-            "m",
-        ),
-        real_output(
-            "rub_radial_displacement",
-            RUB_RADIAL_DISPLACEMENT,
-            "Relative radial displacement r of the rub nodes",
-            "m",
-        ),
-        real_output("lpr_angle", LPR_ANGLE, "LPR rotation angle Θ_L = ∫Ω_L dt", "rad"),
-        real_output("hpr_angle", HPR_ANGLE, "HPR rotation angle Θ_H = ∫Ω_H dt", "rad"),
-        output(
-            "rub_state",
-            RUB_STATE,
-            "Rub type over the last rub_window: 0 none, 1 intermittent, 2 continuous",
-            Variability::Discrete,
-            Kind::Integer { start: None, min: Some(0), max: Some(2) },
-        ),
-        output(
-            "rub_contact",
-            RUB_CONTACT,
-            "The rub nodes are in contact now",
-            Variability::Discrete,
-            Kind::Boolean { start: None },
-        ),
-        output(
-            "newton_iterations",
-            NEWTON_ITERATIONS,
-            "Newton iterations of the last internal step (a diagnostic)",
-            Variability::Discrete,
-            Kind::Integer { start: None, min: None, max: None },
-        ),
-    ]);
-    let count = entries.len();
-    entries.try_into().unwrap_or_else(|_| panic!("VARIABLE_COUNT is {VARIABLE_COUNT}, the table has {count}"))
-}
-
-/// What the parameter `vr` stands for.
-pub fn binding(vr: ValueRef) -> Binding {
-    ENTRIES.iter().find(|e| e.variable.value_reference == vr).map_or(Binding::Own, |e| e.binding)
+    Ok(entries)
 }
 
 pub static UNITS: [Unit; 9] = [
@@ -512,35 +531,3 @@ pub static UNITS: [Unit; 9] = [
     Unit { name: "s", base: &[("s", 1)], display: &[] },
     Unit { name: "Hz", base: &[("s", -1)], display: &[] },
 ];
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::config::ReductionMethod;
-
-    #[test]
-    fn every_binding_names_a_value_the_rotor_file_takes() {
-        let rotor = RotorConfig::default_rotor();
-        for entry in ENTRIES.iter() {
-            match entry.binding {
-                Binding::Key(key) => {
-                    let value = rotor.value_at(key).unwrap();
-                    rotor.with_values([(key, value)]).unwrap();
-                }
-                Binding::Choice { key, when_true, when_false } => {
-                    let method = |text: &str| {
-                        rotor
-                            .with_values([(key, toml::Value::String(text.into()))])
-                            .unwrap()
-                            .integrator
-                            .reduction
-                    };
-                    assert_eq!(key, "integrator.reduction");
-                    assert_eq!(method(when_true), ReductionMethod::CraigBampton);
-                    assert_eq!(method(when_false), ReductionMethod::Full);
-                }
-                Binding::Own => {}
-            }
-        }
-    }
-}

@@ -2,12 +2,13 @@
 //! the FMI layer.
 #![allow(dead_code)]
 
-use rubsim::fmi::model_description::guid;
 use rubsim::fmi::types::*;
+use rubsim::fmi::variables::Table;
 use rubsim::fmi2_exports::*;
-use rubsim::fmu::RotorSlave;
-use rubsim::fmu::variables::*;
+use rubsim::fmu::interface::RotorInterface;
+use rubsim::fmu::vr::*;
 use std::ffi::CString;
+use std::path::Path;
 use std::ptr::{null, null_mut};
 
 pub const OK: fmi2Status = 0;
@@ -24,16 +25,25 @@ pub fn callbacks() -> fmi2CallbackFunctions {
     }
 }
 
-pub fn instantiate_with(guid_text: &str) -> fmi2Component {
+/// The default rotor's interface (what an instance without a resource location serves).
+pub fn default_interface() -> &'static RotorInterface {
+    static INTERFACE: std::sync::OnceLock<RotorInterface> = std::sync::OnceLock::new();
+    INTERFACE.get_or_init(RotorInterface::default_rotor)
+}
+
+/// An instance of the interface with `guid_text`, its resources in `resources` (none: no resource
+/// location); null when refused.
+pub fn instantiate_in(resources: Option<&Path>, guid_text: &str) -> fmi2Component {
     let name = CString::new("test").unwrap();
     let guid_c = CString::new(guid_text).unwrap();
+    let location = resources.map(|dir| CString::new(format!("file://{}", dir.display())).unwrap());
     let functions = callbacks();
     unsafe {
         fmi2Instantiate(
             name.as_ptr(),
             FMI2_COSIMULATION,
             guid_c.as_ptr(),
-            null(),
+            location.as_ref().map_or(null(), |l| l.as_ptr()),
             &functions,
             FMI2_FALSE,
             FMI2_FALSE,
@@ -41,8 +51,12 @@ pub fn instantiate_with(guid_text: &str) -> fmi2Component {
     }
 }
 
+pub fn instantiate_with(guid_text: &str) -> fmi2Component {
+    instantiate_in(None, guid_text)
+}
+
 pub fn instantiate() -> fmi2Component {
-    let c = instantiate_with(&guid::<RotorSlave>());
+    let c = instantiate_with(default_interface().description().guid());
     assert!(!c.is_null());
     c
 }
@@ -74,15 +88,26 @@ pub fn start(c: fmi2Component, stop: Option<f64>) {
     }
 }
 
-pub fn outputs(c: fmi2Component) -> Vec<f64> {
-    let refs: Vec<fmi2ValueReference> = VARIABLES
+/// The Real outputs of `table`, in its order.
+pub fn real_outputs(table: &Table) -> Vec<fmi2ValueReference> {
+    table
+        .variables()
         .iter()
         .filter(|v| v.causality == rubsim::fmi::variables::Causality::Output && v.kind.type_name() == "Real")
         .map(|v| v.value_reference)
-        .collect();
+        .collect()
+}
+
+/// The values of the Real outputs of `table`.
+pub fn outputs_of(c: fmi2Component, table: &Table) -> Vec<f64> {
+    let refs = real_outputs(table);
     let mut values = vec![0.0; refs.len()];
     assert_eq!(unsafe { fmi2GetReal(c, refs.as_ptr(), refs.len(), values.as_mut_ptr()) }, OK);
     values
+}
+
+pub fn outputs(c: fmi2Component) -> Vec<f64> {
+    outputs_of(c, &default_interface().description().table)
 }
 
 /// Expects `status` to be fmi2Error, then that the instance is in the Error state (a DoStep is an

@@ -30,11 +30,12 @@ class Outcome:
 
 
 def runner(module, fmu):
-    """run(scenario, *args, timeout=, cwd=) runs <module>.<scenario>(*args) in a subprocess (in `cwd`,
-    default tests/fmu) and returns its Outcome; the subprocess must exit cleanly within `timeout`
-    seconds (a crash or a hang of the FMU fails the test here)."""
+    """run(scenario, *args, timeout=, cwd=, clean=) runs <module>.<scenario>(*args) in a subprocess (in
+    `cwd`, default tests/fmu) and returns its Outcome; the subprocess must exit cleanly within `timeout`
+    seconds (a crash or a hang of the FMU fails the test here) unless `clean` is False (a master
+    that aborts on an error it is told of)."""
 
-    def run(scenario, *args, timeout=600, cwd=HERE):
+    def run(scenario, *args, timeout=600, cwd=HERE, clean=True):
         completed = subprocess.run(
             [sys.executable, str(HERE / f"{module}.py"), scenario, json.dumps(list(args))],
             cwd=cwd,
@@ -44,11 +45,32 @@ def runner(module, fmu):
             timeout=timeout,
         )
         outcome = Outcome(completed)
+        if not clean:
+            return outcome
         assert completed.returncode == 0, f"{scenario} exited with {completed.returncode}:\n{completed.stdout}\n{completed.stderr}"
         assert outcome.value is not None, f"{scenario} returned nothing:\n{completed.stdout}\n{completed.stderr}"
         return outcome
 
     return run
+
+
+@pytest.fixture(scope="session")
+def generated(tmp_path_factory):
+    """FMUs the packager generates for the rotors of tests/data (what scripts/build-fmu ROTOR.toml
+    makes), by name; each name's scenarios of generated.py run against it: generated[name](scenario, ...)."""
+    packager = REPOSITORY / "target" / "release" / "package-fmu"
+    if not packager.exists():
+        pytest.fail(f"{packager} does not exist: build it with scripts/build-fmu")
+    directory = tmp_path_factory.mktemp("generated")
+    runners = {}
+    for name in ["single_stator", "dual_two_rubs"]:
+        rotor = REPOSITORY / "tests" / "data" / f"{name}.toml"
+        made = subprocess.run(
+            [str(packager), "--rotor", str(rotor), str(directory / f"{name}.fmu")], capture_output=True, text=True
+        )
+        assert made.returncode == 0, made.stderr
+        runners[name] = runner("generated", Path(made.stdout.strip()))
+    return runners
 
 
 @pytest.fixture
