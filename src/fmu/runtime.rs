@@ -290,7 +290,9 @@ impl Runtime {
         let rubs = if rubs.is_empty() { "no rub section".to_string() } else { rubs.join("; ") };
         let cause = match error {
             StepError::InvalidStep { .. } => return format!("{error}; this is a bug, please report it"),
-            StepError::BeyondContactLaw { .. } | StepError::BeyondSmallDeflections { .. } => format!(
+            StepError::BeyondContactLaw { .. }
+            | StepError::BeyondSmallDeflections { .. }
+            | StepError::DamperOnHousing { .. } => format!(
                 "the response left what the model holds: the speeds ({:.1}, {:.1} rad/s), the unbalances or the \
                  friction ({rubs}) are beyond what this rotor can run at",
                 speeds[0], speeds[1]
