@@ -429,3 +429,58 @@ fn a_rotor_without_rub_sections_has_no_rub_variables_and_runs() {
     unsafe { fmi2FreeInstance(c) };
     let _ = std::fs::remove_dir_all(&resources);
 }
+
+#[test]
+fn the_example_engine_reports_its_squeeze_film_damper_force() {
+    // rotors/engine.toml with a light disk on the fan bearing's node (z = 0), whose x, y are the
+    // journal's: the damper's output is the film force at the journal's motion relative to ground.
+    let mut rotor =
+        RotorConfig::from_file(&Path::new(env!("CARGO_MANIFEST_DIR")).join("rotors/engine.toml")).unwrap();
+    let mut journal = rotor.lpr.disks[0].clone();
+    (journal.name, journal.z_m, journal.mass_kg, journal.unbalance_kg_m) =
+        ("journal".into(), Some(0.0), 0.1, 0.0);
+    (journal.polar_inertia_kg_m2, journal.diametral_inertia_kg_m2) = (1e-4, 5e-5);
+    rotor.lpr.disks.push(journal);
+    rotor.validate().unwrap();
+    let resources = std::env::temp_dir().join(format!("rubsim-generated-{}-engine", std::process::id()));
+    std::fs::create_dir_all(&resources).unwrap();
+    std::fs::write(resources.join("engine.toml"), rotor.to_toml_string()).unwrap();
+    let interface = RotorInterface::new(&rotor, "engine.toml").unwrap();
+    let table = &interface.description().table;
+    let vr = |name: &str| table.named(name).unwrap_or_else(|| panic!("no {name}")).value_reference;
+    let c = instantiate_in(Some(&resources), interface.description().guid());
+    assert!(!c.is_null());
+    start(c, None);
+    let (warm_up, h) = (0.05, 1e-6);
+    assert_eq!(unsafe { fmi2DoStep(c, 0.0, warm_up, FMI2_TRUE) }, OK);
+    let read = |c| [get_real(c, vr("journal_x")), get_real(c, vr("journal_y"))];
+    let mut journal = vec![read(c)];
+    let mut force = [0.0; 2];
+    for k in 0..2 {
+        assert_eq!(unsafe { fmi2DoStep(c, warm_up + k as f64 * h, h, FMI2_TRUE) }, OK);
+        journal.push(read(c));
+        if k == 0 {
+            force = [
+                get_real(c, vr("fan_bearing-damper_force_x")),
+                get_real(c, vr("fan_bearing-damper_force_y")),
+            ];
+            let spring = [get_real(c, vr("fan_bearing_force_x")), get_real(c, vr("fan_bearing_force_y"))];
+            // The bearing's own coefficients are the damper's centring spring, 5e6 N/m, undamped.
+            assert_eq!(spring, [-5e6 * journal[1][0], -5e6 * journal[1][1]]);
+        }
+    }
+    // The journal's velocity at the middle sample: (u(t + h) − u(t − h)) / 2h, which the trapezoidal
+    // Newmark rule makes the mean of the rates there to O(h²).
+    let rate = [0, 1].map(|i| (journal[2][i] - journal[0][i]) / (2.0 * h));
+    let site = rubsim::model::Model::new(&rotor).unwrap().dampers[0].clone();
+    assert_eq!(site.name, "fan_bearing-damper");
+    let expected = site.damper.evaluate(journal[1], rate).unwrap().force_n;
+    let scale = expected[0].hypot(expected[1]);
+    assert!(scale > 1.0, "the film carries load: {scale} N");
+    for i in 0..2 {
+        assert!((force[i] - expected[i]).abs() < 1e-4 * scale, "{force:?} against {expected:?}");
+    }
+    assert!(force[0] * rate[0] + force[1] * rate[1] < 0.0, "the film dissipates");
+    unsafe { fmi2FreeInstance(c) };
+    let _ = std::fs::remove_dir_all(&resources);
+}

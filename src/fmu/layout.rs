@@ -47,6 +47,23 @@ impl RubSection {
     }
 }
 
+/// What a support is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SupportKind {
+    /// A linear support: a bearing (to ground or its pedestal), a pedestal, an inter-shaft bearing,
+    /// a casing ring.
+    Linear,
+    /// A bearing's squeeze-film damper (`<bearing>-damper`), in parallel with the bearing.
+    Damper,
+}
+
+/// A support of the layout.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Support {
+    pub name: String,
+    pub kind: SupportKind,
+}
+
 /// The layout of a rotor.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Layout {
@@ -55,9 +72,9 @@ pub struct Layout {
     pub disks: Vec<Disk>,
     /// In the rotor file's order.
     pub rubs: Vec<RubSection>,
-    /// The linear supports in the model's order: bearings (and their pedestals), inter-shaft
-    /// bearings, casing rings.
-    pub supports: Vec<String>,
+    /// The linear supports in the model's order (bearings and their pedestals, inter-shaft bearings,
+    /// casing rings), then the squeeze-film dampers.
+    pub supports: Vec<Support>,
 }
 
 impl Layout {
@@ -93,7 +110,14 @@ impl Layout {
             rotors: model.rotors.iter().map(|r| r.id).collect(),
             disks: disks.into_iter().map(|(_, d)| d).collect(),
             rubs,
-            supports: model.supports.iter().map(|s| s.name.clone()).collect(),
+            supports: model
+                .supports
+                .iter()
+                .map(|s| Support { name: s.name.clone(), kind: SupportKind::Linear })
+                .chain(
+                    model.dampers.iter().map(|d| Support { name: d.name.clone(), kind: SupportKind::Damper }),
+                )
+                .collect(),
         }
     }
 
@@ -116,7 +140,8 @@ impl Layout {
         compare("disks", &names(&self.disks), &names(&other.disks), &mut differences);
         let sections = |rubs: &[RubSection]| rubs.iter().map(RubSection::describe).collect::<Vec<_>>();
         compare("rub sections", &sections(&self.rubs), &sections(&other.rubs), &mut differences);
-        compare("supports", &self.supports, &other.supports, &mut differences);
+        let supports = |supports: &[Support]| supports.iter().map(|s| s.name.clone()).collect::<Vec<_>>();
+        compare("supports", &supports(&self.supports), &supports(&other.supports), &mut differences);
         (!differences.is_empty()).then(|| differences.join("; "))
     }
 }

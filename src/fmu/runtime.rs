@@ -8,6 +8,7 @@
 //! Where even the shortest piece fails, the simulation ends at the last piece that succeeded, with a
 //! message that says what happened and what to change.
 
+use super::layout::SupportKind;
 use super::sites::Sites;
 use crate::config::{RotorConfig, RotorId};
 use crate::fmi::{Log, LogCategory};
@@ -159,7 +160,9 @@ impl Runtime {
         dof.map_or(0.0, |dof| self.newmark.coordinates().value(vector, dof))
     }
 
-    /// The force support `j` (of [`Sites::supports`]) exerts on its first node, N.
+    /// The force support `j` (of [`Sites::supports`]) exerts on its first node, N: a linear
+    /// support's −K d − C ḋ, a squeeze-film damper's film force (d = u_a − u_b, the journal relative
+    /// to its housing).
     pub fn support_force_n(&self, j: usize) -> [f64; 2] {
         let site = &self.sites.supports[j];
         let relative = |rate: bool| {
@@ -167,8 +170,18 @@ impl Runtime {
             let (a, b) = (at(site.first), site.second.map_or([0.0; 2], at));
             [a[0] - b[0], a[1] - b[1]]
         };
-        let bearing = self.model.supports[site.index].bearing_at(self.dynamics.state.rotors.speed_rad_s);
-        bearing.force_n(relative(false), relative(true))
+        let (d, rate) = (relative(false), relative(true));
+        match site.kind {
+            SupportKind::Linear => {
+                let speeds = self.dynamics.state.rotors.speed_rad_s;
+                self.model.supports[site.index].bearing_at(speeds).force_n(d, rate)
+            }
+            // Every state reached or restored has its journals off their housings (a step that
+            // reaches one fails), so the film model holds here.
+            SupportKind::Damper => {
+                self.model.dampers[site.index].damper.evaluate(d, rate).map_or([f64::NAN; 2], |r| r.force_n)
+            }
+        }
     }
 
     /// The rotor angles Θ_L, Θ_H, rad.

@@ -2,7 +2,7 @@
 //! sections and supports by their index in its [`Layout`]; the model of the rotor file loaded may
 //! list them in another order, so each is found by name once, when the model is built.
 
-use super::layout::Layout;
+use super::layout::{Layout, SupportKind};
 use super::vr::Body;
 use crate::model::{Dof, Model};
 
@@ -21,7 +21,8 @@ pub struct RubSite {
 /// A support of the table in the model.
 #[derive(Debug, Clone)]
 pub struct SupportSite {
-    /// Its index in `model.supports`.
+    pub kind: SupportKind,
+    /// Its index in `model.supports` (a linear support) or `model.dampers` (a damper).
     pub index: usize,
     /// x and y of its first node, and of its second (`None`: ground).
     pub first: [Option<usize>; 2],
@@ -80,10 +81,19 @@ impl Sites {
         let supports = layout
             .supports
             .iter()
-            .map(|name| {
-                let index = find(&model.supports, name, |s| &s.name, "support")?;
-                let (a, b) = model.supports[index].nodes;
-                Ok(SupportSite { index, first: lateral(model, a), second: b.map(|b| lateral(model, b)) })
+            .map(|support| {
+                let (index, (a, b)) = match support.kind {
+                    SupportKind::Linear => {
+                        let index = find(&model.supports, &support.name, |s| &s.name, "support")?;
+                        (index, model.supports[index].nodes)
+                    }
+                    SupportKind::Damper => {
+                        let index = find(&model.dampers, &support.name, |d| &d.name, "squeeze-film damper")?;
+                        (index, model.dampers[index].nodes)
+                    }
+                };
+                let (first, second) = (lateral(model, a), b.map(|b| lateral(model, b)));
+                Ok(SupportSite { kind: support.kind, index, first, second })
             })
             .collect::<Result<_, String>>()?;
         Ok(Sites { disks, rubs, supports })

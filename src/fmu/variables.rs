@@ -15,9 +15,10 @@
 //! `_y`, `_theta_z` (a flexible casing ring's `<rub>_casing_x`, `_y`); its parameters are
 //! `friction_coefficient`, `clearance`, `coating_modulus` (Liu's law) and `hysteresis_restitution`,
 //! prefixed `<rub>_` when there are several sections; `<support>_force_x`, `_force_y` for each
-//! support. Value references: [`super::vr`].
+//! support (a bearing's squeeze-film damper is the support `<bearing>-damper`). Value references:
+//! [`super::vr`].
 
-use super::layout::{Layout, RubSection};
+use super::layout::{Layout, RubSection, SupportKind};
 use super::vr::{self, Body, RubOutput, RubParameter};
 use crate::config::{RotorConfig, RotorId, RubKind, limits};
 use crate::fmi::variables::{Causality, Kind, Unit, ValueRef, Variability, Variable};
@@ -484,11 +485,21 @@ pub fn entries(rotor: &RotorConfig, layout: &Layout, rotor_file: &str) -> Result
         entries.extend(rub_forces(section, i));
     }
     for (j, support) in layout.supports.iter().enumerate() {
+        let name = &support.name;
         for (axis, along) in ["x", "y"].into_iter().enumerate() {
+            let description = match support.kind {
+                SupportKind::Linear => {
+                    format!("Force of support {name} on its first node (the shaft's), along {along}")
+                }
+                SupportKind::Damper => format!(
+                    "Film force of squeeze-film damper {name} on its journal, along {along} (in parallel with its \
+                     bearing's own force)"
+                ),
+            };
             entries.push(real_output(
-                format!("{support}_force_{along}"),
+                format!("{name}_force_{along}"),
                 vr::support_force(j, axis as u32),
-                format!("Force of support {support} on its first node (the shaft's), along {along}"),
+                description,
                 "N",
                 Output::SupportForce { support: j, axis: axis as u32 },
             ));

@@ -54,17 +54,25 @@ def runner(module, fmu):
     return run
 
 
+# The rotor files FMUs are generated for in the tests, by name.
+GENERATED = {
+    "single_stator": REPOSITORY / "tests" / "data" / "single_stator.toml",
+    "dual_two_rubs": REPOSITORY / "tests" / "data" / "dual_two_rubs.toml",
+    "engine": REPOSITORY / "rotors" / "engine.toml",
+    "single_seal": REPOSITORY / "rotors" / "single_seal.toml",
+}
+
+
 @pytest.fixture(scope="session")
 def generated(tmp_path_factory):
-    """FMUs the packager generates for the rotors of tests/data (what scripts/build-fmu ROTOR.toml
+    """FMUs the packager generates for the rotors of GENERATED (what scripts/build-fmu ROTOR.toml
     makes), by name; each name's scenarios of generated.py run against it: generated[name](scenario, ...)."""
     packager = REPOSITORY / "target" / "release" / "package-fmu"
     if not packager.exists():
         pytest.fail(f"{packager} does not exist: build it with scripts/build-fmu")
     directory = tmp_path_factory.mktemp("generated")
     runners = {}
-    for name in ["single_stator", "dual_two_rubs"]:
-        rotor = REPOSITORY / "tests" / "data" / f"{name}.toml"
+    for name, rotor in GENERATED.items():
         made = subprocess.run(
             [str(packager), "--rotor", str(rotor), str(directory / f"{name}.fmu")], capture_output=True, text=True
         )

@@ -1,6 +1,7 @@
 """FMUs generated for other rotors than the default (tests/data/single_stator.toml: one rotor, a
 rotor-stator seal on a flexible casing ring; tests/data/dual_two_rubs.toml: an inter-shaft bearing and
-two rub sections) through fmpy and libcosimpy: their model descriptions are the rotor's and valid,
+two rub sections; the examples rotors/engine.toml and rotors/single_seal.toml) through fmpy and
+libcosimpy: their model descriptions are the rotor's and valid,
 they ship the rotor file, their outputs are readable and physical, their parameters settable, both
 masters agree, and a rotor file of another layout is refused with the difference in the log."""
 
@@ -8,7 +9,7 @@ import math
 
 import numpy as np
 
-from conftest import REPOSITORY
+from conftest import GENERATED, REPOSITORY
 
 RPM = 2.0 * math.pi / 60.0
 
@@ -18,9 +19,7 @@ def test_a_generated_fmu_validates_and_ships_its_rotor_file(generated):
         assert run("validate").value == [], name
         contents = run("contents").value
         assert contents["rotor_file"] == f"{name}.toml"
-        assert contents["resources"] == {
-            f"resources/{name}.toml": (REPOSITORY / "tests" / "data" / f"{name}.toml").read_text()
-        }
+        assert contents["resources"] == {f"resources/{name}.toml": GENERATED[name].read_text()}
     names = generated["single_stator"]("contents").value["names"]
     for expected in ["seal_normal_force", "seal_lpr_torque", "seal_casing_x", "unbalance_fan", "clearance", "front_force_x", "rear-pedestal_force_y"]:
         assert expected in names
@@ -98,3 +97,31 @@ def test_a_rotor_file_of_another_layout_is_refused_and_the_log_says_why(generate
     cosim = generated["dual_two_rubs"]("libcosim_run", 0.01, 1e-3, {"rotor_file": single}, ["rub1_normal_force"], clean=False)
     assert cosim.returncode != 0 and cosim.value is None
     assert "fmi2ExitInitializationMode: rotor file" in cosim.stderr and "does not fit this FMU's variables" in cosim.stderr
+
+
+def test_the_example_engine_runs_through_fmpy_and_libcosimpy(generated):
+    # rotors/engine.toml at its default 5600 rpm: the seal between the spools and the HP turbine tips
+    # against their casing, the fan bearing's squeeze-film damper, the rear frame's pedestal.
+    run = generated["engine"]
+    reals = [
+        "fan_x", "hpt_x", "seal_normal_force", "tip_normal_force", "tip_casing_x", "fan_bearing_force_x",
+        "fan_bearing-damper_force_x", "fan_bearing-damper_force_y", "lpt_bearing-pedestal_force_y",
+        "inter_shaft_force_x", "hpr_angle",
+    ]
+    stop, step = 0.1, 1e-3
+    fmpy = run("fmpy_run", stop, step, {}, reals + ["seal_state", "tip_state"]).value
+    for name in reals:
+        assert np.all(np.isfinite(fmpy[name])), name
+    for name in ["fan_bearing-damper_force_x", "lpt_bearing-pedestal_force_y", "inter_shaft_force_x"]:
+        assert max(np.abs(fmpy[name])) > 1.0, f"{name} carries load"
+    cosim = run("libcosim_run", stop, step, {}, reals).value
+    compare_masters(fmpy, cosim, reals)
+
+
+def test_the_example_single_seal_rotor_sets_and_reads_its_parameters(generated):
+    run = generated["single_seal"]
+    start = {"clearance": 1e-4, "coating_modulus": 8e9, "unbalance_turbine": 3e-4}
+    outputs = ["clearance", "coating_modulus", "unbalance_turbine", "seal_normal_force", "front_force_x", "turbine_x"]
+    fmpy = run("fmpy_run", 0.05, 1e-3, start, outputs).value
+    assert [fmpy[name][-1] for name in start] == list(start.values())
+    assert max(np.abs(fmpy["front_force_x"])) > 1.0 and max(np.abs(fmpy["turbine_x"])) > 1e-7
