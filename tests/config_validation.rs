@@ -282,3 +282,14 @@ fn a_disk_can_be_named_on_either_rotor() {
         .to_string();
     assert!(message.contains("neither rotor has a disk named \"D9\""), "{message}");
 }
+
+#[test]
+fn names_that_would_break_outputs_are_refused() {
+    // A name becomes a CSV column, a file name (rub_map_<name>.svg) and an FMU variable.
+    assert_rejected(&edited("name = \"D4\"", "name = \"D4,x\""), "lpr.disks[1].name", "letters, digits");
+    assert_rejected(
+        &edited("[[rub]]\n", "[[rub]]\nname = \"../escaped\"\n"),
+        "rub[0].name",
+        "letters, digits",
+    );
+}

@@ -252,35 +252,9 @@ fn counter_rotating_rotors_on_an_inter_shaft_bearing_have_the_gyroscopic_eigenva
     )
     .unwrap();
     let model = Model::new(&config).unwrap();
-    let n = model.dof_count();
     let w = rpm_to_rad_s(6000.0);
     let spin = [w, config.speed_ratio() * w];
-    // With M = L Lᵀ and q = L⁻ᵀ y: ÿ + G̃ ẏ + K̃ y = 0, K̃ = L⁻¹ K L⁻ᵀ, G̃ = L⁻¹ G L⁻ᵀ (scaled so that
-    // the first-order matrix is nearly normal, where a general eigensolver is accurate).
-    use faer::Side;
-    use faer::linalg::triangular_solve::solve_lower_triangular_in_place;
-    let mass = model.mass.to_dense();
-    let llt = mass.llt(Side::Lower).unwrap();
-    let scaled = |matrix: Mat<f64>| {
-        let mut half = matrix;
-        solve_lower_triangular_in_place(llt.L(), half.as_mut(), faer::Par::Seq);
-        let mut both = half.transpose().to_owned();
-        solve_lower_triangular_in_place(llt.L(), both.as_mut(), faer::Par::Seq);
-        both.transpose().to_owned()
-    };
-    let gyroscopic = Mat::from_fn(n, n, |i, j| {
-        spin[0] * model.gyroscopic_lpr[(i, j)] + spin[1] * model.gyroscopic_hpr[(i, j)]
-    });
-    let (stiffness, gyroscopic) = (scaled(model.stiffness.to_dense()), scaled(gyroscopic));
-    let a = Mat::<f64>::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
-        (true, true) => 0.0,
-        (true, false) => f64::from(u8::from(j - n == i)),
-        (false, true) => -stiffness[(i - n, j)],
-        (false, false) => -gyroscopic[(i - n, j - n)],
-    });
-    let mut direct: Vec<f64> =
-        a.eigenvalues().unwrap().iter().map(|l| l.im / TAU).filter(|&f| f > 1.0 && f < 400.0).collect();
-    direct.sort_by(f64::total_cmp);
+    let direct = direct_frequencies_hz(&model, spin);
     let problem = ModalProblem::new(&model, &ModalOptions::without_rub(false)).unwrap();
     let ours: Vec<f64> =
         problem.frequencies_hz(w).unwrap().into_iter().filter(|&f| f > 1.0 && f < 400.0).collect();
@@ -372,4 +346,119 @@ fn an_inter_shaft_bearing_with_a_vanishing_clearance_is_the_linear_bearing() {
         orbits[0],
         orbits[1]
     );
+}
+
+/// The undamped frequencies below 400 Hz (above 1 Hz) of M q̈ + (Ω_L G_L + Ω_H G_H) q̇ + K(Ω) q = 0,
+/// solved directly from the model's matrices as a first-order problem with a general eigensolver.
+fn direct_frequencies_hz(model: &Model, spin: [f64; 2]) -> Vec<f64> {
+    let n = model.dof_count();
+    // With M = L Lᵀ and q = L⁻ᵀ y: ÿ + G̃ ẏ + K̃ y = 0, K̃ = L⁻¹ K L⁻ᵀ, G̃ = L⁻¹ G L⁻ᵀ (scaled so that
+    // the first-order matrix is nearly normal, where a general eigensolver is accurate).
+    use faer::Side;
+    use faer::linalg::triangular_solve::solve_lower_triangular_in_place;
+    let mass = model.mass.to_dense();
+    let llt = mass.llt(Side::Lower).unwrap();
+    let scaled = |matrix: Mat<f64>| {
+        let mut half = matrix;
+        solve_lower_triangular_in_place(llt.L(), half.as_mut(), faer::Par::Seq);
+        let mut both = half.transpose().to_owned();
+        solve_lower_triangular_in_place(llt.L(), both.as_mut(), faer::Par::Seq);
+        both.transpose().to_owned()
+    };
+    let gyroscopic = Mat::from_fn(n, n, |i, j| {
+        spin[0] * model.gyroscopic_lpr[(i, j)] + spin[1] * model.gyroscopic_hpr[(i, j)]
+    });
+    let (stiffness, gyroscopic) = (scaled(model.stiffness_at(spin).to_dense()), scaled(gyroscopic));
+    let a = Mat::<f64>::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
+        (true, true) => 0.0,
+        (true, false) => f64::from(u8::from(j - n == i)),
+        (false, true) => -stiffness[(i - n, j)],
+        (false, false) => -gyroscopic[(i - n, j - n)],
+    });
+    let mut direct: Vec<f64> =
+        a.eigenvalues().unwrap().iter().map(|l| l.im / TAU).filter(|&f| f > 1.0 && f < 400.0).collect();
+    direct.sort_by(f64::total_cmp);
+    direct
+}
+
+#[test]
+fn the_modal_basis_holds_for_any_cross_coupling_and_extrapolated_table() {
+    // A cross-coupling that is not skew (kxy = 3e7, kyx = 0: the symmetric part of K is indefinite),
+    // and a stiffness tabulated from 1000 rpm up whose extrapolation to rest is negative: the modal
+    // analysis builds its basis on the direct stiffnesses and adds the rest, against the direct
+    // solution at 0, 600 and 6000 rpm.
+    let data = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/topology");
+    let cross = RotorConfig::from_file(&data.join("cross_coupled.toml"))
+        .unwrap()
+        .with_overrides(&["lpr.bearings[0].stiffness_xy_n_m=3e7", "lpr.bearings[0].stiffness_yx_n_m=0.0"])
+        .unwrap();
+    let table = RotorConfig::from_file(&data.join("speed_dependent.toml"))
+        .unwrap()
+        .with_overrides(&[
+            "lpr.bearings[0].speeds_rpm=[1000.0, 2500.0, 5000.0, 7500.0, 10000.0]",
+            "lpr.bearings[0].stiffness_xx_n_m=[1e6, 7e6, 1.2e7, 1.6e7, 2e7]",
+            "lpr.bearings[0].stiffness_yy_n_m=[1e6, 7e6, 1.2e7, 1.6e7, 2e7]",
+        ])
+        .unwrap();
+    for config in [cross, table] {
+        let model = Model::new(&config).unwrap();
+        let problem = ModalProblem::new(&model, &ModalOptions::without_rub(false)).unwrap();
+        for rpm in [0.0, 600.0, 6000.0] {
+            let w = rpm_to_rad_s(rpm);
+            let direct = direct_frequencies_hz(&model, [w, config.speed_ratio() * w]);
+            let ours: Vec<f64> =
+                problem.frequencies_hz(w).unwrap().into_iter().filter(|&f| f > 1.0 && f < 400.0).collect();
+            assert_eq!(ours.len(), direct.len(), "{} at {rpm} rpm: {ours:?}\n{direct:?}", config.title);
+            for (a, b) in ours.iter().zip(&direct) {
+                assert!((a / b - 1.0).abs() < 5e-6, "{} at {rpm} rpm: {a} Hz vs {b} Hz", config.title);
+            }
+        }
+    }
+}
+
+/// The balanced Jeffcott rotor (`jeffcott` without its unbalance) at Ω = 300 rad/s, started in
+/// contact on a circular backward whirl of radius `radius_m` at `whirl_rad_s`; its node's radius and
+/// whirl speed after `duration_s`.
+fn balanced_whirl(friction: f64, radius_m: f64, whirl_rad_s: f64, duration_s: f64) -> (f64, f64) {
+    let mut config = jeffcott(friction);
+    for disk in &mut config.lpr.disks {
+        disk.unbalance_kg_m = 0.0;
+    }
+    let model = Model::new(&config).unwrap();
+    let speeds = [300.0, 0.0];
+    let mut newmark = Newmark::new(&model, NewmarkSettings::from(&config.integrator)).unwrap();
+    let mut state = newmark.state_at_rest(0.0, speeds).unwrap();
+    let dofs = |node: usize| [Dof::X, Dof::Y].map(|dof| model.free_dof(node, dof).unwrap());
+    for rub in &model.rubs {
+        let [x, y] = dofs(rub.inner_node);
+        state.q[x] = radius_m;
+        state.v[y] = whirl_rad_s * radius_m;
+    }
+    newmark.initialize(&mut state).unwrap();
+    run(&mut newmark, &mut state, speeds, 1024, duration_s);
+    let [x, y] = dofs(model.rubs[0].inner_node);
+    let r = state.q[x].hypot(state.q[y]);
+    (r, (state.q[x] * state.v[y] - state.q[y] * state.v[x]) / (r * r))
+}
+
+#[test]
+fn dry_friction_backward_whirl_sets_in_past_the_slipping_branch_and_rolls() {
+    // topology.md's note, μ = 0.3: the slipping backward whirl |ω_b| = ω_n [ζ/μ + √(1 + (ζ/μ)²)],
+    // r_b = k_c δ / (k + k_c − m ω_b²), is a saddle: started just inside it the rotor leaves the
+    // casing, just outside it the whirl grows into rolling (v_slip = 0) at ω = −R_r Ω / r with
+    // r = [k_c δ + √((k_c δ)² + 4 (k + k_c) m (R_r Ω)²)] / [2 (k + k_c)].
+    let (m, k, kc, delta, zeta, mu): (f64, f64, f64, f64, f64, f64) = (10.0, 1.0e6, 2.0e7, 1.0e-4, 0.05, 0.3);
+    let omega_n = (k / m).sqrt();
+    let whirl = -omega_n * (zeta / mu + (1.0 + (zeta / mu) * (zeta / mu)).sqrt());
+    let r_b = kc * delta / (k + kc - m * whirl * whirl);
+    // The contact radius is the shaft's, 25 mm.
+    let rolling_speed: f64 = 0.025 * 300.0;
+    let r_rolling = (kc * delta + ((kc * delta).powi(2) + 4.0 * (k + kc) * m * rolling_speed.powi(2)).sqrt())
+        / (2.0 * (k + kc));
+    let (r, w) = balanced_whirl(mu, 1.001 * r_b, whirl, 1.0);
+    assert!((r / r_rolling - 1.0).abs() < 0.01, "rolling radius {r:e} m, closed form {r_rolling:e} m");
+    let expected = -rolling_speed / r_rolling;
+    assert!((w / expected - 1.0).abs() < 0.01, "rolling whirl {w} rad/s, closed form {expected} rad/s");
+    let (r, _) = balanced_whirl(mu, 0.999 * r_b, whirl, 0.2);
+    assert!(r < delta, "started inside the saddle the rotor leaves the casing: r = {r:e} m");
 }

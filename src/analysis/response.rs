@@ -89,8 +89,11 @@ pub fn watches_by_name(model: &Model, names: &[&str]) -> Result<Vec<Watch>, Stri
         .iter()
         .map(|name| {
             let name = name.trim();
+            // An exact label first (a disk `hp` beside a disk `hp_turbine`), then a rub node by its
+            // section and body (`rub_lpr` for `rub_lpr_L15`).
+            let exact = defaults.iter().find(|w| w.label == name);
             if let Some(w) =
-                defaults.iter().find(|w| w.label == name || w.label.starts_with(&format!("{name}_")))
+                exact.or_else(|| defaults.iter().find(|w| w.label.starts_with(&format!("{name}_"))))
             {
                 return Ok(w.clone());
             }

@@ -369,8 +369,35 @@ fn check_inter_shaft_bearings(c: &mut Checker, config: &RotorConfig, meshes_vali
     }
 }
 
-/// Bearings (to ground, and inter-shaft) and rub sections have unique names: they name outputs.
+/// A name given to a disk, bearing or rub section: it becomes part of CSV columns, file names, FMU
+/// variables and dotted keys (`disks[<name>]`), so letters, digits, `_` and `-` only.
+fn check_name(c: &mut Checker, path: String, name: &str) {
+    if !name.chars().all(|ch| ch.is_ascii_alphanumeric() || ch == '_' || ch == '-') {
+        c.fail(
+            format!("{path}.name"),
+            format!("\"{name}\" may hold letters, digits, '_' and '-' only (it names outputs and files)"),
+        );
+    }
+}
+
+/// Names are of the allowed characters, and bearings (to ground, and inter-shaft) and rub sections
+/// have unique ones: they name outputs.
 fn check_unique_names(c: &mut Checker, config: &RotorConfig) {
+    for rotor in config.rotors() {
+        let shaft = config.shaft(rotor).expect("present");
+        for (i, disk) in shaft.disks.iter().enumerate() {
+            check_name(c, format!("{}.disks[{i}]", rotor.key()), &disk.name);
+        }
+        for (i, bearing) in shaft.bearings.iter().enumerate() {
+            check_name(c, format!("{}.bearings[{i}]", rotor.key()), &bearing.name);
+        }
+    }
+    for (i, bearing) in config.inter_shaft_bearings.iter().enumerate() {
+        check_name(c, format!("inter_shaft_bearings[{i}]"), &bearing.name);
+    }
+    for (i, rub) in config.rub.iter().enumerate() {
+        check_name(c, format!("rub[{i}]"), &rub.name);
+    }
     let mut bearings: BTreeMap<String, String> = BTreeMap::new();
     let mut claim = |c: &mut Checker, name: String, path: String| {
         if let Some(other) = bearings.insert(name.clone(), path.clone()) {

@@ -39,6 +39,9 @@ struct Global {
     mass: SparseBuilder,
     /// Supports and torsional drive springs.
     support_stiffness: SparseBuilder,
+    /// The supports as the modal basis takes them (see [`Model::modal_basis_stiffness`]), and the
+    /// drive springs.
+    basis_support_stiffness: SparseBuilder,
     shaft_stiffness: SparseBuilder,
     /// Supports and drive dampers.
     support_damping: SparseBuilder,
@@ -311,6 +314,7 @@ pub(super) fn assemble(config: &RotorConfig, rotors: &[RotorId]) -> Result<Model
     let mut global = Global {
         mass: SparseBuilder::new(free_count),
         support_stiffness: SparseBuilder::new(free_count),
+        basis_support_stiffness: SparseBuilder::new(free_count),
         shaft_stiffness: SparseBuilder::new(free_count),
         support_damping: SparseBuilder::new(free_count),
         gyroscopic: [SparseBuilder::new(free_count), SparseBuilder::new(free_count)],
@@ -326,6 +330,39 @@ pub(super) fn assemble(config: &RotorConfig, rotors: &[RotorId]) -> Result<Model
     // ([`Model::stiffness_at`]).
     let mut place_support =
         |global: &mut Global, name: String, a: usize, b: Option<usize>, coefficients: SupportCoefficients| {
+            // The modal basis takes every support's direct stiffnesses, |kxx| and |kyy| (a speed-
+            // dependent one's at its first tabulated speed): positive semi-definite, whatever the
+            // cross-coupling or the sign of an extrapolated coefficient.
+            let mut direct = |k: &nalgebra::Matrix2<f64>| {
+                let bearing = LinearBearing {
+                    stiffness_n_m: Matrix2::new(k[(0, 0)].abs(), 0.0, 0.0, k[(1, 1)].abs()),
+                    damping_n_s_m: Matrix2::zeros(),
+                };
+                match b {
+                    None => scatter(
+                        &dofs,
+                        &mut global.basis_support_stiffness,
+                        &[a],
+                        &bearing.grounded_stiffness_matrix(),
+                    ),
+                    Some(b) => scatter(
+                        &dofs,
+                        &mut global.basis_support_stiffness,
+                        &[a, b],
+                        &bearing.linked_stiffness_matrix(),
+                    ),
+                }
+            };
+            match &coefficients {
+                SupportCoefficients::Constant(bearing) | SupportCoefficients::Deadband { bearing, .. } => {
+                    direct(&bearing.stiffness_n_m)
+                }
+                SupportCoefficients::SpeedDependent { table, .. } => {
+                    // The first speed of the bearing's table (a constant coefficient's is 0).
+                    let first = table.stiffness_n_m.iter().map(|t| t.speeds_rad_s()[0]).fold(0.0, f64::max);
+                    direct(&table.at(first).stiffness_n_m)
+                }
+            }
             if let SupportCoefficients::Constant(bearing) = &coefficients {
                 let (stiffness, damping) = (&mut global.support_stiffness, &mut global.support_damping);
                 match b {
@@ -414,6 +451,12 @@ pub(super) fn assemble(config: &RotorConfig, rotors: &[RotorId]) -> Result<Model
         }
 
         scatter(&dofs, &mut global.support_stiffness, &[info.drive_node], &info.drive.stiffness_matrix());
+        scatter(
+            &dofs,
+            &mut global.basis_support_stiffness,
+            &[info.drive_node],
+            &info.drive.stiffness_matrix(),
+        );
         scatter(&dofs, &mut global.support_damping, &[info.drive_node], &info.drive.damping_matrix());
     }
 
@@ -497,6 +540,9 @@ pub(super) fn assemble(config: &RotorConfig, rotors: &[RotorId]) -> Result<Model
     }
     let damping = SparseMatrix::linear_combination(&terms);
     let stiffness = SparseMatrix::linear_combination(&[(1.0, &support_stiffness), (1.0, &shaft_stiffness)]);
+    let basis_support_stiffness = global.basis_support_stiffness.build();
+    let modal_basis_stiffness =
+        SparseMatrix::linear_combination(&[(1.0, &basis_support_stiffness), (1.0, &shaft_stiffness)]);
 
     let [gyroscopic_lpr, gyroscopic_hpr] = global.gyroscopic.map(SparseBuilder::build);
     Ok(Model {
@@ -504,6 +550,7 @@ pub(super) fn assemble(config: &RotorConfig, rotors: &[RotorId]) -> Result<Model
         speed_ratio: config.speed_ratio(),
         mass,
         stiffness,
+        modal_basis_stiffness,
         damping,
         gyroscopic_lpr,
         gyroscopic_hpr,

@@ -226,7 +226,9 @@ impl RubSite {
     /// The rub treated as a linear spring (docs/physics.md section 5.5): the contact law's tangent
     /// stiffness at the configured penetration, N/m.
     pub fn modal_spring_n_m(&self) -> f64 {
-        self.law.contact.tangent_stiffness_n_m(self.modal_penetration_m)
+        // At zero penetration, the limit from the contact side: k for a linear law (0 for Liu's and a
+        // Hertzian one, whose stiffness starts at 0).
+        self.law.contact.tangent_stiffness_n_m(self.modal_penetration_m.max(f64::MIN_POSITIVE))
     }
 }
 
@@ -242,6 +244,11 @@ pub struct Model {
     pub dofs: DofMap,
     pub mass: SparseMatrix,
     pub stiffness: SparseMatrix,
+    /// A symmetric positive semi-definite stiffness for the modal basis: the shafts, the drive
+    /// springs and every support's direct stiffnesses |kxx|, |kyy| (a speed-dependent one's at its first
+    /// tabulated speed). The modal analysis adds the difference to K at each speed as a correction
+    /// (exact: the basis is complete); for diagonal constant supports it is K itself.
+    pub modal_basis_stiffness: SparseMatrix,
     /// Bearings, drive dampers and Rayleigh damping.
     pub damping: SparseMatrix,
     /// Gyroscopic matrix of the LPR, multiplied by Ω_L.

@@ -309,7 +309,7 @@ pub struct ModalProblem<'a> {
     /// Tᵀ C T, or `None` when undamped.
     damping: Option<Mat<f64>>,
     /// Tᵀ (K − K_s) T, where K_s is the symmetric stiffness the basis was built from (so that
-    /// Tᵀ K_s T = W²): the skew part of a cross-coupled K; `None` when K is symmetric.
+    /// Tᵀ K_s T = W²): the supports' cross-coupling; `None` when K is K_s.
     stiffness_correction: Option<Mat<f64>>,
     /// With speed-dependent supports: K_s, and the rub springs, to project K(Ω) and C(Ω) at each speed.
     speed_dependent: Option<SpeedDependence>,
@@ -321,7 +321,7 @@ pub struct ModalProblem<'a> {
 
 /// What a model with speed-dependent supports needs at each speed.
 struct SpeedDependence {
-    /// K_s: the symmetric stiffness the basis was built from.
+    /// K_s: the symmetric, positive semi-definite stiffness the basis was built from.
     basis_stiffness: SparseMatrix,
     /// The rub springs of the options (zero without).
     rub_springs: SparseMatrix,
@@ -356,23 +356,6 @@ fn project_sparse(basis: &Mat<f64>, matrix: &SparseMatrix) -> Mat<f64> {
     product
 }
 
-/// (A + Aᵀ)/2.
-fn symmetric_part(matrix: &SparseMatrix) -> SparseMatrix {
-    let transpose = {
-        let mut entries = crate::model::sparse::SparseBuilder::new(matrix.size());
-        for (i, j, v) in matrix.iter() {
-            entries.add(j, i, v);
-        }
-        entries.build()
-    };
-    SparseMatrix::linear_combination(&[(0.5, matrix), (0.5, &transpose)])
-}
-
-/// Whether A = Aᵀ exactly.
-fn is_symmetric(matrix: &SparseMatrix) -> bool {
-    matrix.iter().all(|(i, j, v)| matrix.get(j, i) == v)
-}
-
 /// Whirl indices closer to zero than this count as planar.
 const PLANAR_WHIRL_INDEX: f64 = 0.05;
 /// A rotor whose share of a mode's energy is below this has no whirl in it.
@@ -390,13 +373,15 @@ impl<'a> ModalProblem<'a> {
         } else {
             SparseMatrix::zeros(model.dof_count())
         };
-        // The basis comes from a symmetric K: K itself, or (at rest, for speed-dependent supports) its
-        // symmetric part; the rest enters the state matrix as a correction (exact: the basis is
-        // complete).
+        // The basis comes from a symmetric, positive semi-definite K_s (the model's modal basis
+        // stiffness and the rub springs); what K has besides, at rest or at each speed, enters the
+        // state matrix as a correction (exact: the basis is complete).
         let at_rest = model.stiffness_at([0.0; 2]);
         let stiffness = SparseMatrix::linear_combination(&[(1.0, &at_rest), (1.0, &rub_springs)]);
-        let symmetric = is_symmetric(&stiffness);
-        let basis_stiffness = if symmetric { stiffness.clone() } else { symmetric_part(&stiffness) };
+        let basis_stiffness =
+            SparseMatrix::linear_combination(&[(1.0, &model.modal_basis_stiffness), (1.0, &rub_springs)]);
+        let skew = SparseMatrix::linear_combination(&[(1.0, &stiffness), (-1.0, &basis_stiffness)]);
+        let symmetric = skew.iter().all(|(_, _, v)| v == 0.0);
         let dense_stiffness = basis_stiffness.to_dense();
         let mass = model.mass.to_dense();
         mass.llt(Side::Lower).map_err(|_| ModalError::MassNotPositiveDefinite)?;
@@ -405,7 +390,6 @@ impl<'a> ModalProblem<'a> {
         drop((mass, dense_stiffness));
 
         let project = |matrix: &SparseMatrix| -> Mat<f64> { basis.transpose() * matrix.to_dense() * &basis };
-        let skew = SparseMatrix::linear_combination(&[(1.0, &stiffness), (-1.0, &basis_stiffness)]);
         let speed_dependent = model.has_speed_dependent_supports();
         Ok(ModalProblem {
             model,

@@ -5,7 +5,7 @@ use super::progress::Progress;
 use super::{Start, StudyArgs, SweepArgs, SweepOptions, checks, load};
 use rubsim::Error;
 use rubsim::analysis::sweep::{SweepResult, SweepSettings, SweepStart, sweep};
-use rubsim::config::RotorConfig;
+use rubsim::config::{NormalLaw, RotorConfig};
 use rubsim::model::Model;
 use rubsim::report::sweep::{
     bifurcation_svg, poincare_table, rub_map_svg, study_svg, summary_table, waterfall_svg, waterfall_table,
@@ -225,12 +225,20 @@ pub fn run_study(args: &StudyArgs) -> Result<(), Error> {
     let settings = settings(&args.sweep, args.friction.len() * args.coating_modulus_pa.len())?;
     let base = load(&args.common)?;
     let mut cases: Vec<(String, String, RotorConfig)> = Vec::new();
+    // μ on every rub section, the coating modulus on every section of Liu's law (the others have none).
+    let liu: Vec<usize> = (0..base.rub.len()).filter(|&i| base.rub[i].normal_law == NormalLaw::Liu).collect();
+    if liu.is_empty() {
+        return Err(Error::Usage(
+            "study: the rotor has no rub section of Liu's law, whose friction and coating modulus a study varies"
+                .into(),
+        ));
+    }
     for &friction in &args.friction {
         for &modulus in &args.coating_modulus_pa {
-            let rotor = base.with_overrides(&[
-                &format!("rub.friction_coefficient={friction}"),
-                &format!("rub.coating_youngs_modulus_pa={modulus:e}"),
-            ])?;
+            let mut overrides: Vec<String> =
+                (0..base.rub.len()).map(|i| format!("rub[{i}].friction_coefficient={friction}")).collect();
+            overrides.extend(liu.iter().map(|i| format!("rub[{i}].coating_youngs_modulus_pa={modulus:e}")));
+            let rotor = base.with_overrides(&overrides.iter().map(String::as_str).collect::<Vec<_>>())?;
             let name = format!("mu{friction}_E{modulus:e}");
             cases.push((name, format!("μ = {friction}, coating E = {modulus:.3e} Pa"), rotor));
         }
