@@ -118,10 +118,13 @@ def test_the_example_engine_runs_through_fmpy_and_libcosimpy(generated):
     compare_masters(fmpy, cosim, reals)
 
 
-def test_the_example_single_seal_rotor_sets_and_reads_its_parameters(generated):
+def test_the_example_single_seal_rotor_sets_and_reads_its_parameters_through_fmpy_and_libcosimpy(generated):
     run = generated["single_seal"]
     start = {"clearance": 1e-4, "coating_modulus": 8e9, "unbalance_turbine": 3e-4}
     outputs = ["clearance", "coating_modulus", "unbalance_turbine", "seal_normal_force", "front_force_x", "turbine_x"]
     fmpy = run("fmpy_run", 0.05, 1e-3, start, outputs).value
     assert [fmpy[name][-1] for name in start] == list(start.values())
     assert max(np.abs(fmpy["front_force_x"])) > 1.0 and max(np.abs(fmpy["turbine_x"])) > 1e-7
+    reals = ["seal_normal_force", "front_force_x", "turbine_x"]
+    cosim = run("libcosim_run", 0.05, 1e-3, start, reals).value
+    compare_masters(fmpy, cosim, reals)
