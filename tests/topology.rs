@@ -462,3 +462,40 @@ fn dry_friction_backward_whirl_sets_in_past_the_slipping_branch_and_rolls() {
     let (r, _) = balanced_whirl(mu, 0.999 * r_b, whirl, 0.2);
     assert!(r < delta, "started inside the saddle the rotor leaves the casing: r = {r:e} m");
 }
+
+#[test]
+fn a_time_history_records_every_bearing_load() {
+    // The default rotor with B1 undamped: its load is −k x at its node, L1, to rounding.
+    let config =
+        RotorConfig::default_rotor().with_overrides(&["lpr.bearings[B1].damping_xx_n_s_m=0.0"]).unwrap();
+    let model = Model::new(&config).unwrap();
+    let mut newmark = Newmark::new(&model, NewmarkSettings::from(&config.integrator)).unwrap();
+    let w = rpm_to_rad_s(5600.0);
+    let profile = rubsim::analysis::response::SpeedProfile::constant([w, config.speed_ratio() * w]);
+    let mut state = newmark.state_at_rest(0.0, profile.at(0.0)).unwrap();
+    let watches = rubsim::analysis::response::watches_by_name(&model, &["L1"]).unwrap();
+    let recording = rubsim::analysis::response::Recording { watches, from_s: 0.0, every: 1 };
+    let dt = TAU / w / 512.0;
+    let history = rubsim::analysis::response::simulate(
+        &model,
+        &mut newmark,
+        &mut state,
+        &profile,
+        dt,
+        0.05,
+        &recording,
+        |_| {},
+    )
+    .unwrap();
+    let names: Vec<&str> = history.supports.iter().map(|s| s.name.as_str()).collect();
+    assert_eq!(names, ["B1", "B4", "B2", "B3"]);
+    let b1 = &history.supports[0];
+    let x = &history.nodes[0].x_m;
+    assert_eq!(b1.force_x_n.len(), x.len());
+    assert!(x.iter().any(|x| x.abs() > 1e-7));
+    for (f, x) in b1.force_x_n.iter().zip(x) {
+        assert!((f + 1e7 * x).abs() <= 1e-9 * (1e7 * x).abs() + 1e-12, "{f} N at x = {x} m");
+    }
+    let columns: Vec<String> = history.channels().into_iter().map(|(name, _)| name).collect();
+    assert!(columns.contains(&"B3_force_y_n".to_string()), "{columns:?}");
+}

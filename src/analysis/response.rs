@@ -138,6 +138,36 @@ pub struct RubHistory {
     pub in_contact: Vec<bool>,
 }
 
+/// The force of one support (a bearing, pedestal, inter-shaft bearing, casing ring or squeeze-film
+/// damper) on its first node over time, N.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct SupportHistory {
+    pub name: String,
+    pub force_x_n: Vec<f64>,
+    pub force_y_n: Vec<f64>,
+}
+
+/// The force every support of `model` exerts on its first node at `state`, N: the linear supports in
+/// model order, then the squeeze-film dampers (their film force on the journal).
+pub fn support_forces(model: &Model, coordinates: &Coordinates, state: &State) -> Vec<[f64; 2]> {
+    let relative = |(a, b): (usize, Option<usize>), values: &[f64]| {
+        let at = |node: usize| [Dof::X, Dof::Y].map(|dof| dof_value(model, coordinates, values, node, dof));
+        let (a, b) = (at(a), b.map_or([0.0; 2], at));
+        [a[0] - b[0], a[1] - b[1]]
+    };
+    let speeds = state.rotors.speed_rad_s;
+    let linear = model
+        .supports
+        .iter()
+        .map(|s| s.force_n(relative(s.nodes, &state.q), relative(s.nodes, &state.v), speeds));
+    // Every accepted state has its journals off their housings (a step reaching one fails).
+    let films = model.dampers.iter().map(|damper| {
+        let (d, rate) = (relative(damper.nodes, &state.q), relative(damper.nodes, &state.v));
+        damper.damper.evaluate(d, rate).map_or([f64::NAN; 2], |film| film.force_n)
+    });
+    linear.chain(films).collect()
+}
+
 /// One Poincaré sample: every watched node's (x, y, θz) and rates when Θ_L crossed a multiple of 2π.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PoincareSample {
@@ -157,6 +187,8 @@ pub struct TimeHistory {
     pub nodes: Vec<NodeHistory>,
     /// Per rub section of the model, in its order.
     pub rubs: Vec<RubHistory>,
+    /// Per support of the model ([`support_forces`]' order).
+    pub supports: Vec<SupportHistory>,
     pub poincare: Vec<PoincareSample>,
     pub stats: RunStats,
 }
@@ -288,6 +320,13 @@ pub fn simulate(
                 ..Default::default()
             })
             .collect(),
+        supports: model
+            .supports
+            .iter()
+            .map(|s| s.name.clone())
+            .chain(model.dampers.iter().map(|d| d.name.clone()))
+            .map(|name| SupportHistory { name, ..Default::default() })
+            .collect(),
         ..Default::default()
     };
     let mut step = 0usize;
@@ -321,6 +360,12 @@ pub fn simulate(
             node.x_m.push(value(Dof::X));
             node.y_m.push(value(Dof::Y));
             node.theta_z_rad.push(value(Dof::ThetaZ));
+        }
+        let forces = support_forces(model, newmark.coordinates(), after);
+        assert_eq!(forces.len(), history.supports.len(), "one force per support");
+        for (h, [fx, fy]) in history.supports.iter_mut().zip(forces) {
+            h.force_x_n.push(fx);
+            h.force_y_n.push(fy);
         }
         let rubs = &newmark.forces().rubs;
         assert_eq!(rubs.len(), history.rubs.len(), "one response per rub section");
@@ -365,6 +410,10 @@ impl TimeHistory {
             columns.push((format!("{name}_radial_displacement_m"), r.radial_displacement_m.clone()));
             let contact = r.in_contact.iter().map(|&c| f64::from(u8::from(c))).collect();
             columns.push((format!("{name}_contact"), contact));
+        }
+        for s in &self.supports {
+            columns.push((format!("{}_force_x_n", s.name), s.force_x_n.clone()));
+            columns.push((format!("{}_force_y_n", s.name), s.force_y_n.clone()));
         }
         columns
     }

@@ -174,7 +174,7 @@ impl Runtime {
         match site.kind {
             SupportKind::Linear => {
                 let speeds = self.dynamics.state.rotors.speed_rad_s;
-                self.model.supports[site.index].bearing_at(speeds).force_n(d, rate)
+                self.model.supports[site.index].force_n(d, rate, speeds)
             }
             // Every state reached or restored has its journals off their housings (a step that
             // reaches one fails), so the film model holds here.

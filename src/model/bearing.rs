@@ -72,6 +72,26 @@ impl LinearBearing {
     }
 }
 
+/// A bearing behind a radial clearance δ, for the relative motion d = u_a − u_b, ḋ: nothing while
+/// r = |d| ≤ δ; beyond, with n = d/r, the force f_a = −K (d − δ n) − C ḋ and the slope
+/// ∂(d − δ n)/∂d = I − (δ/r)(I − n nᵀ) (the stiffness Jacobian is −K times it).
+pub fn deadband(
+    bearing: &LinearBearing,
+    clearance_m: f64,
+    displacement_m: [f64; 2],
+    velocity_m_s: [f64; 2],
+) -> Option<([f64; 2], Matrix2<f64>)> {
+    let d = nalgebra::Vector2::from(displacement_m);
+    let r = d.norm();
+    if r <= clearance_m {
+        return None;
+    }
+    let n = d / r;
+    let engaged = d - clearance_m * n;
+    let slope = Matrix2::identity() - (clearance_m / r) * (Matrix2::identity() - n * n.transpose());
+    Some((bearing.force_n([engaged.x, engaged.y], velocity_m_s), slope))
+}
+
 fn grounded(block: &Matrix2<f64>) -> Matrix5 {
     let mut m = Matrix5::zeros();
     m.fixed_view_mut::<2, 2>(0, 0).copy_from(block);

@@ -8,7 +8,7 @@
 //! S, which is all Newton's method needs (the integrator condenses the linear rest of the system onto
 //! S).
 
-use super::bearing::{BearingTable, LinearBearing};
+use super::bearing::{BearingTable, LinearBearing, deadband};
 use super::rub::{RubKinematics, RubLaw, RubResponse};
 use super::squeeze_film::SqueezeFilmDamper;
 use super::unbalance::{DiskMotion, Unbalance};
@@ -100,8 +100,7 @@ struct DamperElement {
     b: [Option<usize>; 2],
 }
 
-/// A bearing behind a radial clearance δ: with d = u_a − u_b, r = |d|, n = d/r, it carries
-/// f_a = −K (d − δ n) − C ḋ when r > δ and nothing otherwise. ∂(d − δ n)/∂d = I − (δ/r)(I − n nᵀ).
+/// A bearing behind a radial clearance ([`deadband`]).
 struct DeadbandElement {
     bearing: LinearBearing,
     clearance_m: f64,
@@ -424,17 +423,10 @@ impl NonlinearForces {
 
         for element in &self.deadbands {
             let relative = |x: &[f64], k: usize| value(x, element.a[k]) - value(x, element.b[k]);
-            let d = nalgebra::Vector2::new(relative(q, 0), relative(q, 1));
-            let d_rate = [relative(v, 0), relative(v, 1)];
-            let r = d.norm();
-            if r <= element.clearance_m {
+            let (d, d_rate) = ([relative(q, 0), relative(q, 1)], [relative(v, 0), relative(v, 1)]);
+            let Some(([fx, fy], slope)) = deadband(&element.bearing, element.clearance_m, d, d_rate) else {
                 continue;
-            }
-            let n = d / r;
-            let engaged = d - element.clearance_m * n;
-            let [fx, fy] = element.bearing.force_n([engaged.x, engaged.y], d_rate);
-            let slope = nalgebra::Matrix2::identity()
-                - (element.clearance_m / r) * (nalgebra::Matrix2::identity() - n * n.transpose());
+            };
             let (k, c) = (element.bearing.stiffness_n_m * slope, element.bearing.damping_n_s_m);
             let slots = [element.a, element.b].concat();
             let sign = |i: usize| if i < 2 { 1.0 } else { -1.0 };

@@ -150,6 +150,23 @@ pub enum SupportCoefficients {
 }
 
 impl SupportSite {
+    /// The force on its first node, N, for the relative motion d = u_a − u_b and ḋ of its nodes at
+    /// the rotors' signed speeds: −K d − C ḋ, or nothing within a deadband's clearance.
+    pub fn force_n(
+        &self,
+        displacement_m: [f64; 2],
+        velocity_m_s: [f64; 2],
+        speeds_rad_s: [f64; 2],
+    ) -> [f64; 2] {
+        match &self.coefficients {
+            SupportCoefficients::Deadband { bearing, clearance_m } => {
+                bearing::deadband(bearing, *clearance_m, displacement_m, velocity_m_s)
+                    .map_or([0.0; 2], |(f, _)| f)
+            }
+            _ => self.bearing_at(speeds_rad_s).force_n(displacement_m, velocity_m_s),
+        }
+    }
+
     /// The coefficients at the rotors' signed speeds (LPR, HPR), rad/s.
     pub fn bearing_at(&self, speeds_rad_s: [f64; 2]) -> bearing::LinearBearing {
         match &self.coefficients {
