@@ -7,7 +7,7 @@
 //! that node's direction of motion.
 
 use crate::config::RotorId;
-use crate::model::{Dof, Model};
+use crate::model::{Dof, Model, NodeKind};
 use crate::solve::modal::{ModalResult, Mode, ModeKind, Whirl};
 use faer::c64;
 
@@ -16,6 +16,8 @@ use faer::c64;
 pub struct NodeDeflection {
     pub label: String,
     pub rotor: RotorId,
+    /// A shaft node, or a pedestal or casing beside one (not part of the rotor's deflection line).
+    pub kind: NodeKind,
     pub z_m: f64,
     pub x: c64,
     pub y: c64,
@@ -94,6 +96,7 @@ fn describe(model: &Model, number: usize, mode: &Mode) -> ModeShape {
             NodeDeflection {
                 label: node.label(),
                 rotor: node.rotor,
+                kind: node.kind,
                 z_m: node.z_m,
                 x,
                 y,

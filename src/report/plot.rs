@@ -5,6 +5,7 @@ use crate::analysis::critical::excitation_frequency_hz;
 use crate::analysis::mode_shapes::ModeShape;
 use crate::analysis::study::CampbellCase;
 use crate::config::RotorId;
+use crate::model::NodeKind;
 use crate::solve::modal::{ModeKind, Whirl};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -274,7 +275,8 @@ fn draw_mode_panel(
     let scale = if largest > 0.0 { 1.0 / largest } else { 1.0 };
     for (rotor, color) in [(RotorId::Lpr, LPR_COLOR), (RotorId::Hpr, HPR_COLOR)] {
         let points: Vec<(f64, f64)> =
-            shape.nodes.iter().filter(|n| n.rotor == rotor).map(|n| (n.z_m, n.deflection * scale)).collect();
+            // The shaft's line: a pedestal's or a casing's node beside it is not on it.
+            shape.nodes.iter().filter(|n| n.rotor == rotor && n.kind == NodeKind::Shaft).map(|n| (n.z_m, n.deflection * scale)).collect();
         if points.is_empty() {
             continue;
         }
