@@ -1,9 +1,10 @@
 //! The nonlinear forces of the time response, gathered on the few DOFs they act on.
 //!
-//! Each rub section acts on x, y, θz of its two nodes (a casing ring has x and y only; the rigid
-//! casing none) and each unbalance on x, y, θz of its disk: a set S of at most 6 per rub section and 3
-//! per unbalanced disk free DOFs, less those a fixed drive removes (17 on the default rotor: D2 sits
-//! on the HPR's drive node, whose twist is fixed). [`NonlinearForces::evaluate`] gives the
+//! Each unbalance acts on x, y, θz of its disk, each rub section on x, y, θz of its two nodes (a
+//! casing ring has x and y only; the rigid casing none), and each support that is not a constant
+//! linear one (a speed-dependent bearing, an inter-shaft bearing with a clearance, a squeeze-film
+//! damper) on x, y of its nodes: a small set S of free DOFs, less those a fixed drive removes (17 on
+//! the default rotor: D2 sits on the HPR's drive node, whose twist is fixed). [`NonlinearForces::evaluate`] gives the
 //! forces on S and their derivatives with respect to the displacements, rates and accelerations of
 //! S, which is all Newton's method needs (the integrator condenses the linear rest of the system onto
 //! S).

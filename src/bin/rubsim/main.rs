@@ -167,7 +167,8 @@ struct SimulateArgs {
     #[arg(long, default_value_t = 8, allow_negative_numbers = true)]
     record_every: usize,
     /// Nodes recorded in response.csv and poincare.csv, comma separated: disk names (D1), node labels
-    /// (L10, H5) or rub_lpr / rub_hpr. Default: every disk and both rub nodes.
+    /// (L10, H5) or a rub node by its section and body (rub_lpr, rub_hpr). Default: every disk and
+    /// every rub section's nodes.
     #[arg(long, value_delimiter = ',')]
     watch: Vec<String>,
     /// The recorded node shown in the picture. Default: the LPR's rear-most disk (D4 on the default
