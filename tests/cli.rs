@@ -667,3 +667,20 @@ fn the_example_rotors_run_every_analysis() {
         let _ = std::fs::remove_dir_all(&out);
     }
 }
+
+#[test]
+fn speeds_beyond_a_bearing_table_are_warned_about() {
+    // tests/data/topology/speed_dependent.toml tabulates both bearings from 0 to 10000 rpm.
+    let config = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/topology/speed_dependent.toml");
+    let out = scratch_dir("extrapolation");
+    let stderr = |args: &[&str]| {
+        let run = rubsim().args(args).arg("--config").arg(&config).arg("--out").arg(&out).output().unwrap();
+        assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+        String::from_utf8_lossy(&run.stderr).to_string()
+    };
+    let beyond = stderr(&["modes", "--speed-rpm", "11500"]);
+    assert!(beyond.contains("bearing B1: the speeds run outside its table (0 to 10000 rpm)"), "{beyond}");
+    let inside = stderr(&["campbell", "--max-rpm", "10000", "--points", "5"]);
+    assert!(!inside.contains("outside its table"), "{inside}");
+    let _ = std::fs::remove_dir_all(&out);
+}

@@ -411,6 +411,34 @@ impl Model {
         std::borrow::Cow::Owned(SparseMatrix::linear_combination(&[(1.0, constant), (1.0, &entries.build())]))
     }
 
+    /// The speed-dependent bearings whose tables LPR speeds between `lpr_speeds_rad_s` (the HPR at the
+    /// speed ratio times them) leave, where the coefficients are extrapolated linearly with the end
+    /// slope: each one's name and its table's speed range, rad/s (ROSS warns of the same).
+    pub fn extrapolated_supports(&self, lpr_speeds_rad_s: (f64, f64)) -> Vec<(String, f64, f64)> {
+        self.supports
+            .iter()
+            .filter_map(|site| {
+                let SupportCoefficients::SpeedDependent { rotor, table } = &site.coefficients else {
+                    return None;
+                };
+                let speeds =
+                    [lpr_speeds_rad_s.0, lpr_speeds_rad_s.1].map(|w| self.rotor_speed_rad_s(*rotor, w));
+                let tables = table
+                    .stiffness_n_m
+                    .iter()
+                    .chain(&table.damping_n_s_m)
+                    .filter(|t| t.speeds_rad_s().len() > 1);
+                let (mut low, mut high, mut leaves) = (f64::INFINITY, 0.0f64, false);
+                for t in tables {
+                    let points = t.speeds_rad_s();
+                    (low, high) = (low.min(points[0]), high.max(points[points.len() - 1]));
+                    leaves |= speeds.iter().any(|&w| t.extrapolates(w));
+                }
+                leaves.then(|| (site.name.clone(), low, high))
+            })
+            .collect()
+    }
+
     /// Each rub section's own modal spring ([`RubSite::modal_spring_n_m`]).
     pub fn modal_rub_springs_n_m(&self) -> Vec<f64> {
         self.rubs.iter().map(RubSite::modal_spring_n_m).collect()

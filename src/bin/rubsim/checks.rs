@@ -31,6 +31,25 @@ pub fn warn(message: &str) {
     eprintln!("warning: {message}");
 }
 
+/// Warns of every speed-dependent bearing whose table the LPR speeds `min_rpm` ..= `max_rpm` leave.
+pub fn warn_extrapolation(
+    rotor: &rubsim::config::RotorConfig,
+    min_rpm: f64,
+    max_rpm: f64,
+) -> Result<(), Error> {
+    let model = rubsim::model::Model::new(rotor)?;
+    let range = (rubsim::rpm_to_rad_s(min_rpm), rubsim::rpm_to_rad_s(max_rpm));
+    for (name, low, high) in model.extrapolated_supports(range) {
+        warn(&format!(
+            "bearing {name}: the speeds run outside its table ({:.0} to {:.0} rpm), where its coefficients are \
+             extrapolated linearly with the end slope",
+            rubsim::rad_s_to_rpm(low),
+            rubsim::rad_s_to_rpm(high)
+        ));
+    }
+    Ok(())
+}
+
 fn refuse(option: &str, value: impl std::fmt::Display, reason: &str) -> Error {
     Error::Usage(format!("{option} {value}: {reason}"))
 }

@@ -19,6 +19,7 @@ pub fn run_campbell(args: &CampbellArgs) -> Result<(), Error> {
         checks::non_negative("--rub-stiffness-n-m", k)?;
     }
     let rotor = load(&args.common)?;
+    checks::warn_extrapolation(&rotor, args.min_rpm, args.max_rpm)?;
     prepare(&args.common.out)?;
     let mut settings = CampbellSettings::new(args.min_rpm, args.max_rpm, args.points);
     settings.max_frequency_hz = args.max_frequency_hz;
@@ -65,6 +66,7 @@ pub fn run_modes(args: &ModesArgs) -> Result<(), Error> {
         }
     }
     let rotor = load(&args.common)?;
+    checks::warn_extrapolation(&rotor, args.speed_rpm, args.speed_rpm)?;
     prepare(&args.common.out)?;
     let model = match args.system {
         System::Coupled => Model::new(&rotor)?,

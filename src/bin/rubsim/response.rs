@@ -59,6 +59,10 @@ pub fn run_simulate(args: &SimulateArgs) -> Result<(), Error> {
         checks::positive("--duration-s", duration)?;
     }
     let rotor = load(&args.common)?;
+    let rpm = lpr_points.iter().map(|p| p.1);
+    let (slowest, fastest) =
+        rpm.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), r| (lo.min(r), hi.max(r)));
+    checks::warn_extrapolation(&rotor, slowest, fastest)?;
     let model = Model::new(&rotor)?;
     let ratio = rotor.speed_ratio();
     let points: Vec<(f64, [f64; 2])> = lpr_points

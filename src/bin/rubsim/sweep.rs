@@ -207,6 +207,7 @@ fn rub_title(rotor: &RotorConfig) -> String {
 pub fn run_sweep(args: &SweepArgs) -> Result<(), Error> {
     let settings = settings(&args.sweep, 1)?;
     let rotor = load(&args.common)?;
+    checks::warn_extrapolation(&rotor, args.sweep.min_rpm, args.sweep.max_rpm)?;
     prepare(&args.common.out)?;
     let result = run_one(&rotor, &settings, "sweep")?;
     print_points(&result);
