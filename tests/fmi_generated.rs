@@ -484,3 +484,37 @@ fn the_example_engine_reports_its_squeeze_film_damper_force() {
     unsafe { fmi2FreeInstance(c) };
     let _ = std::fs::remove_dir_all(&resources);
 }
+
+#[test]
+fn speeds_beyond_a_bearing_table_are_logged_once() {
+    // tests/data/topology/speed_dependent.toml tabulates its bearings from 0 to 10000 rpm; the
+    // master drives the LPR at 11500 rpm.
+    let source = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/topology/speed_dependent.toml");
+    let rotor = RotorConfig::from_file(&source).unwrap();
+    let interface = Arc::new(RotorInterface::new(&rotor, "speed_dependent.toml").unwrap());
+    let resources = std::env::temp_dir().join(format!("rubsim-generated-{}-table", std::process::id()));
+    std::fs::create_dir_all(&resources).unwrap();
+    std::fs::copy(&source, resources.join("speed_dependent.toml")).unwrap();
+    struct Kept(Vec<String>);
+    impl rubsim::fmi::Log for Kept {
+        fn log(&mut self, category: rubsim::fmi::LogCategory, message: &str) {
+            if category == rubsim::fmi::LogCategory::Warning {
+                self.0.push(message.to_string());
+            }
+        }
+    }
+    let mut values = Values::new(interface.description().table.clone());
+    let lpr_speed = interface.description().table.named("lpr_speed").unwrap().value_reference;
+    values.set(lpr_speed, Value::Real(11500.0 * std::f64::consts::PI / 30.0));
+    let mut slave = RotorSlave::instantiate(interface, Some(resources.clone()));
+    let mut log = Kept(Vec::new());
+    slave.initialize(&values, 0.0, &mut log).unwrap();
+    for k in 0..3 {
+        assert!(slave.do_step(&values, k as f64 * 1e-3, 1e-3, &mut log).is_ok());
+    }
+    let warned: Vec<&String> = log.0.iter().filter(|m| m.contains("leave its table")).collect();
+    // Each of the two bearings once, however many steps.
+    assert_eq!(warned.len(), 2, "{:?}", log.0);
+    assert!(warned[0].contains("bearing B1") && warned[0].contains("0.0 to 1047.2 rad/s"), "{}", warned[0]);
+    let _ = std::fs::remove_dir_all(&resources);
+}

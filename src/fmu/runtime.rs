@@ -75,6 +75,8 @@ pub struct Runtime {
     /// Where the FMU's outputs are read.
     pub sites: Sites,
     pub dynamics: Dynamics,
+    /// The speed-dependent bearings whose tables the speeds have left (warned of once each).
+    extrapolated: Vec<String>,
 }
 
 impl Runtime {
@@ -96,6 +98,7 @@ impl Runtime {
             model,
             newmark,
             sites,
+            extrapolated: Vec::new(),
             dynamics: Dynamics {
                 state,
                 last_contact_s: vec![f64::NEG_INFINITY; rubs],
@@ -222,6 +225,19 @@ impl Runtime {
             if let Err(e) = self.newmark.initialize(state) {
                 state.rotors = before;
                 return Err(Stopped { reason: format!("{e} (when the speeds changed to {speeds:?} rad/s)") });
+            }
+        }
+        for (name, low, high) in self.model.extrapolated_supports_at(&[speeds]) {
+            if !self.extrapolated.contains(&name) {
+                log.log(
+                    LogCategory::Warning,
+                    &format!(
+                        "bearing {name}: the speeds ({:.1}, {:.1} rad/s) leave its table ({low:.1} to {high:.1} \
+                         rad/s), where its coefficients are extrapolated linearly with the end slope",
+                        speeds[0], speeds[1]
+                    ),
+                );
+                self.extrapolated.push(name);
             }
         }
         let h = step_s / substeps as f64;

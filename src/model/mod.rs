@@ -415,14 +415,19 @@ impl Model {
     /// speed ratio times them) leave, where the coefficients are extrapolated linearly with the end
     /// slope: each one's name and its table's speed range, rad/s (ROSS warns of the same).
     pub fn extrapolated_supports(&self, lpr_speeds_rad_s: (f64, f64)) -> Vec<(String, f64, f64)> {
+        let at = |w| [w, self.speed_ratio * w];
+        self.extrapolated_supports_at(&[at(lpr_speeds_rad_s.0), at(lpr_speeds_rad_s.1)])
+    }
+
+    /// [`Self::extrapolated_supports`] at the listed signed speeds (LPR, HPR), rad/s.
+    pub fn extrapolated_supports_at(&self, speeds_rad_s: &[[f64; 2]]) -> Vec<(String, f64, f64)> {
         self.supports
             .iter()
             .filter_map(|site| {
                 let SupportCoefficients::SpeedDependent { rotor, table } = &site.coefficients else {
                     return None;
                 };
-                let speeds =
-                    [lpr_speeds_rad_s.0, lpr_speeds_rad_s.1].map(|w| self.rotor_speed_rad_s(*rotor, w));
+                let speeds: Vec<f64> = speeds_rad_s.iter().map(|s| s[rotor.index()]).collect();
                 let tables = table
                     .stiffness_n_m
                     .iter()
