@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{amplitude_at, harmonic_response};
+use common::{amplitude_at, follow_the_harmonic_solution, harmonic_response};
 use faer::{Mat, c64};
 use rubsim::config::{Coefficient, RotorConfig, RotorId};
 use rubsim::model::{Dof, Model, SparseMatrix};
@@ -127,44 +127,22 @@ fn linear_steady_state_equals_the_harmonic_solution() {
     config.dynamics.unbalance_torque = false; // the linear system exactly
     let model = Model::new(&config).unwrap();
     let spin = speeds(&config, 5000.0);
-    let [(w_l, x_l), (w_h, x_h)] = harmonic_response(&model, spin);
-    let n = model.dof_count();
-    // Start on the harmonic solution: the time integration must stay on it.
-    let q0: Vec<f64> = (0..n).map(|i| (x_l[i] + x_h[i]).re).collect();
-    let v0: Vec<f64> =
-        (0..n).map(|i| (x_l[i] * c64::new(0.0, w_l) + x_h[i] * c64::new(0.0, w_h)).re).collect();
     let mut newmark = Newmark::new(&model, NewmarkSettings::from(&config.integrator)).unwrap();
-    let mut state = state_from(&mut newmark, q0, v0, spin);
-    // |λ| = 6/5: 5 LPR revolutions are 6 HPR revolutions, the common period.
-    let revolution = 2.0 * PI / w_l;
-    let per_revolution = 512;
-    let dt = revolution / per_revolution as f64;
-    let watched: Vec<usize> = model
-        .disks
-        .iter()
-        .flat_map(|d| [Dof::X, Dof::Y].map(|dof| model.free_dof(d.node, dof).unwrap()))
-        .collect();
-    let mut samples: Vec<Vec<(f64, f64)>> = vec![Vec::new(); watched.len()];
-    for step in 0..20 * per_revolution {
-        newmark.step(&mut state, dt, spin).unwrap();
-        if step >= 15 * per_revolution {
-            for (k, &dof) in watched.iter().enumerate() {
-                samples[k].push((state.time_s, state.q[dof]));
-            }
+    // Start on the harmonic solution: the time integration must stay on it. |λ| = 6/5: 5 LPR
+    // revolutions are 6 HPR revolutions, the common period.
+    for c in follow_the_harmonic_solution(&model, &mut newmark, spin, 20, 5) {
+        if c.expected.norm() < 1e-9 {
+            continue; // the other rotor's unbalance does not reach this disk (no rub)
         }
-    }
-    for (k, &dof) in watched.iter().enumerate() {
-        for (omega, expected) in [(w_l, x_l[dof]), (w_h, x_h[dof])] {
-            if expected.norm() < 1e-9 {
-                continue; // the other rotor's unbalance does not reach this disk (no rub)
-            }
-            let measured = amplitude_at(&samples[k], omega);
-            let relative = (measured - expected).norm() / expected.norm();
-            assert!(
-                relative < 5e-3,
-                "DOF {dof} at {omega:.1} rad/s: time integration {measured:.4e} vs harmonic {expected:.4e} ({relative:.2e})"
-            );
-        }
+        assert!(
+            c.relative_error() < 5e-3,
+            "DOF {} at {:.1} rad/s: time integration {:.4e} vs harmonic {:.4e} ({:.2e})",
+            c.dof,
+            c.omega_rad_s,
+            c.measured,
+            c.expected,
+            c.relative_error()
+        );
     }
 }
 

@@ -4,8 +4,8 @@
 
 mod common;
 
-use common::{amplitude_at, harmonic_response};
-use faer::{Mat, c64};
+use common::follow_the_harmonic_solution;
+use faer::Mat;
 use rubsim::config::RotorConfig;
 use rubsim::model::{Dof, Model};
 use rubsim::rpm_to_rad_s;
@@ -92,43 +92,20 @@ fn without_rub_sections_the_supports_follow_the_harmonic_solution() {
     assert!(model.rubs.is_empty() && model.has_speed_dependent_supports() && model.dampers.len() == 1);
     let w = rpm_to_rad_s(5000.0);
     let spin = [w, config.speed_ratio() * w];
-    let [(w_l, x_l), (w_h, x_h)] = harmonic_response(&model, spin);
-    let n = model.dof_count();
-    let q0: Vec<f64> = (0..n).map(|i| (x_l[i] + x_h[i]).re).collect();
-    let v0: Vec<f64> =
-        (0..n).map(|i| (x_l[i] * c64::new(0.0, w_l) + x_h[i] * c64::new(0.0, w_h)).re).collect();
     let mut newmark = Newmark::new(&model, NewmarkSettings::from(&config.integrator)).unwrap();
-    let mut state = newmark.state_at_rest(0.0, spin).unwrap();
-    (state.q, state.v) = (q0, v0);
-    newmark.initialize(&mut state).unwrap();
     // |λ| = 6/5: 5 LPR revolutions are 6 HPR ones, the common period; sample the last 5 of 15.
-    let per_revolution = 512;
-    let dt = TAU / w_l / per_revolution as f64;
-    let watched: Vec<usize> = model
-        .disks
-        .iter()
-        .flat_map(|d| [Dof::X, Dof::Y].map(|dof| model.free_dof(d.node, dof).unwrap()))
-        .collect();
-    let mut samples: Vec<Vec<(f64, f64)>> = vec![Vec::new(); watched.len()];
-    for step in 0..15 * per_revolution {
-        newmark.step(&mut state, dt, spin).unwrap();
-        if step >= 10 * per_revolution {
-            for (k, &dof) in watched.iter().enumerate() {
-                samples[k].push((state.time_s, state.q[dof]));
-            }
-        }
-    }
+    let comparisons = follow_the_harmonic_solution(&model, &mut newmark, spin, 15, 5);
     let eccentricity = newmark.forces().dampers[0];
     assert!(eccentricity > 0.0 && eccentricity < 1e-4, "the damper's ε {eccentricity}");
-    for (k, &dof) in watched.iter().enumerate() {
-        for (omega, expected) in [(w_l, x_l[dof]), (w_h, x_h[dof])] {
-            let measured = amplitude_at(&samples[k], omega);
-            let relative = (measured - expected).norm() / expected.norm();
-            assert!(
-                relative < 5e-3,
-                "DOF {dof} at {omega:.1} rad/s: {measured:.4e} vs harmonic {expected:.4e}"
-            );
-        }
+    for c in &comparisons {
+        assert!(
+            c.relative_error() < 5e-3,
+            "DOF {} at {:.1} rad/s: {:.4e} vs harmonic {:.4e}",
+            c.dof,
+            c.omega_rad_s,
+            c.measured,
+            c.expected
+        );
     }
 }
 

@@ -165,3 +165,67 @@ pub fn amplitude_at(samples: &[(f64, f64)], omega: f64) -> faer::c64 {
     let sum: c64 = samples.iter().map(|&(t, x)| c64::new((omega * t).cos(), -(omega * t).sin()) * x).sum();
     sum * (2.0 / samples.len() as f64)
 }
+
+/// One disk DOF's steady response at one exciting rotor's speed Ω: the time integration's complex
+/// amplitude and the harmonic solution's.
+pub struct HarmonicComparison {
+    pub dof: usize,
+    pub omega_rad_s: f64,
+    pub measured: faer::c64,
+    pub expected: faer::c64,
+}
+
+impl HarmonicComparison {
+    pub fn relative_error(&self) -> f64 {
+        (self.measured - self.expected).norm() / self.expected.norm()
+    }
+}
+
+/// Starts `newmark` (of `model`) on the harmonic solution at `spin` ([`harmonic_response`]),
+/// integrates `revolutions` LPR revolutions at 512 steps each, and compares every disk's x and y over
+/// the last `window` revolutions with the harmonic amplitudes at both rotors' speeds. `window` must
+/// span whole common periods of the two lines (5 LPR revolutions at |λ| = 6/5).
+pub fn follow_the_harmonic_solution(
+    model: &Model,
+    newmark: &mut rubsim::solve::newmark::Newmark,
+    spin: [f64; 2],
+    revolutions: usize,
+    window: usize,
+) -> Vec<HarmonicComparison> {
+    use faer::c64;
+    use rubsim::model::Dof;
+    let [(w_l, x_l), (w_h, x_h)] = harmonic_response(model, spin);
+    let n = model.dof_count();
+    let mut state = newmark.state_at_rest(0.0, spin).unwrap();
+    state.q = (0..n).map(|i| (x_l[i] + x_h[i]).re).collect();
+    state.v = (0..n).map(|i| (x_l[i] * c64::new(0.0, w_l) + x_h[i] * c64::new(0.0, w_h)).re).collect();
+    newmark.initialize(&mut state).unwrap();
+    let per_revolution = 512;
+    let dt = std::f64::consts::TAU / w_l / per_revolution as f64;
+    let watched: Vec<usize> = model
+        .disks
+        .iter()
+        .flat_map(|d| [Dof::X, Dof::Y].map(|dof| model.free_dof(d.node, dof).unwrap()))
+        .collect();
+    let mut samples: Vec<Vec<(f64, f64)>> = vec![Vec::new(); watched.len()];
+    for step in 0..revolutions * per_revolution {
+        newmark.step(&mut state, dt, spin).unwrap();
+        if step >= (revolutions - window) * per_revolution {
+            for (k, &dof) in watched.iter().enumerate() {
+                samples[k].push((state.time_s, state.q[dof]));
+            }
+        }
+    }
+    watched
+        .iter()
+        .zip(&samples)
+        .flat_map(|(&dof, samples)| {
+            [(w_l, x_l[dof]), (w_h, x_h[dof])].map(|(omega_rad_s, expected)| HarmonicComparison {
+                dof,
+                omega_rad_s,
+                measured: amplitude_at(samples, omega_rad_s),
+                expected,
+            })
+        })
+        .collect()
+}
