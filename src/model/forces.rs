@@ -15,7 +15,7 @@ use super::squeeze_film::SqueezeFilmDamper;
 use super::unbalance::{DiskMotion, Unbalance};
 use super::{Dof, Model, SupportCoefficients};
 use crate::config::RotorId;
-use nalgebra::DMatrix;
+use nalgebra::{DMatrix, Matrix2};
 
 const SITE_DOFS: [Dof; 3] = [Dof::X, Dof::Y, Dof::ThetaZ];
 
@@ -94,19 +94,52 @@ struct UnbalanceElement {
     slots: SiteSlots,
 }
 
+/// x, y of the two nodes a and b of a support-like element (b's `None` for ground), as positions in S.
+struct Link {
+    a: [Option<usize>; 2],
+    b: [Option<usize>; 2],
+}
+
+impl Link {
+    /// d = u_a − u_b in `x` (displacements or rates of S).
+    fn relative(&self, x: &[f64]) -> [f64; 2] {
+        [0, 1].map(|k| value(x, self.a[k]) - value(x, self.b[k]))
+    }
+
+    fn slots(&self) -> [Option<usize>; 4] {
+        let ([ax, ay], [bx, by]) = (self.a, self.b);
+        [ax, ay, bx, by]
+    }
+
+    /// Hands the force `force` on a (and −`force` on b) to `sink`, with its derivatives with respect to
+    /// d and ḋ: on (a, b) the 4×4 blocks are [J, −J; −J, J].
+    fn scatter(
+        &self,
+        sink: &mut impl Sink,
+        force: [f64; 2],
+        d_displacement: &Matrix2<f64>,
+        d_rate: &Matrix2<f64>,
+    ) {
+        let [fx, fy] = force;
+        let sign = |i: usize| if i < 2 { 1.0 } else { -1.0 };
+        scatter(sink, &self.slots(), &[fx, fy, -fx, -fy], |i, j| {
+            let s = sign(i) * sign(j);
+            (s * d_displacement[(i % 2, j % 2)], s * d_rate[(i % 2, j % 2)], 0.0)
+        });
+    }
+}
+
 /// A squeeze-film damper: the film's force on the journal node a, and its reaction on the housing b.
 struct DamperElement {
     damper: SqueezeFilmDamper,
-    a: [Option<usize>; 2],
-    b: [Option<usize>; 2],
+    link: Link,
 }
 
 /// A bearing behind a radial clearance ([`deadband`]).
 struct DeadbandElement {
     bearing: LinearBearing,
     clearance_m: f64,
-    a: [Option<usize>; 2],
-    b: [Option<usize>; 2],
+    link: Link,
 }
 
 /// A support whose coefficients follow its rotor's speed: linear in the motion, but with a K and C
@@ -115,9 +148,7 @@ struct DeadbandElement {
 struct SupportElement {
     table: BearingTable,
     rotor: RotorId,
-    /// x, y of its two nodes (the second `None` for ground).
-    a: [Option<usize>; 2],
-    b: [Option<usize>; 2],
+    link: Link,
 }
 
 /// The nonlinear force elements of a model and the DOF set S they act on.
@@ -173,7 +204,11 @@ impl NonlinearForces {
                 SupportCoefficients::SpeedDependent { rotor, table } => {
                     let [ax, ay, _] = slots_of(Some(site.nodes.0), false);
                     let [bx, by, _] = slots_of(site.nodes.1, false);
-                    Some(SupportElement { table: (**table).clone(), rotor: *rotor, a: [ax, ay], b: [bx, by] })
+                    Some(SupportElement {
+                        table: (**table).clone(),
+                        rotor: *rotor,
+                        link: Link { a: [ax, ay], b: [bx, by] },
+                    })
                 }
             })
             .collect();
@@ -187,8 +222,7 @@ impl NonlinearForces {
                     Some(DeadbandElement {
                         bearing: *bearing,
                         clearance_m: *clearance_m,
-                        a: [ax, ay],
-                        b: [bx, by],
+                        link: Link { a: [ax, ay], b: [bx, by] },
                     })
                 }
                 _ => None,
@@ -200,7 +234,7 @@ impl NonlinearForces {
             .map(|site| {
                 let [ax, ay, _] = slots_of(Some(site.nodes.0), false);
                 let [bx, by, _] = slots_of(site.nodes.1, false);
-                DamperElement { damper: site.damper, a: [ax, ay], b: [bx, by] }
+                DamperElement { damper: site.damper, link: Link { a: [ax, ay], b: [bx, by] } }
             })
             .collect();
         let rubs = model
@@ -353,14 +387,11 @@ impl NonlinearForces {
         for element in &self.unbalances {
             couple(&element.slots);
         }
-        for element in &self.supports {
-            couple(&[element.a, element.b].concat());
-        }
-        for element in &self.dampers {
-            couple(&[element.a, element.b].concat());
-        }
-        for element in &self.deadbands {
-            couple(&[element.a, element.b].concat());
+        let links = self.supports.iter().map(|e| &e.link);
+        for link in
+            links.chain(self.dampers.iter().map(|e| &e.link)).chain(self.deadbands.iter().map(|e| &e.link))
+        {
+            couple(&link.slots());
         }
         for element in &self.rubs {
             couple(&element.slots());
@@ -401,58 +432,31 @@ impl NonlinearForces {
             });
         }
 
+        // Linear supports and deadbands: f_a = −K d − C ḋ (beyond the clearance, with K times its slope).
         for element in &self.supports {
             let bearing = element.table.at(rotors.speed(element.rotor));
-            let slots = [element.a, element.b].concat();
-            let (k, c) = (bearing.stiffness_n_m, bearing.damping_n_s_m);
-            // d = u_a − u_b; the 4×4 blocks on (a, b) are ∓[K, −K; −K, K] and alike for C.
-            let d = [
-                value(q, element.a[0]) - value(q, element.b[0]),
-                value(q, element.a[1]) - value(q, element.b[1]),
-            ];
-            let d_rate = [
-                value(v, element.a[0]) - value(v, element.b[0]),
-                value(v, element.a[1]) - value(v, element.b[1]),
-            ];
-            let [fx, fy] = bearing.force_n(d, d_rate);
-            let sign = |i: usize| if i < 2 { 1.0 } else { -1.0 };
-            scatter(sink, &slots, &[fx, fy, -fx, -fy], |i, j| {
-                let s = -sign(i) * sign(j);
-                (s * k[(i % 2, j % 2)], s * c[(i % 2, j % 2)], 0.0)
-            });
+            let (d, d_rate) = (element.link.relative(q), element.link.relative(v));
+            let force = bearing.force_n(d, d_rate);
+            element.link.scatter(sink, force, &-bearing.stiffness_n_m, &-bearing.damping_n_s_m);
         }
 
         for element in &self.deadbands {
-            let relative = |x: &[f64], k: usize| value(x, element.a[k]) - value(x, element.b[k]);
-            let (d, d_rate) = ([relative(q, 0), relative(q, 1)], [relative(v, 0), relative(v, 1)]);
-            let Some(([fx, fy], slope)) = deadband(&element.bearing, element.clearance_m, d, d_rate) else {
+            let (d, d_rate) = (element.link.relative(q), element.link.relative(v));
+            let Some((force, slope)) = deadband(&element.bearing, element.clearance_m, d, d_rate) else {
                 continue;
             };
-            let (k, c) = (element.bearing.stiffness_n_m * slope, element.bearing.damping_n_s_m);
-            let slots = [element.a, element.b].concat();
-            let sign = |i: usize| if i < 2 { 1.0 } else { -1.0 };
-            scatter(sink, &slots, &[fx, fy, -fx, -fy], |i, j| {
-                let s = -sign(i) * sign(j);
-                (s * k[(i % 2, j % 2)], s * c[(i % 2, j % 2)], 0.0)
-            });
+            let k = element.bearing.stiffness_n_m * slope;
+            element.link.scatter(sink, force, &-k, &-element.bearing.damping_n_s_m);
         }
 
         dampers.clear();
         for element in &self.dampers {
-            let relative = |x: &[f64], k: usize| value(x, element.a[k]) - value(x, element.b[k]);
-            let (d, d_rate) = ([relative(q, 0), relative(q, 1)], [relative(v, 0), relative(v, 1)]);
-            let eccentricity = element.damper.eccentricity_ratio(d);
-            dampers.push(eccentricity);
+            let (d, d_rate) = (element.link.relative(q), element.link.relative(v));
+            dampers.push(element.damper.eccentricity_ratio(d));
             // On the housing (ε ≥ 1) the film has no force to give: the step is refused after Newton
             // (the integrator checks the eccentricities), so an iterate there contributes nothing.
             let Ok(film) = element.damper.evaluate(d, d_rate) else { continue };
-            let [fx, fy] = film.force_n;
-            let slots = [element.a, element.b].concat();
-            let sign = |i: usize| if i < 2 { 1.0 } else { -1.0 };
-            scatter(sink, &slots, &[fx, fy, -fx, -fy], |i, j| {
-                let s = sign(i) * sign(j);
-                (s * film.d_displacement_n_m[(i % 2, j % 2)], s * film.d_rate_n_s_m[(i % 2, j % 2)], 0.0)
-            });
+            element.link.scatter(sink, film.force_n, &film.d_displacement_n_m, &film.d_rate_n_s_m);
         }
 
         rubs.clear();
