@@ -160,11 +160,10 @@ pub fn support_forces(model: &Model, coordinates: &Coordinates, state: &State) -
         .supports
         .iter()
         .map(|s| s.force_n(relative(s.nodes, &state.q), relative(s.nodes, &state.v), speeds));
-    // Every accepted state has its journals off their housings (a step reaching one fails).
-    let films = model.dampers.iter().map(|damper| {
-        let (d, rate) = (relative(damper.nodes, &state.q), relative(damper.nodes, &state.v));
-        damper.damper.evaluate(d, rate).map_or([f64::NAN; 2], |film| film.force_n)
-    });
+    let films = model
+        .dampers
+        .iter()
+        .map(|damper| damper.force_n(relative(damper.nodes, &state.q), relative(damper.nodes, &state.v)));
     linear.chain(films).collect()
 }
 

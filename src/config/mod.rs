@@ -414,6 +414,7 @@ impl RotorConfig {
     /// Parses and validates a rotor file's text.
     pub fn from_toml_str(text: &str) -> Result<RotorConfig, ConfigError> {
         let config: RotorConfig = toml::from_str(text).map_err(|e| ConfigError::Parse(e.to_string()))?;
+        // Parsed again as a tree for the keys (the typed parse above is the one whose errors give lines).
         let keys: toml::Value = toml::from_str(text).map_err(|e| ConfigError::Parse(e.to_string()))?;
         unknown_keys::check(&keys, &config)?;
         config.validate()?;

@@ -181,9 +181,7 @@ impl Runtime {
             }
             // Every state reached or restored has its journals off their housings (a step that
             // reaches one fails), so the film model holds here.
-            SupportKind::Damper => {
-                self.model.dampers[site.index].damper.evaluate(d, rate).map_or([f64::NAN; 2], |r| r.force_n)
-            }
+            SupportKind::Damper => self.model.dampers[site.index].force_n(d, rate),
         }
     }
 

@@ -210,6 +210,13 @@ pub struct DamperSite {
 }
 
 impl DamperSite {
+    /// The film's force on the journal, N, for the journal's motion d, ḋ relative to its housing;
+    /// NaN on the housing (ε ≥ 1), where the film model does not hold (a step reaching it fails, so
+    /// no accepted state is there).
+    pub fn force_n(&self, displacement_m: [f64; 2], velocity_m_s: [f64; 2]) -> [f64; 2] {
+        self.damper.evaluate(displacement_m, velocity_m_s).map_or([f64::NAN; 2], |film| film.force_n)
+    }
+
     /// The linear coefficients of the modal analysis at the rotors' signed speeds.
     pub fn modal_coefficients(&self, speeds_rad_s: [f64; 2]) -> bearing::LinearBearing {
         let whirl = speeds_rad_s[self.rotor.index()];
