@@ -3,8 +3,7 @@
 use crate::analysis::sweep::SweepError;
 use crate::config::ConfigError;
 use crate::solve::modal::ModalError;
-use crate::solve::newmark::StepError;
-use crate::solve::reduction::ReductionError;
+use crate::solve::newmark::{SetupError, StepError};
 use std::fmt;
 
 #[derive(Debug, Clone, PartialEq)]
@@ -13,8 +12,8 @@ pub enum Error {
     Modal(ModalError),
     /// A time step failed (no convergence, divergence, bad input).
     Step(StepError),
-    /// The reduced-order model could not be built.
-    Reduction(ReductionError),
+    /// The time integrator could not be set up (its reduced-order model, its modal damping).
+    Integrator(SetupError),
     Sweep(SweepError),
     /// A request that cannot be carried out as given (a bad option value).
     Usage(String),
@@ -31,7 +30,7 @@ impl fmt::Display for Error {
             Error::Config(e) => e.fmt(f),
             Error::Modal(e) => write!(f, "modal analysis: {e}"),
             Error::Step(e) => write!(f, "time integration: {e}{}", step_advice(e)),
-            Error::Reduction(e) => e.fmt(f),
+            Error::Integrator(e) => e.fmt(f),
             Error::Sweep(e) => e.fmt(f),
             Error::Usage(reason) => f.write_str(reason),
             Error::Output { path, reason } => write!(f, "cannot write {path}: {reason}"),
@@ -77,9 +76,9 @@ impl From<StepError> for Error {
     }
 }
 
-impl From<ReductionError> for Error {
-    fn from(e: ReductionError) -> Self {
-        Error::Reduction(e)
+impl From<SetupError> for Error {
+    fn from(e: SetupError) -> Self {
+        Error::Integrator(e)
     }
 }
 

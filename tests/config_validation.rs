@@ -293,3 +293,23 @@ fn names_that_would_break_outputs_are_refused() {
         "letters, digits",
     );
 }
+
+#[test]
+fn modal_damping_bands_must_ascend_and_hold_ratios_up_to_critical() {
+    let bands = |text: &str| {
+        edited("stiffness_proportional_s = 9.0e-5\n", &format!("stiffness_proportional_s = 9.0e-5\n{text}"))
+    };
+    let two = "[[damping.modal]]\nup_to_hz = 500.0\ndamping_ratio = 0.02\n[[damping.modal]]\nup_to_hz = 300.0\ndamping_ratio = 0.01\n";
+    assert_rejected(&bands(two), "damping.modal[1].up_to_hz", "above the band before (500 Hz)");
+    let over = "[[damping.modal]]\nup_to_hz = 500.0\ndamping_ratio = 1.5\n";
+    assert_rejected(&bands(over), "damping.modal[0].damping_ratio", "must lie in [0, 1], got 1.5");
+    let unknown = "[[damping.modal]]\nup_to_hz = 500.0\nratio = 0.02\n";
+    assert!(error_of(&bands(unknown)).contains("ratio"), "{}", error_of(&bands(unknown)));
+    let good =
+        RotorConfig::from_toml_str(&bands("[[damping.modal]]\nup_to_hz = 500.0\ndamping_ratio = 0.02\n"))
+            .unwrap();
+    assert_eq!(good.damping.modal.len(), 1);
+    // A single band is addressed without its index, as every list of one.
+    let set = good.with_overrides(&["damping.modal.damping_ratio=0.05"]).unwrap();
+    assert_eq!(set.damping.modal[0].damping_ratio, 0.05);
+}

@@ -96,5 +96,21 @@ fn critical_speeds_agree_with_ross() {
                 "{name}, {excitation} unbalance: {ours} rpm vs ROSS {rpm} rpm"
             );
         }
+        // And no critical speed of ours that ROSS does not have. At a speed ratio of 1 both rotors'
+        // unbalance lines are one line, which ROSS (one speed for the whole rotor) calls the LPR's.
+        let one_line = config.hpr.is_some() && config.speed_ratio() == 1.0;
+        for critical in whole.crossings.iter().filter(|c| c.is_critical()) {
+            let found = expected.iter().any(|e| {
+                let excitation = if e["excitation"] == "lpr" { RotorId::Lpr } else { RotorId::Hpr };
+                let rpm = e["lpr_speed_rpm"].as_f64().unwrap();
+                (one_line || excitation == critical.excitation)
+                    && (critical.lpr_speed_rpm / rpm - 1.0).abs() < TOLERANCE
+            });
+            assert!(
+                found,
+                "{name}: our {} critical speed at {} rpm is not among ROSS's",
+                critical.excitation, critical.lpr_speed_rpm
+            );
+        }
     }
 }

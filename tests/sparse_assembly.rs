@@ -9,7 +9,7 @@ use rubsim::model::dofs::DOF_PER_NODE;
 use rubsim::model::{Dof, Model, SparseMatrix, beam_element};
 use rubsim::solve::banded::BandMatrix;
 use rubsim::solve::modal::{MODAL_MAX_DOFS, ModalError, ModalOptions, ModalProblem};
-use rubsim::solve::newmark::{Newmark, NewmarkSettings, Reduction};
+use rubsim::solve::newmark::{Newmark, NewmarkSettings, Reduction, SetupError};
 use rubsim::solve::reduction::{CraigBampton, REDUCTION_MAX_DOFS, ReductionError};
 
 /// The model's five matrices, dense, as the reference assembly below builds them.
@@ -260,7 +260,10 @@ fn a_20000_element_rotor_is_sparse_and_the_dense_analyses_refuse_it() {
         reduction: Reduction::CraigBampton { cutoff_hz: 2000.0 },
         ..NewmarkSettings::from(&config.integrator)
     };
-    assert!(matches!(Newmark::new(&model, settings), Err(ReductionError::TooLarge(_))));
+    assert!(matches!(
+        Newmark::new(&model, settings),
+        Err(SetupError::Reduction(ReductionError::TooLarge(_)))
+    ));
 
     // The full model integrates: a consistent start and a step in rub-free motion.
     let mut newmark = Newmark::new(&model, NewmarkSettings::from(&config.integrator)).unwrap();

@@ -72,10 +72,12 @@ fn a_second_rub_section_that_never_touches_changes_nothing() {
 #[test]
 fn without_rub_sections_the_supports_follow_the_harmonic_solution() {
     // The example engine without its rub sections: an inter-shaft bearing, a pedestal, a squeeze-film
-    // damper and (here) an LP turbine bearing whose stiffness follows the speed. The unbalances are cut
-    // to 1e-4 so that the damper's orbit stays within 1e-4 of its clearance, where the film is its
-    // centred linear damping (the harmonic solution takes that: on an orbit of ε the film adds a
-    // stiffness of about 4ε/π of its damping force, 0.6 % at ε = 0.005); no unbalance torque: linear.
+    // damper and (here) an LP turbine bearing whose stiffness follows the speed; then the same with
+    // the damper's bearing on a pedestal too (the film between the journal and the pedestal's mass).
+    // The unbalances are cut to 1e-4 so that the damper's orbit stays within 1e-4 of its clearance,
+    // where the film is its centred linear damping (the harmonic solution takes that: on an orbit of
+    // ε the film adds a stiffness of about 4ε/π of its damping force, 0.6 % at ε = 0.005); no
+    // unbalance torque: linear.
     let mut config = example("engine.toml")
         .with_overrides(&[
             "lpr.bearings[lpt_bearing].speeds_rpm=[0.0, 10000.0]",
@@ -88,24 +90,35 @@ fn without_rub_sections_the_supports_follow_the_harmonic_solution() {
     for disk in config.lpr.disks.iter_mut().chain(config.hpr.as_mut().unwrap().disks.iter_mut()) {
         disk.unbalance_kg_m *= 1e-4;
     }
-    let model = Model::new(&config).unwrap();
-    assert!(model.rubs.is_empty() && model.has_speed_dependent_supports() && model.dampers.len() == 1);
-    let w = rpm_to_rad_s(5000.0);
-    let spin = [w, config.speed_ratio() * w];
-    let mut newmark = Newmark::new(&model, NewmarkSettings::from(&config.integrator)).unwrap();
-    // |λ| = 6/5: 5 LPR revolutions are 6 HPR ones, the common period; sample the last 5 of 15.
-    let comparisons = follow_the_harmonic_solution(&model, &mut newmark, spin, 15, 5);
-    let eccentricity = newmark.forces().dampers[0];
-    assert!(eccentricity > 0.0 && eccentricity < 1e-4, "the damper's ε {eccentricity}");
-    for c in &comparisons {
-        assert!(
-            c.relative_error() < 5e-3,
-            "DOF {} at {:.1} rad/s: {:.4e} vs harmonic {:.4e}",
-            c.dof,
-            c.omega_rad_s,
-            c.measured,
-            c.expected
+    let mut on_pedestal = config.clone();
+    assert!(on_pedestal.lpr.bearings[0].squeeze_film_damper.is_some());
+    on_pedestal.lpr.bearings[0].pedestal = on_pedestal.lpr.bearings[1].pedestal.clone();
+    for (config, pedestals) in [(config, 1), (on_pedestal, 2)] {
+        let model = Model::new(&config).unwrap();
+        assert!(model.rubs.is_empty() && model.has_speed_dependent_supports() && model.dampers.len() == 1);
+        let on_pedestal = model.dampers[0].nodes.1.is_some();
+        assert_eq!(on_pedestal, pedestals == 2);
+        assert_eq!(
+            model.nodes.iter().filter(|n| n.kind == rubsim::model::NodeKind::Pedestal).count(),
+            pedestals
         );
+        let w = rpm_to_rad_s(5000.0);
+        let spin = [w, config.speed_ratio() * w];
+        let mut newmark = Newmark::new(&model, NewmarkSettings::from(&config.integrator)).unwrap();
+        // |λ| = 6/5: 5 LPR revolutions are 6 HPR ones, the common period; sample the last 5 of 15.
+        let comparisons = follow_the_harmonic_solution(&model, &mut newmark, spin, 15, 5);
+        let eccentricity = newmark.forces().dampers[0];
+        assert!(eccentricity > 0.0 && eccentricity < 1e-4, "the damper's ε {eccentricity}");
+        for c in &comparisons {
+            assert!(
+                c.relative_error() < 5e-3,
+                "{pedestals} pedestals: DOF {} at {:.1} rad/s: {:.4e} vs harmonic {:.4e}",
+                c.dof,
+                c.omega_rad_s,
+                c.measured,
+                c.expected
+            );
+        }
     }
 }
 

@@ -83,6 +83,9 @@ const RANGES: &[(&str, Range)] = &[
     ("damping.mass_proportional_1_s", Range::new(0.0, 1.0e4)),
     // β ω / 2 is the damping ratio at ω: 1e-2 s overdamps every mode above 32 Hz.
     ("damping.stiffness_proportional_s", Range::new(0.0, 1.0e-2)),
+    ("damping.modal.up_to_hz", Range::new(1.0e-3, 1.0e6)),
+    // ζ = 1 is critical damping: beyond it a mode does not vibrate.
+    ("damping.modal.damping_ratio", Range::new(0.0, 1.0)),
     ("start_z_m", Range::new(-100.0, 100.0)),
     ("sections.length_m", LENGTH_M),
     ("sections.outer_diameter_m", OUTER_DIAMETER_M),

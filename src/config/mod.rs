@@ -102,6 +102,22 @@ pub struct DampingConfig {
     /// supports included (bearings, pedestals, inter-shaft bearings, casing rings, drive springs).
     #[serde(default)]
     pub stiffness_proportional_on: RayleighStiffness,
+    /// Modal damping ratios (`[[damping.modal]]`), in ascending frequency bands: each mode of the
+    /// undamped, non-rotating structure takes the ratio of the first band its natural frequency lies
+    /// in, and modes above the last band none. They add to the Rayleigh and support damping
+    /// (docs/physics.md section 3).
+    #[serde(default)]
+    pub modal: Vec<ModalDampingBand>,
+}
+
+/// The damping ratio of the modes up to a natural frequency (and above the band before).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModalDampingBand {
+    /// The band's top natural frequency, Hz (the structure's undamped modes at rest).
+    pub up_to_hz: f64,
+    /// ζ of every mode in the band.
+    pub damping_ratio: f64,
 }
 
 /// What the stiffness-proportional Rayleigh damping β K acts on: both readings of "C = β K" are in use.

@@ -100,6 +100,22 @@ pub(super) fn check(config: &RotorConfig) -> Vec<FieldError> {
 
     c.bounded("damping.mass_proportional_1_s", config.damping.mass_proportional_1_s);
     c.bounded("damping.stiffness_proportional_s", config.damping.stiffness_proportional_s);
+    for (i, band) in config.damping.modal.iter().enumerate() {
+        let field = |key: &str| format!("damping.modal[{i}].{key}");
+        c.bounded(&field("up_to_hz"), band.up_to_hz);
+        c.bounded(&field("damping_ratio"), band.damping_ratio);
+        if let Some(before) = i.checked_sub(1).map(|b| &config.damping.modal[b])
+            && band.up_to_hz <= before.up_to_hz
+        {
+            c.fail(
+                field("up_to_hz"),
+                format!(
+                    "must lie above the band before ({} Hz): the bands are listed in ascending frequency",
+                    before.up_to_hz
+                ),
+            );
+        }
+    }
 
     let mut meshes_valid = true;
     for rotor in config.rotors() {

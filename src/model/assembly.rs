@@ -552,6 +552,7 @@ pub(super) fn assemble(config: &RotorConfig, rotors: &[RotorId]) -> Result<Model
         stiffness,
         modal_basis_stiffness,
         damping,
+        modal_damping_ratios: config.damping.modal.clone(),
         gyroscopic_lpr,
         gyroscopic_hpr,
         dofs,

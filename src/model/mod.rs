@@ -273,8 +273,12 @@ pub struct Model {
     /// tabulated speed). The modal analysis adds the difference to K at each speed as a correction
     /// (exact: the basis is complete); for diagonal constant supports it is K itself.
     pub modal_basis_stiffness: SparseMatrix,
-    /// Bearings, drive dampers and Rayleigh damping.
+    /// Bearings, drive dampers and Rayleigh damping. The damping of `modal_damping_ratios` is not
+    /// in it: dense and of low rank, the solvers add it as a factor
+    /// ([`crate::solve::modal_damping::ModalDamping`]).
     pub damping: SparseMatrix,
+    /// The modal damping ratios of the rotor file (`damping.modal`), in ascending bands.
+    pub modal_damping_ratios: Vec<crate::config::ModalDampingBand>,
     /// Gyroscopic matrix of the LPR, multiplied by Ω_L.
     pub gyroscopic_lpr: SparseMatrix,
     /// Gyroscopic matrix of the HPR, multiplied by Ω_H (signed).

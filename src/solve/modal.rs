@@ -46,6 +46,7 @@
 //! ```
 
 use super::eigen;
+use super::modal_damping::ModalDamping;
 use crate::config::RotorId;
 use crate::model::{Dof, Model, SparseMatrix};
 use faer::{Mat, Side, c64};
@@ -55,7 +56,8 @@ use std::fmt;
 /// How to set up the eigenproblem.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct ModalOptions {
-    /// Include the damping matrix C (bearings, Rayleigh); `false` gives the undamped Campbell diagram.
+    /// Include the damping (bearings, Rayleigh, modal damping ratios); `false` gives the undamped
+    /// Campbell diagram.
     pub damped: bool,
     /// Linear rub springs, N/m, one per rub section of the model (empty: none).
     pub rub_springs_n_m: Vec<f64>,
@@ -306,7 +308,7 @@ pub struct ModalProblem<'a> {
     basis: Mat<f64>,
     /// ω_i of the basis modes, rad/s.
     basis_frequencies_rad_s: Vec<f64>,
-    /// Tᵀ C T, or `None` when undamped.
+    /// Tᵀ C T with the modal damping's Tᵀ F Fᵀ T, or `None` when undamped.
     damping: Option<Mat<f64>>,
     /// Tᵀ (K − K_s) T, where K_s is the symmetric stiffness the basis was built from (so that
     /// Tᵀ K_s T = W²): the supports' cross-coupling; `None` when K is K_s.
@@ -391,11 +393,20 @@ impl<'a> ModalProblem<'a> {
 
         let project = |matrix: &SparseMatrix| -> Mat<f64> { basis.transpose() * matrix.to_dense() * &basis };
         let speed_dependent = model.has_speed_dependent_supports();
+        let damping = if options.damped {
+            let mut damping = project(&model.damping);
+            if let Some(modal) = ModalDamping::of(model)? {
+                damping += modal.factor().project(&basis).to_dense();
+            }
+            Some(damping)
+        } else {
+            None
+        };
         Ok(ModalProblem {
             model,
             stiffness_correction: (!symmetric && !speed_dependent).then(|| project_sparse(&basis, &skew)),
             speed_dependent: speed_dependent.then_some(SpeedDependence { basis_stiffness, rub_springs }),
-            damping: options.damped.then(|| project(&model.damping)),
+            damping,
             gyroscopic_lpr: project(&model.gyroscopic_lpr),
             gyroscopic_hpr: project(&model.gyroscopic_hpr),
             basis_frequencies_rad_s,
@@ -663,7 +674,7 @@ pub(crate) fn undamped_modes(
 /// makes the count independent of units and of how light or heavy the model is; rigid-body motions
 /// (a free torsional drive) are exact null vectors of K, so their eigenvalues sit at round-off. They
 /// are the lowest modes of the mass-normalised stiffness too, and are left out of the modal basis.
-fn rigid_body_modes(stiffness: &Mat<f64>) -> Result<usize, ModalError> {
+pub(crate) fn rigid_body_modes(stiffness: &Mat<f64>) -> Result<usize, ModalError> {
     let n = stiffness.nrows();
     let scale: Vec<f64> = (0..n).map(|i| 1.0 / stiffness[(i, i)].abs().sqrt()).collect();
     if scale.iter().any(|s| !s.is_finite()) {

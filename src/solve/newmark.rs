@@ -30,6 +30,10 @@
 //! The same integration runs on the full model or on its Craig–Bampton reduction
 //! ([`super::reduction`]), whose coordinates then fill the state vectors.
 //!
+//! Modal damping ratios add C_m = F Fᵀ to C ([`super::modal_damping`]): dense, so it stays out of the
+//! band matrices, J is factorised as band plus γΔt F Fᵀ ([`super::low_rank`]), and each product C_t v
+//! adds F (Fᵀ v).
+//!
 //! At constant speed J is exact and factorised once. During speed changes it is built at the speeds
 //! rounded to a 0.1 % grid and refactored when a rounded speed changes; the residual always uses the
 //! exact speeds, so the iteration converges to the exact step either way.
@@ -44,7 +48,10 @@
 //! within the iteration limit, or that produces a non-finite number, fails with an error and leaves
 //! the state as it was.
 
-use super::banded::{BandLu, BandMatrix, subtract_products};
+use super::banded::{BandMatrix, subtract_products};
+use super::low_rank::{BandLowRankLu, LowRank};
+use super::modal::ModalError;
+use super::modal_damping::ModalDamping;
 use super::reduction::{Coordinates, CraigBampton, ReductionError};
 use super::small::{Singular, SmallLu};
 use super::vector::dot;
@@ -226,6 +233,28 @@ impl fmt::Display for StepError {
 
 impl std::error::Error for StepError {}
 
+/// Why an integrator could not be built.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SetupError {
+    /// The Craig–Bampton reduction failed.
+    Reduction(ReductionError),
+    /// The modes the modal damping ratios damp could not be computed.
+    ModalDamping(ModalError),
+}
+
+impl fmt::Display for SetupError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SetupError::Reduction(e) => e.fmt(f),
+            SetupError::ModalDamping(e) => {
+                write!(f, "time integration: modal damping ratios (damping.modal): {e}")
+            }
+        }
+    }
+}
+
+impl std::error::Error for SetupError {}
+
 /// The largest lateral displacement of a rub node or disk, as a share of the shortest rotor's length,
 /// that the small-deflection beam model is taken to hold to.
 const SMALL_DEFLECTION: f64 = 0.1;
@@ -245,7 +274,7 @@ struct Factorization {
     generation: u64,
     dt: f64,
     speeds: [f64; 2],
-    lu: BandLu,
+    lu: BandLowRankLu,
     /// Z = J⁻¹E (n × |S|).
     z: Influence,
     /// Z_S = Eᵀ Z.
@@ -269,6 +298,8 @@ pub struct Newmark {
     mass: BandMatrix,
     stiffness: BandMatrix,
     damping: BandMatrix,
+    /// F of the modal damping C_m = F Fᵀ, in the integration's coordinates (`None` without).
+    modal_damping: Option<LowRank>,
     gyroscopic: [BandMatrix; 2],
     forces: NonlinearForces,
     factorization: Option<Factorization>,
@@ -314,8 +345,10 @@ struct Scratch {
 
 impl Newmark {
     /// The integrator of `model`, on the full model or its reduction as `settings.reduction` says.
-    pub fn new(model: &Model, settings: NewmarkSettings) -> Result<Newmark, ReductionError> {
+    pub fn new(model: &Model, settings: NewmarkSettings) -> Result<Newmark, SetupError> {
         let mut forces = NonlinearForces::new(model);
+        let modal_damping = ModalDamping::of(model).map_err(SetupError::ModalDamping)?;
+        let mut modal_damping = modal_damping.map(|m| m.factor().clone());
         let full =
             [&model.mass, &model.stiffness, &model.damping, &model.gyroscopic_lpr, &model.gyroscopic_hpr];
         let (coordinates, reduced) = match settings.reduction {
@@ -325,8 +358,9 @@ impl Newmark {
                 physical.extend_from_slice(forces.dofs());
                 physical.sort_unstable();
                 physical.dedup();
-                let cb = CraigBampton::new(model, &physical, cutoff_hz)?;
+                let cb = CraigBampton::new(model, &physical, cutoff_hz).map_err(SetupError::Reduction)?;
                 let projected = full.map(|m| SparseMatrix::from_dense(&cb.project(m)));
+                modal_damping = modal_damping.map(|f| f.project(cb.basis()));
                 forces.renumber(|dof| cb.coordinate(dof).expect("the forces act on physical coordinates"));
                 (Coordinates::Reduced(cb), Some(projected))
             }
@@ -375,6 +409,7 @@ impl Newmark {
                 pattern: forces.pattern(),
             },
             damping,
+            modal_damping,
             forces,
             factorization: None,
             mass_factorization: None,
@@ -526,7 +561,7 @@ impl Newmark {
         let mut factorization = match self.mass_factorization.take() {
             Some(f) => f,
             None => {
-                let mut lu = BandLu::factor(self.mass.clone())
+                let mut lu = BandLowRankLu::factor(self.mass.clone(), None)
                     .map_err(|_| StepError::SingularMatrix { time_s: state.time_s })?;
                 let z = Influence::new(&mut lu, self.forces.dofs());
                 self.generations += 1;
@@ -703,7 +738,9 @@ impl Newmark {
         j.add_scaled(gamma * dt, &self.damping);
         j.add_scaled(gamma * dt * speeds[0], &self.gyroscopic[0]);
         j.add_scaled(gamma * dt * speeds[1], &self.gyroscopic[1]);
-        let mut lu = BandLu::factor(j).map_err(|_| StepError::SingularMatrix { time_s })?;
+        let modal_damping = self.modal_damping.as_ref().map(|f| f.weighted(gamma * dt));
+        let mut lu =
+            BandLowRankLu::factor(j, modal_damping).map_err(|_| StepError::SingularMatrix { time_s })?;
         let z = Influence::new(&mut lu, self.forces.dofs());
         let mut damping_total = self.damping.clone();
         add_gyroscopic(&mut damping_total, &self.gyroscopic, speeds);
@@ -749,6 +786,9 @@ impl Newmark {
         };
         sc.residual.fill(0.0);
         subtract_products(&mut sc.residual, damping, &sc.v_pred, &self.stiffness, &sc.q_pred);
+        if let Some(modal) = &self.modal_damping {
+            modal.mul_add(-1.0, &sc.v_pred, &mut sc.residual);
+        }
         factorization.lu.solve_in_place(&mut sc.residual);
         let a_lin = &sc.residual;
         // ‖Δa‖² = Δfᵀ ZᵀZ Δf: the convergence measure costs O(|S|²) an iteration, and a on all DOFs
@@ -912,6 +952,9 @@ impl Newmark {
             sc.residual.fill(0.0);
             self.mass.mul_add(1.0, &sc.a, &mut sc.residual);
             sc.damping_now.mul_add(1.0, &sc.v, &mut sc.residual);
+            if let Some(modal) = &self.modal_damping {
+                modal.mul_add(1.0, &sc.v, &mut sc.residual);
+            }
             self.stiffness.mul_add(1.0, &sc.q, &mut sc.residual);
             gather(dofs, &sc.q, &mut sc.q_s);
             gather(dofs, &sc.v, &mut sc.v_s);
@@ -1188,7 +1231,7 @@ struct Influence {
 }
 
 impl Influence {
-    fn new(lu: &mut BandLu, dofs: &[usize]) -> Influence {
+    fn new(lu: &mut BandLowRankLu, dofs: &[usize]) -> Influence {
         let (n, s) = (lu.size(), dofs.len());
         let mut columns = vec![0.0; n * s];
         for (column, &dof) in columns.chunks_exact_mut(n).zip(dofs) {

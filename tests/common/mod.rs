@@ -132,16 +132,21 @@ pub fn mass_damped_pinned_shaft(alpha_1_s: f64) -> (ModalResult, ModalResult) {
 
 /// Complex amplitudes X of the steady unbalance response of the linear model, one per exciting rotor:
 /// (K − Ω²M + iΩ C_t) X = F with Ω the rotor's signed speed, so that q(t) = Re(X e^{iΩt}). K and C
-/// are taken at the speeds (speed-dependent bearings, squeeze-film dampers' centred coefficients).
+/// are taken at the speeds (speed-dependent bearings, squeeze-film dampers' centred coefficients);
+/// C includes the modal damping ratios' C_m.
 pub fn harmonic_response(model: &Model, spin: [f64; 2]) -> [(f64, Vec<faer::c64>); 2] {
     use faer::{Mat, c64};
     use rubsim::model::Dof;
     let n = model.dof_count();
     let (stiffness, damping) = (model.stiffness_at(spin), model.damping_at(spin));
+    let modal_damping = rubsim::solve::modal_damping::ModalDamping::of(model)
+        .unwrap()
+        .map_or_else(|| Mat::zeros(n, n), |m| m.factor().to_dense());
     [RotorId::Lpr, RotorId::Hpr].map(|rotor| {
         let omega = spin[rotor.index()];
         let dynamic = Mat::<c64>::from_fn(n, n, |i, j| {
             let damping = damping[(i, j)]
+                + modal_damping[(i, j)]
                 + spin[0] * model.gyroscopic_lpr[(i, j)]
                 + spin[1] * model.gyroscopic_hpr[(i, j)];
             c64::new(stiffness[(i, j)] - omega * omega * model.mass[(i, j)], omega * damping)
