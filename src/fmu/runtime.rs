@@ -7,6 +7,13 @@
 //! of it; what succeeds is kept, and the rest of the communication step takes the shorter pieces.
 //! Where even the shortest piece fails, the simulation ends at the last piece that succeeded, with a
 //! message that says what happened and what to change.
+//!
+//! Masters pass h = t_{k+1} − t_k from their own time grid (fmpy: t_k = t_0 + k Δ), which varies in
+//! its last bits from step to step. A communication step whose substeps come within the rounding of
+//! the master's clock of the last substep length ([`CLOCK_ULPS`] ulps of t) takes that length again:
+//! the iteration matrix is not refactored for it, and the dynamics are bit for bit those of a
+//! bit-constant h. The substeps then fall short of or overshoot the step by that rounding, below
+//! the clock's resolution; the clock itself is set to the master's t + h.
 
 use super::layout::SupportKind;
 use super::sites::Sites;
@@ -20,6 +27,11 @@ use serde::{Deserialize, Serialize};
 /// How many times a failing substep is halved before the simulation ends (down to 1/16 of it).
 pub const MAX_HALVINGS: u32 = 4;
 
+/// The rounding of a master's clock, in ulps (of machine ε relative to t), within which a substep
+/// length counts as the last one (module documentation): t_{k+1} − t_k errs by up to an ulp of t,
+/// and t_0 + k Δ by another.
+pub const CLOCK_ULPS: f64 = 4.0;
+
 /// What evolves once the model is built; the model's part of a saved FMU state. (The rub's
 /// outputs are not part of it: they are the forces at the state, evaluated again on restore.)
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -30,6 +42,9 @@ pub struct Dynamics {
     pub last_contact_s: Vec<f64>,
     pub last_gap_s: Vec<f64>,
     pub newton_iterations: i32,
+    /// The length of the last internal steps, s (0 before the first), which a communication step
+    /// within the rounding of the master's clock takes again (module documentation).
+    pub substep_s: f64,
 }
 
 impl Dynamics {
@@ -51,6 +66,8 @@ impl Dynamics {
             && self.last_contact_s.iter().all(|t| !t.is_nan() && *t < f64::INFINITY)
             && finite(&self.last_gap_s)
             && self.newton_iterations >= 0
+            && self.substep_s.is_finite()
+            && self.substep_s >= 0.0
     }
 }
 
@@ -63,6 +80,7 @@ struct Retried {
 }
 
 /// Why a communication step stopped short.
+#[derive(Debug)]
 pub struct Stopped {
     pub reason: String,
 }
@@ -104,6 +122,7 @@ impl Runtime {
                 last_contact_s: vec![f64::NEG_INFINITY; rubs],
                 last_gap_s: vec![time_s; rubs],
                 newton_iterations: 0,
+                substep_s: 0.0,
             },
         };
         // The outputs at the start: the rub forces of the state at rest (an open clearance).
@@ -238,7 +257,8 @@ impl Runtime {
                 self.extrapolated.push(name);
             }
         }
-        let h = step_s / substeps as f64;
+        let h = self.substep_length(time_s, step_s, substeps);
+        self.dynamics.substep_s = h;
         // Once a substep needed shorter pieces, the rest of this communication step takes them from
         // the start (each change of length costs a factorisation).
         let mut depth = 0;
@@ -276,6 +296,22 @@ impl Runtime {
             );
         }
         Ok(())
+    }
+
+    /// The length of each of the `substeps` internal steps of the communication step from `time_s`
+    /// of `step_s`: step_s / substeps, or the last substeps' length where it differs from that by no
+    /// more than the master's clock can round (the h it passes is the difference of two times t,
+    /// each rounded to half an ulp of t, and then divided).
+    fn substep_length(&self, time_s: f64, step_s: f64, substeps: usize) -> f64 {
+        let h = step_s / substeps as f64;
+        let last = self.dynamics.substep_s;
+        let rounding = CLOCK_ULPS * f64::EPSILON * ((time_s + step_s).abs() / substeps as f64 + h);
+        if last > 0.0 && (h - last).abs() <= rounding { last } else { h }
+    }
+
+    /// Factorisations of the integrator's iteration matrices so far.
+    pub fn factorizations(&self) -> u64 {
+        self.newmark.factorizations()
     }
 
     /// One internal step of `h` at `depth` halvings, halved again where it fails; returns the

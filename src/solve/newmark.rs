@@ -462,6 +462,11 @@ impl Newmark {
         self.reference_path = on;
     }
 
+    /// Factorisations of iteration matrices (and of M, for consistent accelerations) so far.
+    pub fn factorizations(&self) -> u64 {
+        self.generations
+    }
+
     pub fn settings(&self) -> &NewmarkSettings {
         &self.settings
     }
