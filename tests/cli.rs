@@ -438,7 +438,7 @@ fn bench_refuses_nonsense_before_running() {
         (vec!["bench", "--dt", "1e-3"], "--dt 0.001: 10.7 time steps per LPR revolution"),
         (vec!["bench", "--speed-rpm", "inf"], "--speed-rpm inf: must be a finite number"),
         (vec!["bench", "--sweep-steps-per-rev", "8"], "--sweep-steps-per-rev 8"),
-        (vec!["bench", "--steps", "1000000000"], "bench would take about 4.010e9 time steps"),
+        (vec!["bench", "--steps", "1000000000"], "bench would take about 8.010e9 time steps"),
     ] {
         let run = rubsim().args(&args).output().unwrap();
         let stderr = String::from_utf8_lossy(&run.stderr);

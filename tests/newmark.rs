@@ -12,7 +12,7 @@ use rubsim::model::{Dof, Model, SparseMatrix};
 use rubsim::rpm_to_rad_s;
 use rubsim::solve::banded::{BandLu, BandMatrix};
 use rubsim::solve::modal::{ModalOptions, ModalProblem};
-use rubsim::solve::newmark::{Newmark, NewmarkSettings, State};
+use rubsim::solve::newmark::{Newmark, NewmarkSettings, Reduction, State};
 use std::f64::consts::PI;
 
 /// The default rotor with the seal far from the bore (10 mm clearance): a linear system.
@@ -432,6 +432,44 @@ fn condensed_newton_agrees_with_the_full_residual_reference() {
     assert!(contact_steps > 1000, "the run must rub ({contact_steps} steps in contact)");
     // Measured: 3e-13.
     assert!(worst < 1e-10, "largest relative difference {worst:e}");
+}
+
+#[test]
+fn a_run_up_on_the_condensed_path_agrees_with_the_full_residual_reference() {
+    // The speeds change at every step (5400 → 5800 rpm in 0.1 s, rubbing), so the iteration matrix
+    // is built at a reference speed and the condensed path carries the gyroscopic terms of the
+    // offset in the step's equation; the reference path iterates on the full residual at the exact
+    // speeds. Both converge to the same steps within the Newton tolerance, on the full model and on
+    // the reduced one.
+    let mut config = RotorConfig::default_rotor();
+    config.integrator.newton_tolerance = 1e-11;
+    let model = Model::new(&config).unwrap();
+    for reduction in [Reduction::Full, Reduction::CraigBampton { cutoff_hz: 2000.0 }] {
+        let settings = NewmarkSettings { reduction, ..NewmarkSettings::from(&config.integrator) };
+        let mut fast = Newmark::new(&model, settings).unwrap();
+        let mut reference = Newmark::new(&model, settings).unwrap();
+        reference.use_reference_path(true);
+        let start = speeds(&config, 5400.0);
+        let mut a = fast.state_at_rest(0.0, start).unwrap();
+        let mut b = reference.state_at_rest(0.0, start).unwrap();
+        let (steps, dt) = (8_000, 1.25e-5);
+        let (mut contact_steps, mut worst, mut refactored) = (0, 0.0f64, 0);
+        for k in 1..=steps {
+            let spin = speeds(&config, 5400.0 + 400.0 * k as f64 / steps as f64);
+            refactored += usize::from(fast.step(&mut a, dt, spin).unwrap().refactored);
+            reference.step(&mut b, dt, spin).unwrap();
+            contact_steps += usize::from(fast.forces().rubs[0].in_contact);
+            // The accelerations, on which the Newton tolerance is set (a displacement differs by
+            // βΔt² times as much).
+            let scale = a.a.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            let difference = a.a.iter().zip(&b.a).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+            worst = worst.max(difference / scale);
+        }
+        assert!(contact_steps > 1000, "{reduction:?}: the run must rub ({contact_steps} steps in contact)");
+        // 7 % of speed at 0.3 % a reference: about 24 matrices, not one a step.
+        assert!(refactored < 40, "{reduction:?}: {refactored} factorisations");
+        assert!(worst < 1e-10, "{reduction:?}: largest relative difference {worst:e}");
+    }
 }
 
 #[test]

@@ -63,6 +63,8 @@ impl Dynamics {
             && finite(&s.nonlinear_forces)
             && finite(&s.newton_jacobian)
             && s.force_history.iter().all(|(_, forces)| finite(forces))
+            && finite(&s.reference_speeds_rad_s)
+            && s.acceleration_history.iter().all(|(_, a)| finite(a))
             && self.last_contact_s.iter().all(|t| !t.is_nan() && *t < f64::INFINITY)
             && finite(&self.last_gap_s)
             && self.newton_iterations >= 0

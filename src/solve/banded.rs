@@ -182,22 +182,32 @@ impl BandMatrix {
     }
 }
 
-/// y −= A x + B z for two matrices with the same bands, in one pass over each diagonal of both (the
-/// Newmark right-hand side C_t ṽ + K q̃: half the sweeps over y of two separate products).
-pub fn subtract_products(y: &mut [f64], a: &BandMatrix, x: &[f64], b: &BandMatrix, z: &[f64]) {
-    let (n, lower) = (a.n, a.lower);
-    assert_eq!((n, lower, a.upper), (b.n, b.lower, b.upper), "bands");
-    assert!(x.len() == n && z.len() == n && y.len() == n, "sizes");
-    for (d, (&span_a, &span_b)) in a.spans.iter().zip(&b.spans).enumerate() {
-        let (first, last) = hull(span_a, span_b);
-        if first >= last {
+/// y −= Σ_k A_k x_k for matrices with the same bands, in one pass over each diagonal of all of them
+/// (the Newmark right-hand side C_t ṽ + K q̃, with the gyroscopic terms of a speed offset a third:
+/// one sweep over y instead of one a product). The terms are summed in order, then subtracted.
+pub fn subtract_products<const N: usize>(y: &mut [f64], terms: [(&BandMatrix, &[f64]); N]) {
+    let Some(&(first, _)) = terms.first() else {
+        return;
+    };
+    let (n, lower) = (first.n, first.lower);
+    for (a, x) in &terms {
+        assert_eq!((n, lower, first.upper), (a.n, a.lower, a.upper), "bands");
+        assert!(x.len() == n, "sizes");
+    }
+    assert_eq!(y.len(), n, "sizes");
+    for d in 0..first.spans.len() {
+        let (start, end) = terms.iter().fold((0, 0), |span, (a, _)| hull(span, a.spans[d]));
+        if start >= end {
             continue;
         }
-        let (a_d, b_d) = (&a.data[d * n + first..d * n + last], &b.data[d * n + first..d * n + last]);
-        let (x_d, z_d) = (&x[first + d - lower..last + d - lower], &z[first + d - lower..last + d - lower]);
-        for (((yi, (ai, bi)), xj), zj) in y[first..last].iter_mut().zip(a_d.iter().zip(b_d)).zip(x_d).zip(z_d)
-        {
-            *yi -= ai * xj + bi * zj;
+        let diagonals =
+            terms.map(|(a, x)| (&a.data[d * n + start..d * n + end], &x[start + d - lower..end + d - lower]));
+        for (k, yi) in y[start..end].iter_mut().enumerate() {
+            let mut sum = diagonals[0].0[k] * diagonals[0].1[k];
+            for (a_d, x_d) in &diagonals[1..] {
+                sum += a_d[k] * x_d[k];
+            }
+            *yi -= sum;
         }
     }
 }

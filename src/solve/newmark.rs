@@ -107,7 +107,7 @@ impl Default for NewmarkSettings {
 
 /// Everything that evolves: copy it to save a state, assign it back to restore one exactly (also
 /// through serde, bit for bit).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, PartialEq, Serialize, Deserialize)]
 pub struct State {
     pub time_s: f64,
     /// Free-DOF displacements, rates and accelerations.
@@ -134,6 +134,75 @@ pub struct State {
     /// to the step's end. Step lengths rather than times, so that the extrapolation depends on the
     /// steps alone, not on how the clock's round-off accumulated.
     pub force_history: [(f64, Vec<f64>); 2],
+    /// The signed speeds the iteration matrix is built at ([`Newmark::step`]): the speeds of the step
+    /// that last moved them, kept while the speeds stay within [`REFERENCE_DRIFT`] of them.
+    pub reference_speeds_rad_s: [f64; 2],
+    /// The accelerations at the two accepted steps before this one, most recent first, each with
+    /// the length of the step that followed it (0: none yet): the estimate of the step's end
+    /// acceleration that the gyroscopic terms of a speed off the reference act on. Unlike the
+    /// forces they are kept through [`Newmark::initialize`] (they are an estimate, corrected in the
+    /// step).
+    pub acceleration_history: [(f64, Vec<f64>); 2],
+}
+
+impl Clone for State {
+    fn clone(&self) -> State {
+        let mut copy = State {
+            time_s: 0.0,
+            q: Vec::new(),
+            v: Vec::new(),
+            a: Vec::new(),
+            rotors: self.rotors,
+            rub_approach_speeds_m_s: Vec::new(),
+            nonlinear_forces: Vec::new(),
+            newton_jacobian: Vec::new(),
+            newton_fresh_steps: 0,
+            force_history: Default::default(),
+            reference_speeds_rad_s: [0.0; 2],
+            acceleration_history: Default::default(),
+        };
+        copy.clone_from(self);
+        copy
+    }
+
+    /// Field by field into the vectors already there: a state kept beside a run (the one before a
+    /// step) is copied at every step without allocating.
+    fn clone_from(&mut self, source: &State) {
+        let State {
+            time_s,
+            q,
+            v,
+            a,
+            rotors,
+            rub_approach_speeds_m_s,
+            nonlinear_forces,
+            newton_jacobian,
+            newton_fresh_steps,
+            force_history,
+            reference_speeds_rad_s,
+            acceleration_history,
+        } = source;
+        self.time_s = *time_s;
+        self.q.clone_from(q);
+        self.v.clone_from(v);
+        self.a.clone_from(a);
+        self.rotors = *rotors;
+        self.rub_approach_speeds_m_s.clone_from(rub_approach_speeds_m_s);
+        self.nonlinear_forces.clone_from(nonlinear_forces);
+        self.newton_jacobian.clone_from(newton_jacobian);
+        self.newton_fresh_steps = *newton_fresh_steps;
+        self.reference_speeds_rad_s = *reference_speeds_rad_s;
+        let histories = [
+            (&mut self.force_history, force_history),
+            (&mut self.acceleration_history, acceleration_history),
+        ];
+        for (mine, theirs) in histories {
+            for ((length, values), (source_length, source_values)) in mine.iter_mut().zip(theirs) {
+                *length = *source_length;
+                values.clone_from(source_values);
+            }
+        }
+    }
 }
 
 /// How a step converged.
@@ -281,6 +350,9 @@ struct Factorization {
     z_s: DMatrix<f64>,
     /// C + Ω_L G_L + Ω_H G_H at `speeds` (None for the mass-only factorisation of `initialize`).
     damping_total: Option<BandMatrix>,
+    /// ‖J⁻¹ G_r‖_F of each rotor, an upper bound of ‖J⁻¹ G_r‖₂, computed by the first step off the
+    /// reference speeds ([`Newmark::gyroscopic_bounds`]).
+    gyroscopic_bounds: Option<[f64; 2]>,
 }
 
 /// The integrator of one model (it keeps its own band copies of the matrices, so it does not borrow
@@ -301,6 +373,11 @@ pub struct Newmark {
     /// F of the modal damping C_m = F Fᵀ, in the integration's coordinates (`None` without).
     modal_damping: Option<LowRank>,
     gyroscopic: [BandMatrix; 2],
+    /// The columns of G_L and G_H that hold a nonzero entry.
+    gyroscopic_columns: [Vec<usize>; 2],
+    /// G_L + G_H and the rotor (0, 1; 2 for none) of each coordinate, when no coordinate is in
+    /// both (always on the full model: each rotor's gyroscopic terms couple its own DOFs).
+    gyroscopic_sum: Option<(BandMatrix, Vec<u8>)>,
     forces: NonlinearForces,
     factorization: Option<Factorization>,
     /// M factorised, for consistent accelerations ([`Newmark::initialize`]).
@@ -341,6 +418,11 @@ struct Scratch {
     last_slips: Vec<Option<f64>>,
     /// For each DOF of S, the DOFs its force depends on (D's sparsity pattern).
     pattern: Vec<Vec<usize>>,
+    /// Off the reference speeds: the estimated end acceleration e, the rate the offset's gyroscopic
+    /// terms act on (ṽ + c_v e, then a − e), and the correction of a ([`Newmark::solve_condensed`]).
+    estimate: Vec<f64>,
+    gyroscopic_rate: Vec<f64>,
+    gyroscopic_correction: Vec<f64>,
 }
 
 impl Newmark {
@@ -377,6 +459,25 @@ impl Newmark {
             .fold((0, 0), |(lower, upper), (l, u)| (lower.max(l), upper.max(u)));
         let band = |m| BandMatrix::from_sparse(m, lower, upper);
         let [mass, stiffness, damping, gyroscopic_lpr, gyroscopic_hpr] = matrices.map(band);
+        let gyroscopic_columns = [matrices[3], matrices[4]].map(|g| {
+            let mut columns: Vec<usize> = g.iter().filter(|(_, _, v)| *v != 0.0).map(|(_, j, _)| j).collect();
+            columns.sort_unstable();
+            columns.dedup();
+            columns
+        });
+        let mut owner = vec![2u8; mass.size()];
+        let mut disjoint = true;
+        for (rotor, columns) in gyroscopic_columns.iter().enumerate() {
+            for &j in columns {
+                disjoint &= owner[j] == 2;
+                owner[j] = rotor as u8;
+            }
+        }
+        let gyroscopic_sum = disjoint.then(|| {
+            let mut sum = gyroscopic_lpr.clone();
+            sum.add_scaled(1.0, &gyroscopic_hpr);
+            (sum, owner)
+        });
         let n = mass.size();
         let s = forces.dofs().len();
         let lateral_slots = forces.lateral_slots();
@@ -407,6 +508,9 @@ impl Newmark {
                 last_step: vec![0.0; s],
                 last_slips: vec![None; forces.rub_count()],
                 pattern: forces.pattern(),
+                estimate: vec![0.0; n],
+                gyroscopic_rate: vec![0.0; n],
+                gyroscopic_correction: vec![0.0; n],
             },
             damping,
             modal_damping,
@@ -416,6 +520,8 @@ impl Newmark {
             reference_path: false,
             generations: 0,
             lateral_slots,
+            gyroscopic_columns,
+            gyroscopic_sum,
             deflection_limit_m: SMALL_DEFLECTION * shortest_rotor_m(model),
         })
     }
@@ -445,7 +551,9 @@ impl Newmark {
             && state
                 .force_history
                 .iter()
-                .all(|(h, forces)| forces.is_empty() || (forces.len() == s && h.is_finite() && *h > 0.0));
+                .all(|(h, forces)| forces.is_empty() || (forces.len() == s && h.is_finite() && *h > 0.0))
+            && state.acceleration_history.iter().all(|(h, a)| a.len() == n && h.is_finite() && *h >= 0.0)
+            && state.reference_speeds_rad_s.iter().all(|w| w.is_finite());
         if fits {
             Ok(())
         } else {
@@ -550,6 +658,8 @@ impl Newmark {
             newton_jacobian: Vec::new(),
             newton_fresh_steps: 0,
             force_history: [(0.0, Vec::new()), (0.0, Vec::new())],
+            reference_speeds_rad_s: speeds_rad_s,
+            acceleration_history: [(0.0, vec![0.0; n]), (0.0, vec![0.0; n])],
         };
         self.initialize(&mut state)?;
         Ok(state)
@@ -578,6 +688,7 @@ impl Newmark {
                     z,
                     lu,
                     damping_total: None,
+                    gyroscopic_bounds: None,
                 }
             }
         };
@@ -587,7 +698,7 @@ impl Newmark {
             &mut factorization,
             &state.rotors,
             &state.rub_approach_speeds_m_s,
-            (0.0, 0.0),
+            (0.0, 0.0, [0.0; 2]),
             Carry::FreshFor(1),
             state.time_s,
         );
@@ -636,7 +747,8 @@ impl Newmark {
             acceleration_rad_s2: [0, 1].map(|r| (end_speeds_rad_s[r] - start[r]) / dt),
         };
 
-        let refactored = self.ensure_factorization(dt, start, end_speeds_rad_s, time_s)?;
+        let reference = moved_reference(state.reference_speeds_rad_s, end_speeds_rad_s);
+        let refactored = self.ensure_factorization(dt, reference, time_s)?;
         let (beta, gamma) = (self.settings.beta, self.settings.gamma);
         let sc = &mut self.scratch;
         let (c_qa, c_va) = ((0.5 - beta) * dt * dt, (1.0 - gamma) * dt);
@@ -648,18 +760,20 @@ impl Newmark {
         sc.a.copy_from_slice(&state.a);
         let mut factorization = self.factorization.take().expect("ensured");
         let (c_q, c_v, approach) = (beta * dt * dt, gamma * dt, &state.rub_approach_speeds_m_s);
-        // The condensed path needs J at exactly this step's speeds; otherwise (a run-up between
-        // refactorisations) iterate on the full residual.
-        let condensed = factorization.speeds == end_speeds_rad_s && !self.reference_path;
+        let condensed = !self.reference_path;
         let result = if condensed {
             // Everything the condensed Newton starts from is in the state (a restored state replays).
             extrapolate_forces(state, dt, &mut self.scratch.force);
+            let offset = [0, 1].map(|r| end_speeds_rad_s[r] - factorization.speeds[r]);
+            if offset != [0.0; 2] {
+                extrapolate_acceleration(state, dt, &mut self.scratch.estimate);
+            }
             let carry = if state.newton_jacobian.is_empty() {
                 Carry::FreshFor(state.newton_fresh_steps)
             } else {
                 Carry::Matrix(&state.newton_jacobian)
             };
-            self.solve_condensed(&mut factorization, &rotors, approach, (c_q, c_v), carry, time_s)
+            self.solve_condensed(&mut factorization, &rotors, approach, (c_q, c_v, offset), carry, time_s)
                 .map(|(report, next)| (report, Some(next)))
         } else {
             self.solve_acceleration(&mut factorization, &rotors, approach, c_q, c_v, time_s)
@@ -678,10 +792,16 @@ impl Newmark {
         forces.clone_from(&state.nonlinear_forces);
         state.time_s = time_s;
         state.rotors = rotors;
-        // The new vectors change places with the old (the scratch is rewritten before it is read).
+        state.reference_speeds_rad_s = reference;
+        // The new vectors change places with the old (the scratch is rewritten before it is read),
+        // the old acceleration with the oldest of the history.
         std::mem::swap(&mut state.q, &mut self.scratch.q);
         std::mem::swap(&mut state.v, &mut self.scratch.v);
         std::mem::swap(&mut state.a, &mut self.scratch.a);
+        state.acceleration_history.swap(0, 1);
+        let (length, acceleration) = &mut state.acceleration_history[0];
+        *length = dt;
+        std::mem::swap(acceleration, &mut self.scratch.a);
         match next_carry {
             Some(NextCarry::Matrix { new: true }) => {
                 state.newton_jacobian.clone_from(&self.scratch.newton.from);
@@ -717,20 +837,10 @@ impl Newmark {
         }
     }
 
-    /// Makes sure the factorisation fits Δt and the speeds; returns whether it was refactored.
-    ///
-    /// At constant speed J is exact (Newton converges quadratically). While the speeds change, J is
-    /// built at the end speeds rounded to a grid of relative spacing 1e-3 ([`reference_speed`]) so that
-    /// a run-up does not refactor every step. Either way which J a step uses depends only on that
-    /// step's Δt and speeds, never on the history: a saved and restored state replays bit for bit.
-    fn ensure_factorization(
-        &mut self,
-        dt: f64,
-        start_speeds: [f64; 2],
-        speeds: [f64; 2],
-        time_s: f64,
-    ) -> Result<bool, StepError> {
-        let speeds = if start_speeds == speeds { speeds } else { speeds.map(reference_speed) };
+    /// Makes sure the factorisation fits Δt and the reference speeds; returns whether it was
+    /// refactored. Which J a step uses depends only on its Δt and the state's reference speeds, never
+    /// on the integrator's history: a saved and restored state replays bit for bit.
+    fn ensure_factorization(&mut self, dt: f64, speeds: [f64; 2], time_s: f64) -> Result<bool, StepError> {
         if let Some(f) = &self.factorization
             && f.dt == dt
             && f.speeds == speeds
@@ -758,21 +868,30 @@ impl Newmark {
             z,
             lu,
             damping_total: Some(damping_total),
+            gyroscopic_bounds: None,
         });
         Ok(true)
     }
 
-    /// The condensed Newton iteration (J exact): the linear part is solved once, then Newton runs on
-    /// the nonlinear forces f of S, starting from `scratch.force`, with the Newton matrix `carry`
-    /// says (see [`Carry`]). Predictors in `scratch.q_pred`, `scratch.v_pred`;
-    /// q = q̃ + c_q a and q̇ = ṽ + c_v a. The result is left in `scratch`, the matrix to carry into
-    /// the next step in `scratch.newton`.
+    /// The condensed Newton iteration: the linear part is solved once, then Newton runs on the
+    /// nonlinear forces f of S, starting from `scratch.force`, with the Newton matrix `carry` says
+    /// (see [`Carry`]). Predictors in `scratch.q_pred`, `scratch.v_pred`; q = q̃ + c_q a and
+    /// q̇ = ṽ + c_v a. The result is left in `scratch`, the matrix to carry into the next step in
+    /// `scratch.newton`.
+    ///
+    /// J is built at the reference speeds Ω_ref; `offset` is δ = Ω − Ω_ref of each rotor. Off the
+    /// reference the step's equation J(Ω) a = r + E f is J a = r − Σ δ_r G_r q̇ + E f with J at Ω_ref
+    /// and q̇ = ṽ + c_v a: it is solved with q̇ from an estimate e of a (`scratch.estimate`, the
+    /// extrapolated acceleration), and then corrected, a ← a − J⁻¹ c_v Σ δ_r G_r (a − e), e ← a, Newton
+    /// resuming from its forces, until the correction is within the Newton tolerance. Its size is at
+    /// most c_v Σ |δ_r| ‖J⁻¹G_r‖_F ‖a − e‖, two small numbers: where that bound is within the
+    /// tolerance, as at nearly every step, the correction is not computed at all.
     fn solve_condensed(
         &mut self,
         factorization: &mut Factorization,
         rotors: &RotorMotion,
         approach_speeds: &[Option<f64>],
-        (c_q, c_v): (f64, f64),
+        (c_q, c_v, offset): (f64, f64, [f64; 2]),
         carry: Carry,
         time_s: f64,
     ) -> Result<(StepReport, NextCarry), StepError> {
@@ -790,12 +909,34 @@ impl Newmark {
             }
         };
         sc.residual.fill(0.0);
-        subtract_products(&mut sc.residual, damping, &sc.v_pred, &self.stiffness, &sc.q_pred);
+        let linear = [(damping, sc.v_pred.as_slice()), (&self.stiffness, sc.q_pred.as_slice())];
+        let off_reference = offset != [0.0; 2];
+        match (&self.gyroscopic_sum, off_reference) {
+            (_, false) => subtract_products(&mut sc.residual, linear),
+            // Σ_r δ_r G_r q̇ = G (w ⊙ q̇), w the offset of each coordinate's rotor: in the same pass.
+            (Some((sum, owner)), true) => {
+                let rates = sc.gyroscopic_rate.iter_mut().zip(&sc.v_pred).zip(&sc.estimate).zip(owner);
+                for (((rate, v), a), &rotor) in rates {
+                    *rate = offset.get(usize::from(rotor)).map_or(0.0, |delta| delta * (v + c_v * a));
+                }
+                let [c, k] = linear;
+                subtract_products(&mut sc.residual, [c, k, (sum, sc.gyroscopic_rate.as_slice())]);
+            }
+            (None, true) => {
+                subtract_products(&mut sc.residual, linear);
+                for ((rate, v), a) in sc.gyroscopic_rate.iter_mut().zip(&sc.v_pred).zip(&sc.estimate) {
+                    *rate = v + c_v * a;
+                }
+                for (g, &delta) in self.gyroscopic.iter().zip(&offset).filter(|(_, d)| **d != 0.0) {
+                    g.mul_add(-delta, &sc.gyroscopic_rate, &mut sc.residual);
+                }
+            }
+        }
         if let Some(modal) = &self.modal_damping {
             modal.mul_add(-1.0, &sc.v_pred, &mut sc.residual);
         }
         factorization.lu.solve_in_place(&mut sc.residual);
-        let a_lin = &sc.residual;
+        // a_lin stays in `residual`.
         // ‖Δa‖² = Δfᵀ ZᵀZ Δf: the convergence measure costs O(|S|²) an iteration, and a on all DOFs
         // is formed once, at the end. `sc.a` still holds the step's starting acceleration.
         let scale = 1.0 + norm(&sc.a);
@@ -811,92 +952,147 @@ impl Newmark {
         let mut report = StepReport::default();
         // Each rub section's slip at the last iterate, in contact.
         sc.last_slips.iter_mut().for_each(|slip| *slip = None);
-        for iteration in 1..=self.settings.max_iterations {
-            report.iterations = iteration;
-            if s == 0 {
-                break;
+        // The iterations of a pass (one, or more off the reference speeds) continue the count.
+        let mut first = 1;
+        loop {
+            if first > self.settings.max_iterations {
+                return Err(StepError::NotConverged {
+                    time_s,
+                    iterations: report.iterations,
+                    increment: report.increment,
+                });
             }
-            // a on S: a_S = a_lin,S + Z_S f.
-            for (k, &dof) in dofs.iter().enumerate() {
-                let a = a_lin[dof] + dot(&z_s[k * s..(k + 1) * s], &sc.force);
-                sc.a_s[k] = a;
-                sc.q_s[k] = sc.q_pred[dof] + c_q * a;
-                sc.v_s[k] = sc.v_pred[dof] + c_v * a;
-            }
-            self.forces.evaluate_newton(
-                rotors,
-                &sc.q_s,
-                &sc.v_s,
-                &sc.a_s,
-                approach_speeds,
-                (c_q, c_v),
-                &mut sc.evaluation.force,
-                &mut sc.jacobian,
-                (&mut sc.evaluation.rubs, &mut sc.evaluation.dampers),
-            );
-            // A step that carried a rub section's slip across the friction's regularisation band is
-            // taken back to where the slip crossed zero ([`slip_crossing_fraction`]), the earliest
-            // crossing when several sections cross.
-            let mut crossing: Option<f64> = None;
-            for (index, (rub, last)) in sc.evaluation.rubs.iter().zip(sc.last_slips.iter_mut()).enumerate() {
-                let slip = rub.in_contact.then_some(rub.slip_speed_m_s);
-                let band = self.forces.slip_regularisation_m_s(index);
-                if let (Some(before), Some(after)) = (*last, slip)
-                    && let Some(fraction) = slip_crossing_fraction(before, after, band)
-                {
-                    crossing = Some(crossing.map_or(fraction, |f| f.min(fraction)));
+            for iteration in first..=self.settings.max_iterations {
+                report.iterations = iteration;
+                if s == 0 {
+                    break;
                 }
-                *last = slip;
-            }
-            if let Some(fraction) = crossing {
-                take_back(&mut sc.force, &sc.last_step, 1.0 - fraction);
-                sc.last_slips.iter_mut().for_each(|slip| *slip = None);
+                // a on S: a_S = a_lin,S + Z_S f.
+                for (k, &dof) in dofs.iter().enumerate() {
+                    let a = sc.residual[dof] + dot(&z_s[k * s..(k + 1) * s], &sc.force);
+                    sc.a_s[k] = a;
+                    sc.q_s[k] = sc.q_pred[dof] + c_q * a;
+                    sc.v_s[k] = sc.v_pred[dof] + c_v * a;
+                }
+                self.forces.evaluate_newton(
+                    rotors,
+                    &sc.q_s,
+                    &sc.v_s,
+                    &sc.a_s,
+                    approach_speeds,
+                    (c_q, c_v),
+                    &mut sc.evaluation.force,
+                    &mut sc.jacobian,
+                    (&mut sc.evaluation.rubs, &mut sc.evaluation.dampers),
+                );
+                // A step that carried a rub section's slip across the friction's regularisation band is
+                // taken back to where the slip crossed zero ([`slip_crossing_fraction`]), the earliest
+                // crossing when several sections cross.
+                let mut crossing: Option<f64> = None;
+                for (index, (rub, last)) in
+                    sc.evaluation.rubs.iter().zip(sc.last_slips.iter_mut()).enumerate()
+                {
+                    let slip = rub.in_contact.then_some(rub.slip_speed_m_s);
+                    let band = self.forces.slip_regularisation_m_s(index);
+                    if let (Some(before), Some(after)) = (*last, slip)
+                        && let Some(fraction) = slip_crossing_fraction(before, after, band)
+                    {
+                        crossing = Some(crossing.map_or(fraction, |f| f.min(fraction)));
+                    }
+                    *last = slip;
+                }
+                if let Some(fraction) = crossing {
+                    take_back(&mut sc.force, &sc.last_step, 1.0 - fraction);
+                    sc.last_slips.iter_mut().for_each(|slip| *slip = None);
+                    if iteration == self.settings.max_iterations {
+                        return Err(StepError::NotConverged {
+                            time_s,
+                            iterations: iteration,
+                            increment: report.increment,
+                        });
+                    }
+                    continue;
+                }
+                // g(f) = f − F(a_S(f)).
+                let mut g_norm = 0.0;
+                for ((g, f), force) in sc.newton_step.iter_mut().zip(&sc.force).zip(&sc.evaluation.force) {
+                    *g = f - force;
+                    g_norm += *g * *g;
+                }
+                report.residual = g_norm.sqrt();
+                if !g_norm.is_finite() {
+                    return Err(StepError::NonFinite { time_s });
+                }
+                // ∂g/∂f = I − D Z_S, formed at the first iteration unless carried, kept for the second
+                // (the chord method: it hardly moves within a step), formed anew from the third on.
+                if (iteration == 1 && !carried) || iteration >= 3 {
+                    sc.newton.form(&sc.jacobian, &sc.pattern, z_s, generation).map_err(singular)?;
+                }
+                sc.newton.solve_in_place(&mut sc.newton_step, &mut sc.a_s);
+                // The step is kept (the next iteration writes g into the other buffer).
+                std::mem::swap(&mut sc.newton_step, &mut sc.last_step);
+                let z = &factorization.z;
+                let increment = z.gram_form(&sc.last_step, &sc.last_step).max(0.0).sqrt();
+                for (f, df) in sc.force.iter_mut().zip(&sc.last_step) {
+                    *f -= df;
+                }
+                let relative = increment / scale;
+                report.increment = relative;
+                if !relative.is_finite() {
+                    return Err(StepError::NonFinite { time_s });
+                }
+                if relative <= self.settings.tolerance {
+                    break;
+                }
                 if iteration == self.settings.max_iterations {
                     return Err(StepError::NotConverged {
                         time_s,
                         iterations: iteration,
-                        increment: report.increment,
+                        increment: relative,
                     });
                 }
-                continue;
             }
-            // g(f) = f − F(a_S(f)).
-            let mut g_norm = 0.0;
-            for ((g, f), force) in sc.newton_step.iter_mut().zip(&sc.force).zip(&sc.evaluation.force) {
-                *g = f - force;
-                g_norm += *g * *g;
-            }
-            report.residual = g_norm.sqrt();
-            if !g_norm.is_finite() {
-                return Err(StepError::NonFinite { time_s });
-            }
-            // ∂g/∂f = I − D Z_S, formed at the first iteration unless carried, kept for the second
-            // (the chord method: it hardly moves within a step), formed anew from the third on.
-            if (iteration == 1 && !carried) || iteration >= 3 {
-                sc.newton.form(&sc.jacobian, &sc.pattern, z_s, generation).map_err(singular)?;
-            }
-            sc.newton.solve_in_place(&mut sc.newton_step, &mut sc.a_s);
-            // The step is kept (the next iteration writes g into the other buffer).
-            std::mem::swap(&mut sc.newton_step, &mut sc.last_step);
-            let z = &factorization.z;
-            let increment = z.gram_form(&sc.last_step, &sc.last_step).max(0.0).sqrt();
-            for (f, df) in sc.force.iter_mut().zip(&sc.last_step) {
-                *f -= df;
-            }
-            let relative = increment / scale;
-            report.increment = relative;
-            if !relative.is_finite() {
-                return Err(StepError::NonFinite { time_s });
-            }
-            if relative <= self.settings.tolerance {
+            sc.a.copy_from_slice(&sc.residual);
+            factorization.z.add_product(&sc.force, &mut sc.a);
+            if !off_reference {
                 break;
             }
-            if iteration == self.settings.max_iterations {
-                return Err(StepError::NotConverged { time_s, iterations: iteration, increment: relative });
+            // The correction J⁻¹ c_v Σ δ_r G_r (a − e), taken off a_lin and a; a is the next estimate.
+            // Its size is at most c_v Σ |δ_r| ‖J⁻¹ G_r‖_F ‖a − e‖: below the tolerance, as at nearly
+            // every step, it is left out.
+            for ((rate, a), e) in sc.gyroscopic_rate.iter_mut().zip(&sc.a).zip(&sc.estimate) {
+                *rate = a - e;
             }
+            let bounds = match factorization.gyroscopic_bounds {
+                Some(bounds) => bounds,
+                None => *factorization.gyroscopic_bounds.insert(gyroscopic_bounds(
+                    &self.gyroscopic,
+                    &self.gyroscopic_columns,
+                    &mut factorization.lu,
+                    &mut sc.gyroscopic_correction,
+                )),
+            };
+            let bound = c_v * (offset[0].abs() * bounds[0] + offset[1].abs() * bounds[1]);
+            if bound * norm(&sc.gyroscopic_rate) <= self.settings.tolerance * scale {
+                break;
+            }
+            sc.gyroscopic_correction.fill(0.0);
+            for (g, &delta) in self.gyroscopic.iter().zip(&offset).filter(|(_, d)| **d != 0.0) {
+                g.mul_add(c_v * delta, &sc.gyroscopic_rate, &mut sc.gyroscopic_correction);
+            }
+            factorization.lu.solve_in_place(&mut sc.gyroscopic_correction);
+            sc.estimate.copy_from_slice(&sc.a);
+            let corrected = sc.residual.iter_mut().zip(sc.a.iter_mut()).zip(&sc.gyroscopic_correction);
+            for ((a_lin, a), d) in corrected {
+                *a_lin -= d;
+                *a -= d;
+            }
+            // Within the tolerance, the forces of the last iterate stand for the corrected a's.
+            if norm(&sc.gyroscopic_correction) <= self.settings.tolerance * scale {
+                break;
+            }
+            first = report.iterations + 1;
         }
-        sc.a.copy_from_slice(a_lin);
-        factorization.z.add_product(&sc.force, &mut sc.a);
         if !correct(&sc.a, (&sc.q_pred, c_q, &mut sc.q), (&sc.v_pred, c_v, &mut sc.v)) {
             return Err(StepError::NonFinite { time_s });
         }
@@ -1087,6 +1283,12 @@ enum NextCarry {
     FreshFor(u32),
 }
 
+/// How far, relative to 1 + |Ω| (rad/s), a rotor's speed may drift from the reference speed its
+/// iteration matrix was built at before the matrix is built at the step's own speeds: the
+/// gyroscopic terms of the offset are carried in the step's equation instead
+/// ([`Newmark::solve_condensed`]). A run-up refactors every 0.3 % of speed.
+const REFERENCE_DRIFT: f64 = 3e-3;
+
 /// Steps that form their own Newton matrix after a carried one fell short.
 const FRESH_STEPS_AFTER_A_MISS: u32 = 32;
 
@@ -1186,38 +1388,59 @@ impl NewtonMatrix {
     }
 }
 
-/// The forces a step of length `dt` ends with, extrapolated from the state's (Lagrange, through as
-/// many of the state's forces and its history as there are, up to a quadratic), into `out`. In time
-/// relative to the state the known forces sit at 0, −h₁ and −h₁ − h₂, the target at dt.
+/// The forces a step of length `dt` ends with, extrapolated from the state's and its history,
+/// into `out` ([`extrapolate`]).
 fn extrapolate_forces(state: &State, dt: f64, out: &mut [f64]) {
-    let [(h1, f1), (h2, f2)] = &state.force_history;
-    out.copy_from_slice(&state.nonlinear_forces);
-    let known = |f: &Vec<f64>| !f.is_empty() && f.len() == out.len();
-    if !known(f1) {
+    let length = out.len();
+    let history = state
+        .force_history
+        .each_ref()
+        .map(|(h, f)| (!f.is_empty() && f.len() == length).then_some((*h, f.as_slice())));
+    extrapolate(&state.nonlinear_forces, history, dt, out);
+}
+
+/// The acceleration a step of length `dt` ends with, extrapolated from the state's and its history,
+/// into `out` ([`extrapolate`]).
+fn extrapolate_acceleration(state: &State, dt: f64, out: &mut [f64]) {
+    let history =
+        state.acceleration_history.each_ref().map(|(h, a)| (*h > 0.0).then_some((*h, a.as_slice())));
+    extrapolate(&state.a, history, dt, out);
+}
+
+/// Lagrange extrapolation to `dt` through `current` at 0 and the known values of `history` at −h₁
+/// and −h₁ − h₂ (most recent first; a quadratic through all three, a line through two, `current`
+/// alone without history), into `out`.
+fn extrapolate(current: &[f64], history: [Option<(f64, &[f64])>; 2], dt: f64, out: &mut [f64]) {
+    out.copy_from_slice(current);
+    let Some((h1, f1)) = history[0] else {
         return;
-    }
-    let (t1, t2) = (-h1, -h1 - h2);
-    let (w0, w1, w2) = if !known(f2) {
-        ((dt - t1) / (-t1), dt / t1, 0.0)
-    } else {
-        (
-            (dt - t1) * (dt - t2) / (t1 * t2),
-            dt * (dt - t2) / (t1 * (t1 - t2)),
-            dt * (dt - t1) / (t2 * (t2 - t1)),
-        )
     };
-    let f2 = if w2 == 0.0 { f1 } else { f2 };
+    let t1 = -h1;
+    let (w0, w1, w2, f2) = match history[1] {
+        None => ((dt - t1) / (-t1), dt / t1, 0.0, f1),
+        Some((h2, f2)) => {
+            let t2 = -h1 - h2;
+            (
+                (dt - t1) * (dt - t2) / (t1 * t2),
+                dt * (dt - t2) / (t1 * (t1 - t2)),
+                dt * (dt - t1) / (t2 * (t2 - t1)),
+                f2,
+            )
+        }
+    };
     for ((o, a), b) in out.iter_mut().zip(f1).zip(f2) {
         *o = w0 * *o + w1 * a + w2 * b;
     }
 }
 
-/// The speed at which the iteration matrix is built for a step at `speed`: the nearest point of a
-/// geometric grid with ratio 1 + 1e-3 (on ln(1 + |Ω|), so that it also covers standstill).
-fn reference_speed(speed_rad_s: f64) -> f64 {
-    const SPACING: f64 = 1e-3;
-    let level = ((speed_rad_s.abs()).ln_1p() / SPACING).round() * SPACING;
-    speed_rad_s.signum() * level.exp_m1()
+/// The reference speeds a step to `end_speeds` builds its iteration matrix at: the state's, while
+/// each rotor's speed stays within [`REFERENCE_DRIFT`] of its reference, else the step's own.
+fn moved_reference(reference: [f64; 2], end_speeds: [f64; 2]) -> [f64; 2] {
+    let drifted = (0..2).any(|r| {
+        let scale = 1.0 + reference[r].abs().max(end_speeds[r].abs());
+        (end_speeds[r] - reference[r]).abs() > REFERENCE_DRIFT * scale
+    });
+    if drifted { end_speeds } else { reference }
 }
 
 /// Z = J⁻¹ E, the response of the linear system to a unit load on each DOF of S, stored by columns:
@@ -1295,6 +1518,29 @@ impl Influence {
     fn on(&self, dofs: &[usize]) -> DMatrix<f64> {
         DMatrix::from_fn(dofs.len(), self.count, |i, k| self.columns[k * self.dofs + dofs[i]])
     }
+}
+
+/// ‖J⁻¹ G_r‖_F of each rotor r (an upper bound of ‖J⁻¹ G_r‖₂): one solve for each of G_r's nonzero
+/// `columns`, in `work` (n).
+fn gyroscopic_bounds(
+    gyroscopic: &[BandMatrix; 2],
+    columns: &[Vec<usize>; 2],
+    lu: &mut BandLowRankLu,
+    work: &mut [f64],
+) -> [f64; 2] {
+    [0, 1].map(|r| {
+        let squares: f64 = columns[r]
+            .iter()
+            .map(|&j| {
+                for (i, w) in work.iter_mut().enumerate() {
+                    *w = gyroscopic[r].get(i, j);
+                }
+                lu.solve_in_place(work);
+                dot(work, work)
+            })
+            .sum();
+        squares.sqrt()
+    })
 }
 
 /// C + Ω_L G_L + Ω_H G_H at the signed speeds: `damping` (holding C) gets the gyroscopic terms.

@@ -29,6 +29,8 @@ struct SteppingRun {
     per_step_us: f64,
     simulated_per_wall: f64,
     iterations_per_step: f64,
+    /// Factorisations of the iteration matrix over the timed window.
+    factorizations: u64,
     /// D4 (x, y) at every step up to EARLY_S, m.
     early_orbit: Vec<[f64; 2]>,
     rub: RubWindow,
@@ -53,12 +55,12 @@ const EARLY_S: f64 = 0.05;
 /// timed loop should measure the stepping alone).
 const REPORT_EVERY: usize = 1024;
 
-/// `2 steps` from rest at constant speed; the second half timed. `advance(done)` reports the steps
-/// done so far.
+/// `2 steps` from rest at the speeds `speeds_at(t)`; the second half timed. `advance(done)` reports
+/// the steps done so far.
 fn stepping(
     model: &Model,
     settings: NewmarkSettings,
-    speeds: [f64; 2],
+    speeds_at: &dyn Fn(f64) -> [f64; 2],
     dt: f64,
     steps: usize,
     advance: &dyn Fn(usize),
@@ -67,25 +69,26 @@ fn stepping(
     let observed = model.disks.iter().find(|d| d.name == "D4").or(model.disks.last()).map(|d| d.node);
     let free = |dof| observed.and_then(|node| model.free_dof(node, dof));
     let (x, y) = (free(Dof::X), free(Dof::Y));
-    let mut state = newmark.state_at_rest(0.0, speeds)?;
+    let mut state = newmark.state_at_rest(0.0, speeds_at(0.0))?;
     let mut early_orbit = Vec::new();
     for done in 0..steps {
         if done.is_multiple_of(REPORT_EVERY) {
             advance(done);
         }
-        newmark.step(&mut state, dt, speeds)?;
+        newmark.step(&mut state, dt, speeds_at((done + 1) as f64 * dt))?;
         if state.time_s <= EARLY_S + 0.5 * dt {
             let value = |dof: Option<usize>| dof.map_or(0.0, |i| newmark.coordinates().value(&state.q, i));
             early_orbit.push([value(x), value(y)]);
         }
     }
     let (mut iterations, mut rub) = (0usize, RubWindow { r_min_m: f64::INFINITY, ..Default::default() });
+    let factorizations = newmark.factorizations();
     let started = Instant::now();
     for done in 0..steps {
         if done.is_multiple_of(REPORT_EVERY) {
             advance(steps + done);
         }
-        iterations += newmark.step(&mut state, dt, speeds)?.iterations;
+        iterations += newmark.step(&mut state, dt, speeds_at((steps + done + 1) as f64 * dt))?.iterations;
         // The first rub section (the default rotor's one).
         if let Some(r) = newmark.forces().rubs.first() {
             rub.contact_fraction += f64::from(u8::from(r.in_contact));
@@ -104,6 +107,7 @@ fn stepping(
         per_step_us: 1e6 * wall / steps as f64,
         simulated_per_wall: steps as f64 * dt / wall,
         iterations_per_step: iterations as f64 / steps as f64,
+        factorizations: newmark.factorizations() - factorizations,
         early_orbit,
         rub,
     })
@@ -125,7 +129,7 @@ fn print_stepping(label: &str, run: &SteppingRun) {
     );
 }
 
-/// The speeds of the timed bifurcation sweep, rpm.
+/// The speeds of the timed bifurcation sweep, and those the timed run-up goes through, rpm.
 const SWEEP_RPM: (f64, f64) = (4500.0, 6500.0);
 
 /// Checks the options before any run: bounds, and the time steps of the whole benchmark.
@@ -157,11 +161,11 @@ fn sweep_steps_per_speed(args: &BenchArgs) -> f64 {
     2.0 * args.sweep_revs as f64 * args.sweep_steps_per_rev as f64
 }
 
-/// Time steps of the whole benchmark: warm-up and timed steps of the full and the reduced model, then
-/// one or two sweeps.
+/// Time steps of the whole benchmark: warm-up and timed steps of the full and the reduced model at
+/// constant speed and in a run-up, then one or two sweeps.
 fn total_steps(args: &BenchArgs) -> f64 {
     let sweeps = if args.reduced_sweep { 2.0 } else { 1.0 };
-    4.0 * args.steps as f64 + sweeps * args.sweep_points as f64 * sweep_steps_per_speed(args)
+    8.0 * args.steps as f64 + sweeps * args.sweep_points as f64 * sweep_steps_per_speed(args)
 }
 
 pub fn run_bench(args: &BenchArgs) -> Result<(), Error> {
@@ -175,8 +179,10 @@ pub fn run_bench(args: &BenchArgs) -> Result<(), Error> {
     let total = total_steps(args) as usize;
     let progress = Progress::new("bench", total, "steps");
     let full_settings = NewmarkSettings { reduction: Reduction::Full, ..integrator };
-    let full =
-        stepping(&model, full_settings, speeds, args.dt, args.steps, &|done| progress.update(done, total))?;
+    let constant = |_t: f64| speeds;
+    let full = stepping(&model, full_settings, &constant, args.dt, args.steps, &|done| {
+        progress.update(done, total)
+    })?;
     let case = format!("at {} rpm, dt = {:e} s", args.speed_rpm, args.dt);
     progress.suspend(|| {
         println!("rubsim bench: default rotor with rub, {} free DOFs, single thread", model.dof_count());
@@ -186,7 +192,7 @@ pub fn run_bench(args: &BenchArgs) -> Result<(), Error> {
     let cutoff_hz = args.reduction_cutoff_hz.unwrap_or(rotor.integrator.reduction_cutoff_hz);
     let reduced_settings = NewmarkSettings { reduction: Reduction::CraigBampton { cutoff_hz }, ..integrator };
     let offset = 2 * args.steps;
-    let reduced = stepping(&model, reduced_settings, speeds, args.dt, args.steps, &|done| {
+    let reduced = stepping(&model, reduced_settings, &constant, args.dt, args.steps, &|done| {
         progress.update(offset + done, total)
     })?;
     let size = full.early_orbit.iter().fold(0.0f64, |m, p| m.max(p[0].hypot(p[1])));
@@ -212,6 +218,38 @@ pub fn run_bench(args: &BenchArgs) -> Result<(), Error> {
         );
     });
 
+    // The run-up: the warm-up half at the first speed, then the speed changing at every step up to
+    // the second over the timed window.
+    let window_s = args.steps as f64 * args.dt;
+    let run_up = |t: f64| {
+        let rpm = SWEEP_RPM.0 + (SWEEP_RPM.1 - SWEEP_RPM.0) * ((t - window_s) / window_s).clamp(0.0, 1.0);
+        let w = rpm_to_rad_s(rpm);
+        [w, rotor.speed_ratio() * w]
+    };
+    for (k, (settings, at_constant, label)) in
+        [(full_settings, &full, "full model"), (reduced_settings, &reduced, "reduced model")]
+            .into_iter()
+            .enumerate()
+    {
+        let offset = (4 + 2 * k) * args.steps;
+        let ramp = stepping(&model, settings, &run_up, args.dt, args.steps, &|done| {
+            progress.update(offset + done, total)
+        })?;
+        progress.suspend(|| {
+            println!(
+                "  run-up stepping {:.0} → {:.0} rpm over the timed {window_s} s, dt = {:e} s, {label}: {:.2} \
+                 µs/step ({:.2}× the constant speed), {:.2} Newton iterations/step, {} factorisations",
+                SWEEP_RPM.0,
+                SWEEP_RPM.1,
+                args.dt,
+                ramp.per_step_us,
+                ramp.per_step_us / at_constant.per_step_us,
+                ramp.iterations_per_step,
+                ramp.factorizations
+            )
+        });
+    }
+
     let mut settings = SweepSettings::new(SWEEP_RPM.0, SWEEP_RPM.1, args.sweep_points, SweepStart::Rest);
     settings.transient_revolutions = args.sweep_revs;
     settings.record_revolutions = args.sweep_revs;
@@ -229,7 +267,7 @@ pub fn run_bench(args: &BenchArgs) -> Result<(), Error> {
             })?;
             Ok((result, started.elapsed().as_secs_f64()))
         };
-    let (full_sweep, full_wall) = timed_sweep(full_settings, 4 * args.steps)?;
+    let (full_sweep, full_wall) = timed_sweep(full_settings, 8 * args.steps)?;
     // The first rub section's (the default rotor's one).
     let first = |p: &SweepPoint| p.sections.first().cloned();
     let rubbing =
@@ -246,7 +284,7 @@ pub fn run_bench(args: &BenchArgs) -> Result<(), Error> {
         )
     });
     if args.reduced_sweep {
-        let (reduced_sweep, reduced_wall) = timed_sweep(reduced_settings, 4 * args.steps + steps)?;
+        let (reduced_sweep, reduced_wall) = timed_sweep(reduced_settings, 8 * args.steps + steps)?;
         let pairs = full_sweep.points.iter().zip(&reduced_sweep.points);
         let same_rub =
             pairs.clone().filter(|(a, b)| first(a).map(|s| s.rub) == first(b).map(|s| s.rub)).count();
