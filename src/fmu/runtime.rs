@@ -238,11 +238,7 @@ impl Runtime {
         state.time_s = time_s;
         if state.rotors.speed_rad_s != speeds {
             // A new input applies from the start of the step; make the accelerations consistent.
-            let before = state.rotors;
-            state.rotors.speed_rad_s = speeds;
-            state.rotors.acceleration_rad_s2 = [0.0; 2];
-            if let Err(e) = self.newmark.initialize(state) {
-                state.rotors = before;
+            if let Err(e) = self.newmark.change_speeds(state, speeds) {
                 return Err(Stopped { reason: format!("{e} (when the speeds changed to {speeds:?} rad/s)") });
             }
         }

@@ -202,12 +202,26 @@ pub fn subtract_products<const N: usize>(y: &mut [f64], terms: [(&BandMatrix, &[
         }
         let diagonals =
             terms.map(|(a, x)| (&a.data[d * n + start..d * n + end], &x[start + d - lower..end + d - lower]));
-        for (k, yi) in y[start..end].iter_mut().enumerate() {
-            let mut sum = diagonals[0].0[k] * diagonals[0].1[k];
-            for (a_d, x_d) in &diagonals[1..] {
-                sum += a_d[k] * x_d[k];
+        let y = &mut y[start..end];
+        // Zipped for the sizes the integrator uses (no bounds checks in the loop).
+        match diagonals.as_slice() {
+            [(a, x), (b, z)] => {
+                for ((yi, (ai, xi)), (bi, zi)) in y.iter_mut().zip(a.iter().zip(*x)).zip(b.iter().zip(*z)) {
+                    *yi -= ai * xi + bi * zi;
+                }
             }
-            *yi -= sum;
+            [(a, x), (b, z), (c, w)] => {
+                let products = a.iter().zip(*x).zip(b.iter().zip(*z)).zip(c.iter().zip(*w));
+                for (yi, (((ai, xi), (bi, zi)), (ci, wi))) in y.iter_mut().zip(products) {
+                    *yi -= (ai * xi + bi * zi) + ci * wi;
+                }
+            }
+            _ => {
+                for (k, yi) in y.iter_mut().enumerate() {
+                    let sum = diagonals.iter().fold(0.0, |sum, (a_d, x_d)| sum + a_d[k] * x_d[k]);
+                    *yi -= sum;
+                }
+            }
         }
     }
 }

@@ -353,6 +353,8 @@ struct Factorization {
     /// ‖J⁻¹ G_r‖_F of each rotor, an upper bound of ‖J⁻¹ G_r‖₂, computed by the first step off the
     /// reference speeds ([`Newmark::gyroscopic_bounds`]).
     gyroscopic_bounds: Option<[f64; 2]>,
+    /// The condensed Newton matrix I − D Z_S on this factorisation's Z_S.
+    newton: NewtonMatrix,
 }
 
 /// The integrator of one model (it keeps its own band copies of the matrices, so it does not borrow
@@ -408,8 +410,6 @@ struct Scratch {
     force: Vec<f64>,
     /// D = ∂F/∂a + c_v ∂F/∂q̇ + c_q ∂F/∂q (|S| × |S|, row-major).
     jacobian: Vec<f64>,
-    /// The Newton matrix I − D Z_S of the condensed path.
-    newton: NewtonMatrix,
     /// g(f) = f − F, then the Newton step.
     newton_step: Vec<f64>,
     /// The condensed Newton's last step.
@@ -503,7 +503,6 @@ impl Newmark {
                 damping_now: damping.clone(),
                 force: vec![0.0; s],
                 jacobian: vec![0.0; s * s],
-                newton: NewtonMatrix::new(s),
                 newton_step: vec![0.0; s],
                 last_step: vec![0.0; s],
                 last_slips: vec![None; forces.rub_count()],
@@ -668,6 +667,35 @@ impl Newmark {
     /// Recomputes the acceleration of `state` from its displacements and rates (M a = F − C_t q̇ − K q)
     /// and the forces reported by [`Self::forces`].
     pub fn initialize(&mut self, state: &mut State) -> Result<(), StepError> {
+        self.make_consistent(state, false)
+    }
+
+    /// The rotor speeds jump to `speeds_rad_s` at the state's time, q and q̇ kept: the acceleration is
+    /// made consistent with them as by [`Self::initialize`], the rotors' angular accelerations zero.
+    /// The motion is continuous, so the histories the next step's Newton starts from (its forces,
+    /// its matrix) are kept: they are estimates, which the step corrects. The acceleration history
+    /// takes the jump of the acceleration too, so that its extrapolation keeps only the smooth trend.
+    /// On error the state is unchanged.
+    pub fn change_speeds(&mut self, state: &mut State, speeds_rad_s: [f64; 2]) -> Result<(), StepError> {
+        let before = state.rotors;
+        state.rotors.speed_rad_s = speeds_rad_s;
+        state.rotors.acceleration_rad_s2 = [0.0; 2];
+        self.scratch.estimate.copy_from_slice(&state.a);
+        if let Err(e) = self.make_consistent(state, true) {
+            state.rotors = before;
+            return Err(e);
+        }
+        for (_, history) in state.acceleration_history.iter_mut().filter(|(length, _)| *length > 0.0) {
+            for ((h, new), old) in history.iter_mut().zip(&state.a).zip(&self.scratch.estimate) {
+                *h += new - old;
+            }
+        }
+        Ok(())
+    }
+
+    /// M a = F − C_t q̇ − K q at `state`, into its acceleration and forces; `continuing` keeps the
+    /// force history and the carried Newton matrix, which a fresh start clears.
+    fn make_consistent(&mut self, state: &mut State, continuing: bool) -> Result<(), StepError> {
         let sc = &mut self.scratch;
         sc.q_pred.copy_from_slice(&state.q);
         sc.v_pred.copy_from_slice(&state.v);
@@ -689,6 +717,7 @@ impl Newmark {
                     lu,
                     damping_total: None,
                     gyroscopic_bounds: None,
+                    newton: NewtonMatrix::new(self.forces.dofs().len()),
                 }
             }
         };
@@ -704,12 +733,14 @@ impl Newmark {
         );
         self.mass_factorization = Some(factorization);
         result?;
-        state.newton_jacobian.clear();
-        state.newton_fresh_steps = 0;
-        // The forces before do not belong to this (possibly discontinuous) start.
-        for (length, forces) in &mut state.force_history {
-            *length = 0.0;
-            forces.clear();
+        if !continuing {
+            state.newton_jacobian.clear();
+            state.newton_fresh_steps = 0;
+            // The forces before do not belong to this (possibly discontinuous) start.
+            for (length, forces) in &mut state.force_history {
+                *length = 0.0;
+                forces.clear();
+            }
         }
         state.a.copy_from_slice(&self.scratch.a);
         let evaluated = !self.forces.dofs().is_empty();
@@ -804,7 +835,8 @@ impl Newmark {
         std::mem::swap(acceleration, &mut self.scratch.a);
         match next_carry {
             Some(NextCarry::Matrix { new: true }) => {
-                state.newton_jacobian.clone_from(&self.scratch.newton.from);
+                let factorization = self.factorization.as_ref().expect("the step's");
+                state.newton_jacobian.clone_from(&factorization.newton.from);
                 state.newton_fresh_steps = 0;
             }
             // The state carries it already.
@@ -869,6 +901,7 @@ impl Newmark {
             lu,
             damping_total: Some(damping_total),
             gyroscopic_bounds: None,
+            newton: NewtonMatrix::new(self.forces.dofs().len()),
         });
         Ok(true)
     }
@@ -877,7 +910,7 @@ impl Newmark {
     /// nonlinear forces f of S, starting from `scratch.force`, with the Newton matrix `carry` says
     /// (see [`Carry`]). Predictors in `scratch.q_pred`, `scratch.v_pred`; q = q̃ + c_q a and
     /// q̇ = ṽ + c_v a. The result is left in `scratch`, the matrix to carry into the next step in
-    /// `scratch.newton`.
+    /// `factorization.newton`.
     ///
     /// J is built at the reference speeds Ω_ref; `offset` is δ = Ω − Ω_ref of each rotor. Off the
     /// reference the step's equation J(Ω) a = r + E f is J a = r − Σ δ_r G_r q̇ + E f with J at Ω_ref
@@ -944,7 +977,7 @@ impl Newmark {
         let generation = factorization.generation;
         let carried = match carry {
             Carry::Matrix(d) => {
-                sc.newton.carry(d, &sc.pattern, z_s, generation).map_err(singular)?;
+                factorization.newton.carry(d, &sc.pattern, z_s, generation).map_err(singular)?;
                 true
             }
             Carry::FreshFor(_) => false,
@@ -954,6 +987,8 @@ impl Newmark {
         sc.last_slips.iter_mut().for_each(|slip| *slip = None);
         // The iterations of a pass (one, or more off the reference speeds) continue the count.
         let mut first = 1;
+        // The iterations of the first pass decide what the next step carries.
+        let mut first_pass_iterations = 0;
         loop {
             if first > self.settings.max_iterations {
                 return Err(StepError::NotConverged {
@@ -1025,10 +1060,15 @@ impl Newmark {
                 }
                 // ∂g/∂f = I − D Z_S, formed at the first iteration unless carried, kept for the second
                 // (the chord method: it hardly moves within a step), formed anew from the third on.
-                if (iteration == 1 && !carried) || iteration >= 3 {
-                    sc.newton.form(&sc.jacobian, &sc.pattern, z_s, generation).map_err(singular)?;
+                // A later pass (a gyroscopic correction) goes on with the matrix it has.
+                let in_pass = iteration + 1 - first;
+                if (iteration == 1 && !carried) || in_pass >= 3 {
+                    factorization
+                        .newton
+                        .form(&sc.jacobian, &sc.pattern, z_s, generation)
+                        .map_err(singular)?;
                 }
-                sc.newton.solve_in_place(&mut sc.newton_step, &mut sc.a_s);
+                factorization.newton.solve_in_place(&mut sc.newton_step, &mut sc.a_s);
                 // The step is kept (the next iteration writes g into the other buffer).
                 std::mem::swap(&mut sc.newton_step, &mut sc.last_step);
                 let z = &factorization.z;
@@ -1051,6 +1091,9 @@ impl Newmark {
                         increment: relative,
                     });
                 }
+            }
+            if first == 1 {
+                first_pass_iterations = report.iterations;
             }
             sc.a.copy_from_slice(&sc.residual);
             factorization.z.add_product(&sc.force, &mut sc.a);
@@ -1077,8 +1120,18 @@ impl Newmark {
                 break;
             }
             sc.gyroscopic_correction.fill(0.0);
-            for (g, &delta) in self.gyroscopic.iter().zip(&offset).filter(|(_, d)| **d != 0.0) {
-                g.mul_add(c_v * delta, &sc.gyroscopic_rate, &mut sc.gyroscopic_correction);
+            match &self.gyroscopic_sum {
+                Some((sum, owner)) => {
+                    for (rate, &rotor) in sc.gyroscopic_rate.iter_mut().zip(owner) {
+                        *rate *= offset.get(usize::from(rotor)).map_or(0.0, |delta| c_v * delta);
+                    }
+                    sum.mul_add(1.0, &sc.gyroscopic_rate, &mut sc.gyroscopic_correction);
+                }
+                None => {
+                    for (g, &delta) in self.gyroscopic.iter().zip(&offset).filter(|(_, d)| **d != 0.0) {
+                        g.mul_add(c_v * delta, &sc.gyroscopic_rate, &mut sc.gyroscopic_correction);
+                    }
+                }
             }
             factorization.lu.solve_in_place(&mut sc.gyroscopic_correction);
             sc.estimate.copy_from_slice(&sc.a);
@@ -1099,11 +1152,11 @@ impl Newmark {
         // What the next step starts with.
         let next = if s == 0 {
             NextCarry::FreshFor(0)
-        } else if carried && report.iterations <= 2 {
+        } else if carried && first_pass_iterations <= 2 {
             if report.increment > CARRY_REFRESH_FRACTION * self.settings.tolerance {
                 // Close to needing a third iteration: refresh it from the last Jacobian now.
-                sc.newton.form(&sc.jacobian, &sc.pattern, z_s, generation).map_err(singular)?;
-                sc.newton.prepare_inverse();
+                factorization.newton.form(&sc.jacobian, &sc.pattern, z_s, generation).map_err(singular)?;
+                factorization.newton.prepare_inverse();
                 NextCarry::Matrix { new: true }
             } else {
                 NextCarry::Matrix { new: false }
@@ -1114,7 +1167,7 @@ impl Newmark {
         } else {
             match carry {
                 Carry::FreshFor(0) | Carry::Matrix(_) => {
-                    sc.newton.prepare_inverse();
+                    factorization.newton.prepare_inverse();
                     NextCarry::Matrix { new: true }
                 }
                 Carry::FreshFor(n) => NextCarry::FreshFor(n - 1),
