@@ -351,7 +351,7 @@ struct Factorization {
     /// C + Ω_L G_L + Ω_H G_H at `speeds` (None for the mass-only factorisation of `initialize`).
     damping_total: Option<BandMatrix>,
     /// ‖J⁻¹ G_r‖_F of each rotor, an upper bound of ‖J⁻¹ G_r‖₂, computed by the first step off the
-    /// reference speeds ([`Newmark::gyroscopic_bounds`]).
+    /// reference speeds ([`gyroscopic_bounds`]).
     gyroscopic_bounds: Option<[f64; 2]>,
     /// The condensed Newton matrix I − D Z_S on this factorisation's Z_S.
     newton: NewtonMatrix,
