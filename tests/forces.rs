@@ -387,4 +387,43 @@ fn every_kind_of_nonlinear_force_has_the_jacobians_of_its_forces() {
         .hypot(at(lpr, rubsim::model::Dof::Y) - at(hpr, rubsim::model::Dof::Y));
     assert!(relative > 1.2e-5, "the deadband is open: {relative:e} m");
     check_jacobians(&forces, &rotors, (&q, &v, &a), &[None, None]);
+
+    // Newton's D = ∂F/∂a + c_v ∂F/∂q̇ + c_q ∂F/∂q is written only inside the sparsity pattern (which
+    // is all evaluate_newton clears): entries outside it keep what they held (NaN here), those inside
+    // are the Jacobians' sum.
+    let pattern = forces.pattern();
+    let (c_q, c_v) = (2.5e-11, 5e-6);
+    let (mut force, mut jacobian) = (vec![0.0; s], vec![f64::NAN; s * s]);
+    let mut detail = (Vec::new(), Vec::new());
+    forces.evaluate_newton(
+        &rotors,
+        &q,
+        &v,
+        &a,
+        &[None, None],
+        (c_q, c_v),
+        &mut force,
+        &mut jacobian,
+        (&mut detail.0, &mut detail.1),
+    );
+    assert_eq!(force, base.force);
+    let mut inside = 0;
+    for (i, row) in pattern.iter().enumerate() {
+        for j in 0..s {
+            let d = jacobian[i * s + j];
+            if row.contains(&j) {
+                inside += 1;
+                let expected = base.d_acceleration[(i, j)]
+                    + c_v * base.d_rate[(i, j)]
+                    + c_q * base.d_displacement[(i, j)];
+                assert!(
+                    (d - expected).abs() <= 1e-12 * expected.abs().max(1.0),
+                    "D({i}, {j}) = {d:e}, expected {expected:e}"
+                );
+            } else {
+                assert!(d.is_nan(), "D({i}, {j}) outside the pattern was written: {d:e}");
+            }
+        }
+    }
+    assert!(inside < s * s, "a sparse pattern: {inside} of {} entries", s * s);
 }

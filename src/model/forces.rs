@@ -161,6 +161,8 @@ pub struct NonlinearForces {
     dampers: Vec<DamperElement>,
     deadbands: Vec<DeadbandElement>,
     unbalance_torque: bool,
+    /// The entries of D (row-major, |S| × |S|) that a force can write: [`Self::pattern`], flattened.
+    jacobian_entries: Vec<usize>,
 }
 
 impl NonlinearForces {
@@ -248,7 +250,7 @@ impl NonlinearForces {
                 outer_rotor: site.outer_rotor,
             })
             .collect();
-        NonlinearForces {
+        let mut forces = NonlinearForces {
             dofs,
             rubs,
             unbalances,
@@ -256,7 +258,16 @@ impl NonlinearForces {
             dampers,
             deadbands,
             unbalance_torque: model.unbalance_torque,
-        }
+            jacobian_entries: Vec::new(),
+        };
+        let s = forces.dofs.len();
+        forces.jacobian_entries = forces
+            .pattern()
+            .iter()
+            .enumerate()
+            .flat_map(|(i, row)| row.iter().map(move |&j| i * s + j))
+            .collect();
+        forces
     }
 
     /// The free-DOF index of each member of S (or, after [`Self::renumber`], its coordinate).
@@ -339,7 +350,10 @@ impl NonlinearForces {
         detail: (&mut Vec<RubResponse>, &mut Vec<f64>),
     ) {
         force.fill(0.0);
-        jacobian.fill(0.0);
+        // Only the entries a force writes (the rest stay zero): a fraction of |S|² on most rotors.
+        for &entry in &self.jacobian_entries {
+            jacobian[entry] = 0.0;
+        }
         let mut sink = NewtonTerms { force, jacobian, size: self.dofs.len(), c_q, c_v };
         self.visit(rotors, (q, v, a), approach_speeds_m_s, &mut sink, detail)
     }
