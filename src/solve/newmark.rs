@@ -19,11 +19,11 @@
 //! ```text
 //! (J − E D Eᵀ)⁻¹ R = y + Z (I − D Z_S)⁻¹ D y_S,   y = J⁻¹ R,  Z_S = Eᵀ Z
 //! ```
-//! When J is exact (constant speed) the linear part is solved once a step and Newton runs on the
-//! nonlinear forces alone: with a_lin = −J⁻¹(C_t ṽ + K q̃), a = a_lin + Z f and f = F(a_S) is a
-//! system of |S| unknowns (iteration matrix I − D Z_S), after which a = a_lin + Z f costs one
-//! n × |S| product. The general path above, on the full residual, is kept for steps whose J is not
-//! exact and as the reference it is tested against. The condensed Newton starts from the forces
+//! Every step solves the linear part once and runs Newton on the nonlinear forces alone: with
+//! a_lin = −J⁻¹(C_t ṽ + K q̃), a = a_lin + Z f and f = F(a_S) is a system of |S| unknowns
+//! (iteration matrix I − D Z_S), after which a = a_lin + Z f costs one n × |S| product. The general
+//! path above, on the full residual, is kept as the reference it is tested against. The condensed
+//! Newton starts from the forces
 //! extrapolated (quadratically) from the last three steps, and its matrix I − D Z_S is carried from
 //! step to step while it converges at once ([`Carry`]); both are part of the [`State`].
 //!
@@ -34,9 +34,10 @@
 //! band matrices, J is factorised as band plus γΔt F Fᵀ ([`super::low_rank`]), and each product C_t v
 //! adds F (Fᵀ v).
 //!
-//! At constant speed J is exact and factorised once. During speed changes it is built at the speeds
-//! rounded to a 0.1 % grid and refactored when a rounded speed changes; the residual always uses the
-//! exact speeds, so the iteration converges to the exact step either way.
+//! At constant speed J is exact and factorised once. During speed changes it is built at reference
+//! speeds kept in the state and moved when a speed drifts beyond [`REFERENCE_DRIFT`] of them; the
+//! step carries the gyroscopic terms of the offset in its equation ([`Newmark::solve_condensed`]),
+//! so it converges to the exact step either way.
 //! The speeds vary linearly within a step, so the rotor angles Θ = ∫Ω dt are exact (trapezoid) for
 //! the piecewise-linear speed profiles a run-up is made of.
 //!
