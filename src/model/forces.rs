@@ -335,7 +335,8 @@ impl NonlinearForces {
 
     /// What Newton needs, and no more: the forces and D = ∂F/∂a + c_v ∂F/∂q̇ + c_q ∂F/∂q (row-major
     /// |S| × |S|), written in place, and each rub section's detail and each damper's eccentricity
-    /// into `detail`.
+    /// into `detail`. Only D's entries in [`Self::pattern`] are written (cleared first): the others
+    /// keep what `jacobian` held, zero for a buffer that started so.
     #[allow(clippy::too_many_arguments)]
     pub fn evaluate_newton(
         &self,

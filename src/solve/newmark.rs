@@ -424,6 +424,8 @@ struct Scratch {
     estimate: Vec<f64>,
     gyroscopic_rate: Vec<f64>,
     gyroscopic_correction: Vec<f64>,
+    /// The forces before a jump of the speeds ([`Newmark::change_speeds`]).
+    forces_before: Vec<f64>,
 }
 
 impl Newmark {
@@ -511,6 +513,7 @@ impl Newmark {
                 estimate: vec![0.0; n],
                 gyroscopic_rate: vec![0.0; n],
                 gyroscopic_correction: vec![0.0; n],
+                forces_before: vec![0.0; s],
             },
             damping,
             modal_damping,
@@ -675,20 +678,30 @@ impl Newmark {
     /// made consistent with them as by [`Self::initialize`], the rotors' angular accelerations zero.
     /// The motion is continuous, so the histories the next step's Newton starts from (its forces,
     /// its matrix) are kept: they are estimates, which the step corrects. The acceleration history
-    /// takes the jump of the acceleration too, so that its extrapolation keeps only the smooth trend.
-    /// On error the state is unchanged.
+    /// and the force history take the jumps of the acceleration and the forces too, so that their
+    /// extrapolations keep only the smooth trend. On error the state is unchanged.
     pub fn change_speeds(&mut self, state: &mut State, speeds_rad_s: [f64; 2]) -> Result<(), StepError> {
         let before = state.rotors;
         state.rotors.speed_rad_s = speeds_rad_s;
         state.rotors.acceleration_rad_s2 = [0.0; 2];
         self.scratch.estimate.copy_from_slice(&state.a);
+        self.scratch.forces_before.copy_from_slice(&state.nonlinear_forces);
         if let Err(e) = self.make_consistent(state, true) {
             state.rotors = before;
             return Err(e);
         }
-        for (_, history) in state.acceleration_history.iter_mut().filter(|(length, _)| *length > 0.0) {
-            for ((h, new), old) in history.iter_mut().zip(&state.a).zip(&self.scratch.estimate) {
-                *h += new - old;
+        // Both histories take the jump, so that their extrapolations keep only the smooth trend.
+        let jumps = [
+            (&mut state.acceleration_history, &state.a, &self.scratch.estimate),
+            (&mut state.force_history, &state.nonlinear_forces, &self.scratch.forces_before),
+        ];
+        for (history, new, old) in jumps {
+            for (_, values) in
+                history.iter_mut().filter(|(length, values)| *length > 0.0 && values.len() == new.len())
+            {
+                for ((h, new), old) in values.iter_mut().zip(new).zip(old) {
+                    *h += new - old;
+                }
             }
         }
         Ok(())
@@ -984,13 +997,14 @@ impl Newmark {
             Carry::FreshFor(_) => false,
         };
         let mut report = StepReport::default();
-        // Each rub section's slip at the last iterate, in contact.
-        sc.last_slips.iter_mut().for_each(|slip| *slip = None);
         // The iterations of a pass (one, or more off the reference speeds) continue the count.
         let mut first = 1;
         // The iterations of the first pass decide what the next step carries.
         let mut first_pass_iterations = 0;
         loop {
+            // Each rub section's slip at the last iterate, in contact: watched afresh in each pass
+            // (a correction moves a_lin).
+            sc.last_slips.iter_mut().for_each(|slip| *slip = None);
             if first > self.settings.max_iterations {
                 return Err(StepError::NotConverged {
                     time_s,
