@@ -86,11 +86,10 @@ impl ModalDamping {
                 continue;
             }
             // √(2ζω) M φ_j
-            let scale = rate.sqrt();
-            columns.extend((0..n).map(|i| {
-                let (neighbours, masses) = model.mass.row(i);
-                scale * neighbours.iter().zip(masses).map(|(&k, m)| m * basis[(k, j)]).sum::<f64>()
-            }));
+            let shape: Vec<f64> = (0..n).map(|i| basis[(i, j)]).collect();
+            let start = columns.len();
+            columns.resize(start + n, 0.0);
+            model.mass.mul_add(rate.sqrt(), &shape, &mut columns[start..]);
             modes.push(DampedMode { frequency_hz, damping_ratio: band.damping_ratio });
         }
         Ok(Some(ModalDamping { factor: LowRank::from_columns(n, columns), modes }))
