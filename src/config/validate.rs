@@ -414,30 +414,28 @@ fn check_unique_names(c: &mut Checker, config: &RotorConfig) {
     for (i, rub) in config.rub.iter().enumerate() {
         check_name(c, format!("rub[{i}]"), &rub.name);
     }
-    let mut bearings: BTreeMap<String, String> = BTreeMap::new();
-    let mut claim = |c: &mut Checker, name: String, path: String| {
-        if let Some(other) = bearings.insert(name.clone(), path.clone()) {
-            c.fail(
-                format!("{path}.name"),
-                format!("\"{name}\" is also the name of {other}: bearing names must be unique"),
-            );
-        }
-    };
+    let mut bearings = Vec::new();
     for rotor in config.rotors() {
         for i in 0..config.shaft(rotor).map_or(0, |s| s.bearings.len()) {
-            claim(c, config.bearing_name(rotor, i), format!("{}.bearings[{i}]", rotor.key()));
+            bearings.push((config.bearing_name(rotor, i), format!("{}.bearings[{i}]", rotor.key())));
         }
     }
     for i in 0..config.inter_shaft_bearings.len() {
-        claim(c, config.inter_shaft_bearing_name(i), format!("inter_shaft_bearings[{i}]"));
+        bearings.push((config.inter_shaft_bearing_name(i), format!("inter_shaft_bearings[{i}]")));
     }
-    let mut rubs: BTreeMap<String, usize> = BTreeMap::new();
-    for i in 0..config.rub.len() {
-        let name = config.rub_name(i);
-        if let Some(other) = rubs.insert(name.clone(), i) {
+    check_unique(c, "bearing names", bearings);
+    let rubs = (0..config.rub.len()).map(|i| (config.rub_name(i), format!("rub[{i}]"))).collect();
+    check_unique(c, "rub section names", rubs);
+}
+
+/// Each (name, path) of `named` has a name no earlier one has; `what` says which names in the message.
+fn check_unique(c: &mut Checker, what: &str, named: Vec<(String, String)>) {
+    let mut seen: BTreeMap<String, String> = BTreeMap::new();
+    for (name, path) in named {
+        if let Some(other) = seen.insert(name.clone(), path.clone()) {
             c.fail(
-                format!("rub[{i}].name"),
-                format!("\"{name}\" is also the name of rub[{other}]: rub section names must be unique"),
+                format!("{path}.name"),
+                format!("\"{name}\" is also the name of {other}: {what} must be unique"),
             );
         }
     }
