@@ -185,13 +185,7 @@ fn the_time_integration_follows_the_harmonic_solution_with_modal_damping() {
         let lpr: Vec<_> = comparisons.iter().filter(|c| c.omega_rad_s == spin[0]).collect();
         assert_eq!(lpr.len(), 2 * model.disks.len());
         for c in lpr {
-            assert!(
-                c.relative_error() < 5e-3,
-                "DOF {} (reference path {reference_path}): {:.4e} vs harmonic {:.4e}",
-                c.dof,
-                c.measured,
-                c.expected
-            );
+            c.assert_within(5e-3, &format!("reference path {reference_path}: "));
             let apart = (c.expected - undamped[c.dof]).norm() / c.expected.norm();
             assert!(apart > 0.1, "DOF {}: modal damping changes the response by only {apart}", c.dof);
         }

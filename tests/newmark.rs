@@ -134,15 +134,7 @@ fn linear_steady_state_equals_the_harmonic_solution() {
         if c.expected.norm() < 1e-9 {
             continue; // the other rotor's unbalance does not reach this disk (no rub)
         }
-        assert!(
-            c.relative_error() < 5e-3,
-            "DOF {} at {:.1} rad/s: time integration {:.4e} vs harmonic {:.4e} ({:.2e})",
-            c.dof,
-            c.omega_rad_s,
-            c.measured,
-            c.expected,
-            c.relative_error()
-        );
+        c.assert_within(5e-3, "");
     }
 }
 

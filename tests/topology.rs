@@ -110,14 +110,7 @@ fn without_rub_sections_the_supports_follow_the_harmonic_solution() {
         let eccentricity = newmark.forces().dampers[0];
         assert!(eccentricity > 0.0 && eccentricity < 1e-4, "the damper's ε {eccentricity}");
         for c in &comparisons {
-            assert!(
-                c.relative_error() < 5e-3,
-                "{pedestals} pedestals: DOF {} at {:.1} rad/s: {:.4e} vs harmonic {:.4e}",
-                c.dof,
-                c.omega_rad_s,
-                c.measured,
-                c.expected
-            );
+            c.assert_within(5e-3, &format!("{pedestals} pedestals: "));
         }
     }
 }

@@ -184,6 +184,20 @@ impl HarmonicComparison {
     pub fn relative_error(&self) -> f64 {
         (self.measured - self.expected).norm() / self.expected.norm()
     }
+
+    /// Fails, naming the DOF, the speed and both amplitudes (and `context`), unless the measured
+    /// amplitude is within `tolerance` of the harmonic one, relatively.
+    pub fn assert_within(&self, tolerance: f64, context: &str) {
+        assert!(
+            self.relative_error() < tolerance,
+            "{context}DOF {} at {:.1} rad/s: time integration {:.4e} vs harmonic {:.4e} ({:.2e})",
+            self.dof,
+            self.omega_rad_s,
+            self.measured,
+            self.expected,
+            self.relative_error()
+        );
+    }
 }
 
 /// Starts `newmark` (of `model`) on the harmonic solution at `spin` ([`harmonic_response`]),
