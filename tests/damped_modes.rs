@@ -53,8 +53,11 @@ fn damped_modes_of_the_shipped_rotor_start_with_its_first_vibration_mode() {
     // down to 1/β as ω grows: no overdamped root decays slower than 1/β = 11 111 1/s.
     let rotor = RotorConfig::default_rotor();
     let model = Model::new(&rotor).unwrap();
-    let problem =
-        ModalProblem::new(&model, &ModalOptions { damped: true, rub_springs_n_m: vec![5e7] }).unwrap();
+    let problem = ModalProblem::new(
+        &model,
+        &ModalOptions { damped: true, rub_springs_n_m: vec![5e7], ..Default::default() },
+    )
+    .unwrap();
     for rpm in [0.0, 5000.0] {
         let result = problem.modes(rubsim::rpm_to_rad_s(rpm)).unwrap();
         for m in &result.modes {

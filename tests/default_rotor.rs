@@ -21,7 +21,9 @@ fn assert_near(what: &str, ours: f64, reference: f64) {
 fn modes(model: &Model, rub_spring_n_m: f64, lpr_rpm: f64) -> Vec<Mode> {
     let rub_springs_n_m =
         if rub_spring_n_m == 0.0 { Vec::new() } else { vec![rub_spring_n_m; model.rubs.len()] };
-    let problem = ModalProblem::new(model, &ModalOptions { damped: false, rub_springs_n_m }).unwrap();
+    let problem =
+        ModalProblem::new(model, &ModalOptions { damped: false, rub_springs_n_m, ..Default::default() })
+            .unwrap();
     problem.modes(rpm_to_rad_s(lpr_rpm)).unwrap().modes
 }
 

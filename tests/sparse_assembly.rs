@@ -8,7 +8,7 @@ use rubsim::config::{DriveKind, RotorConfig, RotorId};
 use rubsim::model::dofs::DOF_PER_NODE;
 use rubsim::model::{Dof, Model, SparseMatrix, beam_element};
 use rubsim::solve::banded::BandMatrix;
-use rubsim::solve::modal::{MODAL_MAX_DOFS, ModalError, ModalOptions, ModalProblem};
+use rubsim::solve::modal::{EigenMethod, MODAL_MAX_DOFS, ModalError, ModalOptions, ModalProblem};
 use rubsim::solve::newmark::{Newmark, NewmarkSettings, Reduction, SetupError};
 use rubsim::solve::reduction::{CraigBampton, REDUCTION_MAX_DOFS, ReductionError};
 
@@ -238,7 +238,8 @@ fn a_20000_element_rotor_is_sparse_and_the_dense_analyses_refuse_it() {
     }
 
     // The dense analyses say why they refuse (dense, they would need terabytes).
-    let modal = ModalProblem::new(&model, &ModalOptions::default()).err().expect("refused");
+    let complete = ModalOptions { method: EigenMethod::Complete, ..ModalOptions::default() };
+    let modal = ModalProblem::new(&model, &complete).err().expect("refused");
     let ModalError::TooLarge(size) = &modal else { panic!("{modal}") };
     assert_eq!((size.dofs, size.limit_dofs), (n, MODAL_MAX_DOFS));
     assert!(size.bytes > 1e12, "{} bytes", size.bytes);
@@ -246,9 +247,9 @@ fn a_20000_element_rotor_is_sparse_and_the_dense_analyses_refuse_it() {
     assert!(
         message.starts_with(&format!("the model's {n} DOFs need dense matrices of "))
             && message.contains(&format!(
-                "the modal analysis is limited to {MODAL_MAX_DOFS} DOFs (about 600 elements)"
+                "the complete-basis modal analysis is limited to {MODAL_MAX_DOFS} DOFs (about 600 elements)"
             ))
-            && message.contains("use fewer elements"),
+            && message.contains("use fewer elements, or the shift-invert eigensolver"),
         "{message}"
     );
     let reduction =
@@ -264,6 +265,19 @@ fn a_20000_element_rotor_is_sparse_and_the_dense_analyses_refuse_it() {
         Newmark::new(&model, settings),
         Err(SetupError::Reduction(ReductionError::TooLarge(_)))
     ));
+
+    // The shift-invert eigensolver (the default for it) is sparse: its lowest modes are the default
+    // mesh's, to the default mesh's discretisation error.
+    let problem = ModalProblem::new(&model, &ModalOptions::default()).unwrap();
+    assert_eq!(problem.method(), EigenMethod::ShiftInvert);
+    let fine = problem.lowest_frequencies_hz(0.0, 4).unwrap();
+    let coarse_model = Model::new(&RotorConfig::default_rotor()).unwrap();
+    let coarse = ModalProblem::new(&coarse_model, &ModalOptions::default()).unwrap();
+    let coarse = coarse.lowest_frequencies_hz(0.0, 4).unwrap();
+    assert_eq!((fine.len(), coarse.len()), (4, 4));
+    for (f, c) in fine.iter().zip(&coarse) {
+        assert!((f - c).abs() < 1e-4 * c, "{f} Hz on 20 000 elements, {c} Hz on the default mesh");
+    }
 
     // The full model integrates: a consistent start and a step in rub-free motion.
     let mut newmark = Newmark::new(&model, NewmarkSettings::from(&config.integrator)).unwrap();
@@ -284,7 +298,8 @@ fn the_dense_limits_admit_models_of_a_few_thousand_dofs() {
     // 22 times (616 elements, 3088 DOFs) is over the modal analysis's limit, not the reduction's.
     let over = Model::new(&refined_default(22)).unwrap();
     assert!(over.dof_count() > MODAL_MAX_DOFS && over.dof_count() <= REDUCTION_MAX_DOFS);
-    assert!(matches!(ModalProblem::new(&over, &ModalOptions::default()), Err(ModalError::TooLarge(_))));
+    let complete = ModalOptions { method: EigenMethod::Complete, ..ModalOptions::default() };
+    assert!(matches!(ModalProblem::new(&over, &complete), Err(ModalError::TooLarge(_))));
 }
 
 #[test]

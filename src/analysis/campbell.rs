@@ -15,6 +15,7 @@
 //! assert!(forward.points[10].frequency_hz > forward.points[0].frequency_hz);
 //! ```
 
+use super::critical::CROSSING_REACH;
 use crate::config::RotorId;
 use crate::model::Model;
 use crate::rpm_to_rad_s;
@@ -142,7 +143,9 @@ pub fn campbell_with_progress(
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<CampbellDiagram, ModalError> {
     let problem = ModalProblem::new(model, options)?;
-    let results = modes_over_speeds(&problem, &settings.speeds_rpm, settings.threads, progress)?;
+    // Crossings are sought up to CROSSING_REACH times the band.
+    let reach_hz = CROSSING_REACH * settings.max_frequency_hz;
+    let results = modes_over_speeds(&problem, &settings.speeds_rpm, reach_hz, settings.threads, progress)?;
 
     // Track every mode below the frequency limit at some speed, plus two for the ones that enter.
     let available = results.iter().map(|r| r.modes.len()).min().unwrap_or(0);
@@ -151,7 +154,7 @@ pub fn campbell_with_progress(
         .map(|r| r.modes.iter().filter(|m| m.frequency_hz <= settings.max_frequency_hz).count())
         .max()
         .unwrap_or(0);
-    let tracked = (below_limit + 2).min(available);
+    let tracked = (below_limit + TRACKED_ABOVE).min(available);
 
     let mut branches: Vec<Branch> = Vec::with_capacity(tracked);
     if let Some(first) = results.first() {
@@ -186,11 +189,16 @@ pub fn campbell_with_progress(
     })
 }
 
-/// Modal results at each LPR speed (rpm), computed on `threads` threads (0: all cores);
-/// `progress(done, total)` after each speed.
+/// Modes computed above the frequencies a diagram needs: the branches that enter its band from
+/// above.
+pub const TRACKED_ABOVE: usize = 2;
+
+/// Modal results at each LPR speed (rpm): the modes up to `reach_hz` and [`TRACKED_ABOVE`] more,
+/// computed on `threads` threads (0: all cores); `progress(done, total)` after each speed.
 pub fn modes_over_speeds(
     problem: &ModalProblem<'_>,
     speeds_rpm: &[f64],
+    reach_hz: f64,
     threads: usize,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Vec<ModalResult>, ModalError> {
@@ -205,7 +213,7 @@ pub fn modes_over_speeds(
             let done = &done;
             scope.spawn(move || {
                 for (speed, slot) in speeds.iter().zip(out.iter_mut()) {
-                    *slot = Some(problem.modes(rpm_to_rad_s(*speed)));
+                    *slot = Some(problem.modes_below(rpm_to_rad_s(*speed), reach_hz, TRACKED_ABOVE));
                     progress(done.fetch_add(1, Ordering::Relaxed) + 1, speeds_rpm.len());
                 }
             });

@@ -38,6 +38,9 @@ impl Crossing {
     }
 }
 
+/// Crossings are sought up to this multiple of a diagram's frequency limit.
+pub const CROSSING_REACH: f64 = 1.5;
+
 /// Frequency (Hz) of the excitation line of `rotor` at an LPR speed (rpm).
 pub fn excitation_frequency_hz(speed_ratio: f64, rotor: RotorId, lpr_speed_rpm: f64) -> f64 {
     let factor = match rotor {
@@ -73,15 +76,15 @@ pub fn crossings(
     Ok(found)
 }
 
-/// The grid intervals of `diagram` where a frequency crosses `excitation`'s line, up to 1.5 times the
-/// diagram's frequency limit (each refined by [`crossing_in`]).
+/// The grid intervals of `diagram` where a frequency crosses `excitation`'s line, up to
+/// [`CROSSING_REACH`] times the diagram's frequency limit (each refined by [`crossing_in`]).
 pub fn brackets(diagram: &CampbellDiagram, excitation: RotorId) -> Vec<Bracket> {
     let line = |rpm: f64| excitation_frequency_hz(diagram.speed_ratio, excitation, rpm);
     let count = diagram.sorted_frequencies_hz.iter().map(Vec::len).min().unwrap_or(0);
     let mut found = Vec::new();
     for k in 0..count {
         // Stop early: above the tracked band no crossing is wanted.
-        if diagram.sorted_frequencies_hz.iter().all(|f| f[k] > diagram.max_frequency_hz * 1.5) {
+        if diagram.sorted_frequencies_hz.iter().all(|f| f[k] > diagram.max_frequency_hz * CROSSING_REACH) {
             break;
         }
         let gap = |i: usize| diagram.sorted_frequencies_hz[i][k] - line(diagram.speeds_rpm[i]);
@@ -140,7 +143,11 @@ fn refine(
         let c = (a * gb - b * ga) / (gb - ga);
         let converged = (c - estimate).abs() < TOLERANCE_RPM;
         estimate = c;
-        let gc = problem.frequencies_hz(rpm_to_rad_s(c))?[k] - line(c);
+        let frequencies = problem.lowest_frequencies_hz(rpm_to_rad_s(c), k + 1)?;
+        let Some(&fk) = frequencies.get(k) else {
+            return Err(ModalError::EigenSolverFailed(format!("no mode {} at {c} rpm", k + 1)));
+        };
+        let gc = fk - line(c);
         if gc == 0.0 || converged {
             break;
         }

@@ -5,7 +5,7 @@ use super::campbell::{CampbellDiagram, CampbellSettings, campbell_with_progress}
 use super::critical::{Bracket, Crossing, brackets, crossing_in};
 use crate::config::{RotorConfig, RotorId};
 use crate::model::Model;
-use crate::solve::modal::{ModalOptions, ModalProblem};
+use crate::solve::modal::{EigenMethod, ModalOptions, ModalProblem};
 
 /// One Campbell case of the study.
 #[derive(Debug, Clone)]
@@ -31,7 +31,7 @@ pub fn campbell_study(
     damped: bool,
     rub_spring_n_m: Option<f64>,
 ) -> Result<Vec<CampbellCase>, crate::Error> {
-    campbell_study_with_progress(config, settings, damped, rub_spring_n_m, &|_, _| {})
+    campbell_study_with_progress(config, settings, damped, rub_spring_n_m, EigenMethod::Auto, &|_, _| {})
 }
 
 /// The springs of the rub sections for a case description.
@@ -45,35 +45,38 @@ pub fn springs_text(springs_n_m: &[f64]) -> String {
     }
 }
 
-/// [`campbell_study`], calling `progress(done, total)` after each grid speed and each refined
-/// crossing. The total grows as each case's grid shows how many crossings it has to refine.
+/// [`campbell_study`] by the eigensolver `method`, calling `progress(done, total)` after each grid
+/// speed and each refined crossing. The total grows as each case's grid shows how many crossings it
+/// has to refine.
 pub fn campbell_study_with_progress(
     config: &RotorConfig,
     settings: &CampbellSettings,
     damped: bool,
     rub_spring_n_m: Option<f64>,
+    method: EigenMethod,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Vec<CampbellCase>, crate::Error> {
     let whole = Model::new(config)?;
-    let with_rub = ModalOptions::with_rub_springs(&whole, damped, rub_spring_n_m);
+    let with_rub = ModalOptions { method, ..ModalOptions::with_rub_springs(&whole, damped, rub_spring_n_m) };
+    let without_rub = ModalOptions { method, ..ModalOptions::without_rub(damped) };
     let mut cases: Vec<(&'static str, String, Model, ModalOptions)> = Vec::new();
     if config.hpr.is_some() {
         cases.push((
             "lpr_alone",
             "LPR alone, no rub".into(),
             Model::single_rotor(config, RotorId::Lpr)?,
-            ModalOptions::without_rub(damped),
+            without_rub.clone(),
         ));
         cases.push((
             "hpr_alone",
             "HPR alone, no rub".into(),
             Model::single_rotor(config, RotorId::Hpr)?,
-            ModalOptions::without_rub(damped),
+            without_rub.clone(),
         ));
         let linked = if config.inter_shaft_bearings.is_empty() { "" } else { " with inter-shaft bearings" };
         // Inter-shaft bearings couple the rotors with or without rub: that case too, without.
         if whole.rubs.is_empty() || !linked.is_empty() {
-            let without = ModalOptions::without_rub(damped);
+            let without = without_rub.clone();
             cases.push(("coupled", format!("coupled{linked}, no rub"), whole.clone(), without));
         }
         if !whole.rubs.is_empty() {
@@ -81,7 +84,7 @@ pub fn campbell_study_with_progress(
             cases.push(("coupled_rub", name, whole, with_rub));
         }
     } else {
-        let without = ModalOptions::without_rub(damped);
+        let without = without_rub;
         if !whole.rubs.is_empty() {
             let name = format!("LPR, {}", springs_text(&with_rub.rub_springs_n_m));
             cases.push(("lpr_alone", "LPR, no rub".into(), whole.clone(), without));

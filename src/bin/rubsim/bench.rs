@@ -2,8 +2,12 @@
 
 use super::progress::Progress;
 use super::{BenchArgs, checks, load_file};
+use rubsim::analysis::campbell::CampbellSettings;
+use rubsim::analysis::study::campbell_study;
 use rubsim::analysis::sweep::{SweepPoint, SweepResult, SweepSettings, SweepStart, sweep};
+use rubsim::config::RotorConfig;
 use rubsim::model::{Dof, Model};
+use rubsim::solve::modal::{EigenMethod, ModalOptions, ModalProblem};
 use rubsim::solve::newmark::{Newmark, NewmarkSettings, Reduction};
 use rubsim::{Error, rpm_to_rad_s};
 use std::time::Instant;
@@ -300,6 +304,65 @@ pub fn run_bench(args: &BenchArgs) -> Result<(), Error> {
         ));
     }
     progress.finish();
+    fine_mesh(&rotor, args, &full)?;
     println!("  peak memory: {:.1} MiB", peak_memory_mib());
+    Ok(())
+}
+
+/// Each element of the rotor file cut into this many for the fine-mesh figures.
+const REFINEMENT: usize = 20;
+
+/// Modes, Campbell diagram and stepping of the rotor with a mesh [`REFINEMENT`] times finer: the
+/// eigensolver's and the integrator's cost against the mesh. `default` is the stepping of the
+/// rotor's own mesh at the same speed and step.
+fn fine_mesh(rotor: &RotorConfig, args: &BenchArgs, default: &SteppingRun) -> Result<(), Error> {
+    let mut fine = rotor.clone();
+    for shaft in std::iter::once(&mut fine.lpr).chain(fine.hpr.as_mut()) {
+        for section in &mut shaft.sections {
+            section.elements *= REFINEMENT;
+        }
+    }
+    let model = Model::new(&fine)?;
+    let elements = fine.lpr.element_count() + fine.hpr.as_ref().map_or(0, |h| h.element_count());
+    println!("  the mesh {REFINEMENT} times finer ({elements} elements, {} DOFs):", model.dof_count());
+
+    let started = Instant::now();
+    let options = ModalOptions::with_rub_springs(&model, false, None);
+    let problem = ModalProblem::new(&model, &options)?;
+    let modes = problem.lowest_modes(rpm_to_rad_s(5000.0), 20, &|_, _| {})?;
+    println!(
+        "    the lowest {} modes at 5000 rpm ({} eigensolver): {:.2} s",
+        modes.modes.len(),
+        if problem.method() == EigenMethod::ShiftInvert { "shift-invert" } else { "complete-basis" },
+        started.elapsed().as_secs_f64()
+    );
+
+    let started = Instant::now();
+    let settings = CampbellSettings::new(0.0, 12_000.0, 121);
+    let cases = campbell_study(&fine, &settings, false, None)?;
+    println!(
+        "    Campbell diagram, 121 speeds 0–12 000 rpm, {} cases and their critical speeds (`rubsim \
+         campbell`): {:.1} s wall",
+        cases.len(),
+        started.elapsed().as_secs_f64()
+    );
+
+    let steps = (args.steps / REFINEMENT).max(1);
+    let w = rpm_to_rad_s(args.speed_rpm);
+    let speeds = [w, rotor.speed_ratio() * w];
+    let integrator =
+        NewmarkSettings { reduction: Reduction::Full, ..NewmarkSettings::from(&rotor.integrator) };
+    let run = stepping(&model, integrator, &|_| speeds, args.dt, steps, &|_| {})?;
+    let per_dof = |r: &SteppingRun| r.per_step_us / r.coordinates as f64;
+    println!(
+        "    stepping at {} rpm, dt = {:e} s, full model: {:.2} µs/step, {:.2} Newton iterations/step; \
+         {:.3} ns/step per DOF, {:.2}× the default mesh's",
+        args.speed_rpm,
+        args.dt,
+        run.per_step_us,
+        run.iterations_per_step,
+        1e3 * per_dof(&run),
+        per_dof(&run) / per_dof(default)
+    );
     Ok(())
 }

@@ -104,6 +104,31 @@ struct CampbellArgs {
     /// frequency below a tenth of their modulus (ζ > 0.995) are overdamped, reported apart.
     #[arg(long)]
     damped: bool,
+    /// The eigensolver.
+    #[arg(long, value_enum, default_value_t = Eigensolver::Auto)]
+    eigensolver: Eigensolver,
+}
+
+/// The eigensolver of the modal commands.
+#[derive(Clone, Copy, ValueEnum)]
+enum Eigensolver {
+    /// The complete basis up to 600 DOFs, shift-invert above.
+    Auto,
+    /// Every root, dense: O(n³), for models up to 3000 DOFs.
+    Complete,
+    /// The lowest roots, sparse shift-invert Arnoldi: linear in the mesh.
+    ShiftInvert,
+}
+
+impl Eigensolver {
+    fn method(self) -> rubsim::solve::modal::EigenMethod {
+        use rubsim::solve::modal::EigenMethod;
+        match self {
+            Eigensolver::Auto => EigenMethod::Auto,
+            Eigensolver::Complete => EigenMethod::Complete,
+            Eigensolver::ShiftInvert => EigenMethod::ShiftInvert,
+        }
+    }
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -136,6 +161,9 @@ struct ModesArgs {
     /// Include damping in the eigenproblem (overdamped roots, ζ > 0.995, are reported apart).
     #[arg(long)]
     damped: bool,
+    /// The eigensolver.
+    #[arg(long, value_enum, default_value_t = Eigensolver::Auto)]
+    eigensolver: Eigensolver,
 }
 
 #[derive(Args)]

@@ -30,6 +30,7 @@ pub fn run_campbell(args: &CampbellArgs) -> Result<(), Error> {
         &settings,
         args.damped,
         args.rub_stiffness_n_m,
+        args.eigensolver.method(),
         &|done, total| progress.update(done, total),
     )?;
     progress.finish();
@@ -77,6 +78,7 @@ pub fn run_modes(args: &ModesArgs) -> Result<(), Error> {
         System::Coupled => ModalOptions::with_rub_springs(&model, args.damped, args.rub_stiffness_n_m),
         System::Lpr | System::Hpr => ModalOptions::without_rub(args.damped),
     };
+    let options = ModalOptions { method: args.eigensolver.method(), ..options };
     let progress = Progress::new("modes", args.count, "mode shapes");
     let problem = ModalProblem::new(&model, &options)?;
     let result = problem.lowest_modes(rpm_to_rad_s(args.speed_rpm), args.count, &|done, total| {
