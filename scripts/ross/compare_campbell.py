@@ -92,6 +92,16 @@ def node_positions(shaft: dict) -> list[float]:
     return z
 
 
+def rub_section(config: dict) -> dict:
+    """The rotor file's one rub section (`[[rub]]`, or a single `[rub]` table): these comparisons model one."""
+    sections = config["rub"]
+    if isinstance(sections, dict):
+        return sections
+    if len(sections) != 1:
+        sys.exit(f"the ROSS comparisons model one rub section; the rotor file has {len(sections)}")
+    return sections[0]
+
+
 def locate(shaft: dict, item: dict, node_key: str = "node", z_key: str = "z_m") -> int:
     """0-based node index of an item given by a 1-based `node` or an axial position `z_m`."""
     if item.get(node_key) is not None:
@@ -246,7 +256,7 @@ def coupled_rotor(config: dict, materials: dict, rub_stiffness: float) -> Couple
     lpr_nodes = list(rotor_l.nodes)
     hpr_nodes = list(multi.driven_nodes)
 
-    rub = config["rub"]
+    rub = rub_section(config)
     a = lpr_nodes[locate(lpr, rub, "lpr_node", "lpr_z_m")]
     b = hpr_nodes[locate(hpr, rub, "hpr_node", "hpr_z_m")]
     link = rs.BearingElement(n=a, n_link=b, kxx=rub_stiffness, kyy=rub_stiffness, cxx=0.0, kzz=0.0)

@@ -43,7 +43,12 @@ Paths timed (each printed with its name):
 2. "ROSS Newmark (robust), rub hook": newmark_type="robust", which re-evaluates the hook inside its Newton
    iterations with a finite-difference Jacobian over the DOFs that carry force, and halves/doubles sub-steps.
    This is implicit in the contact, like rubsim's Newton, and slower.
-3. "ROSS Newmark, linear" and "ROSS lsim, linear": the same model without the rub hook (unbalance only), through
+3. "ROSS Newmark (simple), run-up" and "(robust), run-up": the same two paths with the LPR speed ramping
+   linearly from 4500 to 6500 rpm over the run (the HPR at the speed ratio), given to ROSS as a speed array:
+   ROSS then forms the gyroscopic and angular-acceleration terms at every step. The hook's slip takes the
+   step's speeds. They are compared with `rubsim bench`'s run-up (the same ramp over its timed steps: the
+   speed changes at every step; ROSS's cost per step does not depend on how fast the speed changes).
+4. "ROSS Newmark, linear" and "ROSS lsim, linear": the same model without the rub hook (unbalance only), through
    ROSS's Newmark and through ROSS's default `run_time_response` path (scipy.signal.lsim on the 360-state
    state-space model). These are only references for the issue's "linear lsim" figure.
 
@@ -115,7 +120,7 @@ class RubParameters:
 
     @classmethod
     def from_file(cls, config: dict) -> RubParameters:
-        rub = config["rub"]
+        rub = compare_campbell.rub_section(config)
         compliance = ((1 - rub["seal_poisson_ratio"] ** 2) / rub["seal_youngs_modulus_pa"]
                       + (1 - rub["coating_poisson_ratio"] ** 2) / rub["coating_youngs_modulus_pa"])
         seal_radius_m = rub.get("seal_radius_m", bore_radius_m(config) - rub["clearance_m"])
@@ -139,7 +144,7 @@ def bore_radius_m(config: dict) -> float:
     """R_H: the smallest inner radius of the HPR elements at the rub node (as rubsim takes it when the rotor
     file gives no seal_radius_m: the seal then follows the clearance inside the bore)."""
     hpr = config["hpr"]
-    node = compare_campbell.locate(hpr, config["rub"], "hpr_node", "hpr_z_m")
+    node = compare_campbell.locate(hpr, compare_campbell.rub_section(config), "hpr_node", "hpr_z_m")
     inner = []
     element = 0
     for section in hpr["sections"]:
@@ -159,14 +164,15 @@ class InterShaftRubForce:
     is known), and the largest normal force and penetration seen.
     """
 
-    def __init__(self, rub: RubParameters, ndof: int, lpr_node: int, hpr_node: int, lpr_speed_rad_s: float,
-                 hpr_speed_rad_s: float, n_steps: int):
+    def __init__(self, rub: RubParameters, ndof: int, lpr_node: int, hpr_node: int,
+                 lpr_speed_rad_s: float | np.ndarray, hpr_speed_rad_s: float | np.ndarray, n_steps: int):
         self.rub = rub
         self.ndof = ndof
         self.lpr_x, self.lpr_y, self.lpr_twist = (NDOF * lpr_node + i for i in (X, Y, THETA_Z))
         self.hpr_x, self.hpr_y, self.hpr_twist = (NDOF * hpr_node + i for i in (X, Y, THETA_Z))
-        self.lpr_speed_rad_s = lpr_speed_rad_s
-        self.hpr_speed_rad_s = hpr_speed_rad_s  # signed: negative for the counter-rotating HPR
+        # at every step (constant, or a run-up's), signed: negative for the counter-rotating HPR
+        self.lpr_speed_rad_s = np.broadcast_to(lpr_speed_rad_s, n_steps)
+        self.hpr_speed_rad_s = np.broadcast_to(hpr_speed_rad_s, n_steps)
         self.bore_radius_m = rub.seal_radius_m + rub.clearance_m
         self.in_contact = np.zeros(n_steps, dtype=bool)
         self.step_started_s = np.full(n_steps, np.nan)  # perf_counter at the first call of each step
@@ -193,12 +199,13 @@ class InterShaftRubForce:
         if penetration <= 0.0:
             return force
         normal = self.rub.normal_force_n(penetration)
+        at = min(step, len(self.lpr_speed_rad_s) - 1)
         nx, ny = dx / r, dy / r  # from the HPR centre towards the LPR centre
         tx, ty = -ny, nx  # +90 degrees about +z
         # LPR surface speed relative to the HPR surface at the contact point, m/s
         slip = ((v[self.lpr_x] - v[self.hpr_x]) * tx + (v[self.lpr_y] - v[self.hpr_y]) * ty
-                + (self.lpr_speed_rad_s + v[self.lpr_twist]) * self.rub.seal_radius_m
-                - (self.hpr_speed_rad_s + v[self.hpr_twist]) * self.bore_radius_m)
+                + (self.lpr_speed_rad_s[at] + v[self.lpr_twist]) * self.rub.seal_radius_m
+                - (self.hpr_speed_rad_s[at] + v[self.hpr_twist]) * self.bore_radius_m)
         sense = math.copysign(1.0, slip) if slip != 0.0 else 0.0
         friction = self.rub.friction_coefficient * normal * sense
         fx = -normal * nx - friction * tx  # on the LPR node, N; the HPR node gets the opposite
@@ -232,8 +239,9 @@ class TransientModel:
     unbalances: dict[str, Unbalances]  # "lpr" and "hpr"
     speed_ratio: float  # signed Omega_H / Omega_L
 
-    def unbalance_force(self, lpr_speed_rad_s: float, t_s: np.ndarray) -> np.ndarray:
-        """Unbalance forces (ndof x len(t)), each rotor's disks turning at that rotor's signed speed.
+    def unbalance_force(self, lpr_speed_rad_s: float | np.ndarray, t_s: np.ndarray) -> np.ndarray:
+        """Unbalance forces (ndof x len(t)), each rotor's disks turning at that rotor's signed speed (constant,
+        or one per time of a run-up, whose angle ROSS integrates).
 
         The base-class Rotor.unbalance_force_over_time is called on the MultiRotor (same DOF numbering) to
         bypass MultiRotor's override, whose driven-rotor force turns with the driving rotor's angle.
@@ -305,7 +313,7 @@ def build_transient_model(config: dict) -> TransientModel:
                 unbalances[name].nodes.append(nodes[compare_campbell.locate(shaft, disk)])
                 unbalances[name].kg_m.append(disk["unbalance_kg_m"])
                 unbalances[name].phase_rad.append(math.radians(disk.get("unbalance_phase_deg", 0.0)))
-    rub = config["rub"]
+    rub = compare_campbell.rub_section(config)
     lpr_rub = coupled.lpr_nodes[compare_campbell.locate(config["lpr"], rub, "lpr_node", "lpr_z_m")]
     hpr_rub = coupled.hpr_nodes[compare_campbell.locate(config["hpr"], rub, "hpr_node", "hpr_z_m")]
     return TransientModel(multi, lpr_rub, hpr_rub, unbalances, config["speed_ratio"])
@@ -330,17 +338,27 @@ class Timing:
         return 1e6 * max(self.wall_s - self.setup_s, 0.0) / self.steps
 
 
+def lpr_speeds_rad_s(path: str, speed_rad_s: float, t: np.ndarray) -> float | np.ndarray:
+    """The LPR speed of a path: constant, or for a run-up RUN_UP_RPM linearly over the run (ROSS then takes
+    the speed array and its derivative for the gyroscopic and the angular-acceleration terms)."""
+    if not path.endswith("run-up"):
+        return speed_rad_s
+    start, stop = (rpm * compare_campbell.RPM for rpm in RUN_UP_RPM)
+    return start + (stop - start) * t / t[-1]
+
+
 def run_ross(model: TransientModel, path: str, speed_rad_s: float, dt_s: float, n_steps: int,
              rub: RubParameters) -> tuple[float, InterShaftRubForce | None, np.ndarray]:
     """One ROSS run of n_steps steps from rest; returns (wall s, the rub hook if any, rub-node gap r in m)."""
     t = np.arange(n_steps + 1) * dt_s
     multi = model.rotor
+    speed_rad_s = lpr_speeds_rad_s(path, speed_rad_s, t)
     unbalance = model.unbalance_force(speed_rad_s, t)
     hook, options = None, {}
-    if path in ("simple", "robust"):
+    if path in ("simple", "robust", "simple run-up", "robust run-up"):
         hook = InterShaftRubForce(rub, multi.ndof, model.lpr_rub_node, model.hpr_rub_node, speed_rad_s,
                                   model.speed_ratio * speed_rad_s, len(t))
-        options = dict(method="newmark", add_to_RHS=hook, newmark_type=path)
+        options = dict(method="newmark", add_to_RHS=hook, newmark_type=path.split()[0])
     elif path == "newmark-linear":
         options = dict(method="newmark")
     elif path != "lsim":
@@ -378,6 +396,21 @@ class RubsimBench:
     line: str
 
 
+@dataclass
+class RubsimFigures:
+    """rubsim bench's stepping figures: the full and the reduced model, at constant speed and in its run-up."""
+    full: RubsimBench
+    reduced: RubsimBench | None
+    run_up_full: RubsimBench | None
+    run_up_reduced: RubsimBench | None
+
+    def against(self, path: str) -> tuple[RubsimBench, RubsimBench | None]:
+        """The figures a ROSS path compares with: the run-up's for a run-up, else the constant speed's."""
+        if path.endswith("run-up") and self.run_up_full is not None:
+            return self.run_up_full, self.run_up_reduced
+        return self.full, self.reduced
+
+
 def rubsim_binary() -> str:
     binary = os.environ.get("RUBSIM", str(compare_campbell.DEFAULT_RUBSIM))
     if not Path(binary).exists():
@@ -386,9 +419,9 @@ def rubsim_binary() -> str:
     return binary
 
 
-def run_rubsim_bench(binary: str, rotor_file: Path, speed_rpm: float, dt_s: float,
-                     steps: int) -> tuple[RubsimBench, RubsimBench | None]:
-    """rubsim bench's stepping figures: the full model's, and the reduced-order model's if printed."""
+def run_rubsim_bench(binary: str, rotor_file: Path, speed_rpm: float, dt_s: float, steps: int) -> RubsimFigures:
+    """rubsim bench's stepping figures: the full model's, and the reduced-order model's and the run-ups' if
+    printed."""
     command = [binary, "bench", "--config", str(rotor_file), "--speed-rpm", repr(speed_rpm), "--dt", repr(dt_s),
                "--steps", str(steps), "--sweep-points", "2", "--sweep-revs", "1"]
     done = subprocess.run(command, capture_output=True, text=True)
@@ -401,9 +434,15 @@ def run_rubsim_bench(binary: str, rotor_file: Path, speed_rpm: float, dt_s: floa
         for kind in ("stepping", "reduced stepping"):
             if line.strip().startswith(kind) and per_step and rate:
                 found[kind] = RubsimBench(float(per_step.group(1)), float(rate.group(1)), line.strip())
+        # "run-up stepping ..., full model: 6.49 µs/step (1.10× the constant speed), ..."
+        run_up = re.search(r"^run-up stepping .*, (full|reduced) model: ([\d.]+) µs/step", line.strip())
+        if run_up:
+            us = float(run_up.group(2))
+            found[f"run-up {run_up.group(1)}"] = RubsimBench(us, 1e6 * dt_s / us, line.strip())
     if "stepping" not in found:
         sys.exit(f"could not read the stepping line of rubsim bench:\n{done.stdout}")
-    return found["stepping"], found.get("reduced stepping")
+    return RubsimFigures(found["stepping"], found.get("reduced stepping"), found.get("run-up full"),
+                         found.get("run-up reduced"))
 
 
 def same_case_check(binary: str, rotor_file: Path, speed_rpm: float, dt_s: float, ross: Timing,
@@ -449,9 +488,15 @@ def same_case_check(binary: str, rotor_file: Path, speed_rpm: float, dt_s: float
 # Main
 # --------------------------------------------------------------------------------------------------------
 
+# The run-up of `rubsim bench`: the LPR speed from the first to the second, linearly.
+RUN_UP_RPM = (4500.0, 6500.0)
+
 PATHS = {
     "simple": "ROSS Newmark (simple, default), rub hook: contact explicit, evaluated at the step start",
     "robust": "ROSS Newmark (robust), rub hook: contact inside Newton (finite-difference Jacobian)",
+    "simple run-up": (f"ROSS Newmark (simple), run-up {RUN_UP_RPM[0]:.0f} -> {RUN_UP_RPM[1]:.0f} rpm (a speed "
+                      "array), rub hook"),
+    "robust run-up": f"ROSS Newmark (robust), run-up {RUN_UP_RPM[0]:.0f} -> {RUN_UP_RPM[1]:.0f} rpm, rub hook",
     "newmark-linear": "ROSS Newmark, linear (no rub, unbalance only)",
     "lsim": "ROSS lsim, linear (no rub, unbalance only; run_time_response's default path)",
 }
@@ -469,6 +514,9 @@ def main() -> None:
                              "rotor first touches at 0.032 s)")
     parser.add_argument("--robust-duration", type=float, default=0.1,
                         help="simulated time of the robust-Newmark rub run, s; 0 skips it (default: %(default)s)")
+    parser.add_argument("--run-up-duration", type=float, default=0.1,
+                        help=f"simulated time of the simple- and robust-Newmark run-ups {RUN_UP_RPM[0]:.0f} -> "
+                             f"{RUN_UP_RPM[1]:.0f} rpm with the rub, s; 0 skips them (default: %(default)s)")
     parser.add_argument("--linear-duration", type=float, default=0.1,
                         help="simulated time of the linear Newmark and lsim runs, s; 0 skips them "
                              "(default: %(default)s)")
@@ -489,7 +537,7 @@ def main() -> None:
           f"OPENBLAS_NUM_THREADS={os.environ.get('OPENBLAS_NUM_THREADS')}")
     print(f"case: LPR {args.speed_rpm:g} rpm, HPR {model.speed_ratio * args.speed_rpm:g} rpm, dt = {args.dt:g} s, "
           f"from rest; ROSS MultiRotor with {model.rotor.ndof} DOF (built in {build_s:.1f} s)")
-    modal_penetration = config["rub"].get("modal_penetration_m", 1e-5)
+    modal_penetration = compare_campbell.rub_section(config).get("modal_penetration_m", 1e-5)
     print(f"rub: ROSS nodes {model.lpr_rub_node} (LPR) <-> {model.hpr_rub_node} (HPR), clearance "
           f"{rub.clearance_m:g} m, Liu law with E* = {rub.effective_modulus_pa:.4g} Pa (tangent stiffness "
           f"{rub.tangent_stiffness_n_m(modal_penetration):.3g} N/m at {modal_penetration:g} m), "
@@ -499,14 +547,15 @@ def main() -> None:
     print("timed: a genuine rotor-rotor contact force through ROSS's add_to_RHS hook (no stand-in); the linear "
           "runs are references only\n")
 
-    runs = [("simple", args.duration), ("robust", args.robust_duration), ("newmark-linear", args.linear_duration),
+    runs = [("simple", args.duration), ("robust", args.robust_duration), ("simple run-up", args.run_up_duration),
+            ("robust run-up", args.run_up_duration), ("newmark-linear", args.linear_duration),
             ("lsim", args.linear_duration)]
     timings = []
     for path, duration in runs:
         if duration <= 0:
             continue
         timing = time_ross(model, path, PATHS[path], speed_rad_s, args.dt, duration, rub)
-        timings.append(timing)
+        timings.append((path, timing))
         print(f"{timing.name}:\n  {timing.steps} steps ({timing.steps * args.dt:g} simulated s) in "
               f"{timing.wall_s:.2f} s wall, of which {timing.setup_s:.2f} s per-call setup: "
               f"{timing.us_per_step:.0f} µs/step, {timing.us_per_step * 1e-6 / args.dt:.1f} s wall per simulated s")
@@ -518,20 +567,23 @@ def main() -> None:
                        f"{1e6 * timing.rub.max_penetration_m:.1f} µm" if in_contact_steps else "no step in contact")
             print(f"  {contact}; {free_steps} steps out of contact at {free_us:.0f} µs/step")
 
-    bench, reduced = run_rubsim_bench(binary, args.rotor, args.speed_rpm, args.dt, args.rubsim_steps)
-    rubsim_wall_per_simulated_s = bench.us_per_step * 1e-6 / args.dt
+    figures = run_rubsim_bench(binary, args.rotor, args.speed_rpm, args.dt, args.rubsim_steps)
     print(f"\nrubsim bench (same speed and dt; {args.rubsim_steps} warm-up steps from rest, then "
-          f"{args.rubsim_steps} timed on one thread):\n  {bench.line}")
-    print(f"  {bench.us_per_step:.2f} µs/step, {rubsim_wall_per_simulated_s:.2f} s wall per simulated s")
-    if reduced is not None:
-        print(f"  {reduced.line}")
-    simple = next((t for t in timings if t.rub is not None), None)
+          f"{args.rubsim_steps} timed on one thread; its run-up ramps {RUN_UP_RPM[0]:.0f} -> {RUN_UP_RPM[1]:.0f} "
+          f"rpm over the timed steps):")
+    for bench in (figures.full, figures.reduced, figures.run_up_full, figures.run_up_reduced):
+        if bench is not None:
+            print(f"  {bench.line}")
+    simple = next((t for path, t in timings if path == "simple"), None)
     if simple is not None:
         print(f"\nSame case? {simple.name.split(':')[0]}:")
         print(same_case_check(binary, args.rotor, args.speed_rpm, args.dt, simple, rub.clearance_m))
 
-    print("\nRatio ROSS / rubsim, measured in this run (the same at equal dt per step and per simulated s):")
-    for timing in timings:
+    print("\nRatio ROSS / rubsim, measured in this run (the same at equal dt per step and per simulated s; a ROSS "
+          "run-up against rubsim's run-up):")
+    for path, timing in timings:
+        bench, reduced = figures.against(path)
+        rubsim_wall_per_simulated_s = bench.us_per_step * 1e-6 / args.dt
         ross_wall_per_simulated_s = timing.us_per_step * 1e-6 / args.dt
         line = (f"  {timing.name}:\n    {ross_wall_per_simulated_s:.1f} s / {rubsim_wall_per_simulated_s:.2f} s "
                 f"per simulated s = {timing.us_per_step / bench.us_per_step:.0f}x")
