@@ -10,6 +10,13 @@ from that state: in DoSteps of h = 1e-4 s (10 internal steps each; every DoStep 
 input and reads every output, as a master coupling the FMU to other models would), and in a single
 DoStep (the solver alone behind the FMI call). The ratio of the two wall times is the cost of the
 master–FMU traffic; both runs must end in the same state, bit for bit (same internal steps).
+
+Then fmpy's own driver, `simulate_fmu`, on its own time grid (t_k = k · 1e-4 s, so h = t_{k+1} − t_k
+varies in its last bits), for one simulated second from rest: with the LPR speed as a ramp input
+4500 → 6500 rpm (the master's controller driving the speed), at constant speed, and in one
+communication step (the solver alone behind fmpy). The ramp's wall time is given as a multiple of the
+one-step run's. (fmpy warns that the input hpr_speed is missing: it is unused, the HPR follows the
+speed ratio.)
 """
 
 import argparse
@@ -18,6 +25,28 @@ import time
 from pathlib import Path
 
 RPM = 2.0 * math.pi / 60.0
+RAMP_RPM = (4500.0, 6500.0)  # the run-up of `rubsim bench`
+
+
+def simulate_fmu_figures(fmu_path, duration, communication_step, internal_step, speed_rpm):
+    """Wall s per simulated s of fmpy.simulate_fmu from rest: (ramp input, constant speed, one step)."""
+    import fmpy
+    import numpy as np
+
+    ramp = np.array([(0.0, RAMP_RPM[0] * RPM), (duration, RAMP_RPM[1] * RPM)],
+                    dtype=[("time", np.float64), ("lpr_speed", np.float64)])
+    constant = {"time_step": internal_step, "lpr_speed": speed_rpm * RPM}
+
+    def timed(**options):
+        began = time.perf_counter()
+        fmpy.simulate_fmu(fmu_path, stop_time=duration, **options)
+        return (time.perf_counter() - began) / duration
+
+    return (
+        timed(output_interval=communication_step, input=ramp, start_values={"time_step": internal_step}),
+        timed(output_interval=communication_step, start_values=constant),
+        timed(output_interval=duration, start_values=constant),
+    )
 
 
 def main():
@@ -28,6 +57,8 @@ def main():
     parser.add_argument("--segment", type=float, default=0.2, help="simulated s timed")
     parser.add_argument("--communication-step", type=float, default=1e-4)
     parser.add_argument("--internal-step", type=float, default=1e-5)
+    parser.add_argument("--grid-duration", type=float, default=1.0,
+                        help="simulated s of each simulate_fmu run on fmpy's grid (0 skips them)")
     args = parser.parse_args()
 
     from fmpy import extract, read_model_description
@@ -84,6 +115,18 @@ def main():
           f"end states {'identical' if same else 'DIFFERENT'}")
     if not same:
         raise SystemExit("the two runs of the segment disagree")
+
+    if args.grid_duration > 0:
+        ramp, constant, single = simulate_fmu_figures(
+            args.fmu, args.grid_duration, args.communication_step, args.internal_step, args.speed_rpm)
+        print(f"fmpy.simulate_fmu from rest over {args.grid_duration:g} s on its own grid (output_interval "
+              f"{args.communication_step:g} s), internal step {args.internal_step:g} s:")
+        print(f"  ramp input {RAMP_RPM[0]:.0f} -> {RAMP_RPM[1]:.0f} rpm: {ramp:.3f} s wall per simulated s, "
+              f"{ramp / single:.2f}x the solver alone")
+        print(f"  constant {args.speed_rpm:.0f} rpm: {constant:.3f} s wall per simulated s, "
+              f"{constant / single:.2f}x the solver alone")
+        print(f"  the solver alone (one communication step of {args.grid_duration:g} s at {args.speed_rpm:.0f} rpm): "
+              f"{single:.3f} s wall per simulated s")
 
 
 if __name__ == "__main__":
