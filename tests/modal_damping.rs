@@ -9,7 +9,7 @@ use common::follow_the_harmonic_solution;
 use nalgebra::{DMatrix, SymmetricEigen};
 use rubsim::config::{ModalDampingBand, RotorConfig};
 use rubsim::model::{Dof, Model};
-use rubsim::solve::modal::{ModalOptions, ModalProblem};
+use rubsim::solve::modal::{AUTO_COMPLETE_MAX_DOFS, ModalOptions, ModalProblem};
 use rubsim::solve::modal_damping::ModalDamping;
 use rubsim::solve::newmark::{Newmark, NewmarkSettings, Reduction, State};
 use std::f64::consts::PI;
@@ -44,10 +44,30 @@ fn undamped_modes(model: &Model) -> (Vec<f64>, DMatrix<f64>) {
     (order.iter().map(|&k| eigen.eigenvalues[k].max(0.0).sqrt()).collect(), shapes)
 }
 
+/// `config` with every element cut into `times`.
+fn refined(mut config: RotorConfig, times: usize) -> RotorConfig {
+    for rotor in std::iter::once(&mut config.lpr).chain(config.hpr.as_mut()) {
+        for section in &mut rotor.sections {
+            section.elements *= times;
+        }
+    }
+    config
+}
+
 #[test]
 fn the_damping_matrix_is_the_sum_over_the_damped_modes_of_2_zeta_omega_m_phi_phi_t_m() {
-    for config in [test_rotor(), default_rotor_damped_modally()] {
+    // The refined rotors are beyond AUTO_COMPLETE_MAX_DOFS: their modes come from the shift-invert
+    // method, the others' from the complete basis.
+    let configs = [
+        test_rotor(),
+        default_rotor_damped_modally(),
+        refined(test_rotor(), 3),
+        refined(default_rotor_damped_modally(), 3),
+    ];
+    let mut sparse = 0;
+    for config in configs {
         let model = Model::new(&config).unwrap();
+        sparse += usize::from(model.dof_count() > AUTO_COMPLETE_MAX_DOFS);
         let (omegas, shapes) = undamped_modes(&model);
         let mass = dense(&model.mass);
         let mut expected = DMatrix::<f64>::zeros(model.dof_count(), model.dof_count());
@@ -69,6 +89,7 @@ fn the_damping_matrix_is_the_sum_over_the_damped_modes_of_2_zeta_omega_m_phi_phi
         let error = (&built - &expected).norm() / expected.norm();
         assert!(error < 1e-9, "{}: ‖C_m − Σ 2ζω Mφφᵀ M‖ / ‖·‖ = {error:e}", config.title);
     }
+    assert_eq!(sparse, 2, "two rotors through the shift-invert method");
 }
 
 /// The default rotor (two rotors on isotropic bearings: degenerate pairs) with all its damping

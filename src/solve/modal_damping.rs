@@ -30,7 +30,9 @@
 //! ```
 
 use super::low_rank::LowRank;
-use super::modal::{MODAL_MAX_DOFS, ModalError, check_dense_size, rigid_body_modes, undamped_modes};
+use super::modal::shift_invert::undamped_modes_below;
+use super::modal::{AUTO_COMPLETE_MAX_DOFS, MODAL_MAX_DOFS, ModalError, check_dense_size};
+use super::modal::{rigid_body_modes, undamped_modes};
 use crate::model::Model;
 use std::f64::consts::PI;
 
@@ -58,21 +60,31 @@ const DENSE_MATRICES: f64 = 8.0;
 const BAND_EDGE_TOLERANCE: f64 = 1e-9;
 
 impl ModalDamping {
-    /// The modal damping of `model`'s rotor file, or `None` when it asks for none. Dense: it takes
-    /// the undamped modes of the whole model, up to [`MODAL_MAX_DOFS`].
+    /// The modal damping of `model`'s rotor file, or `None` when it asks for none. It takes the
+    /// undamped modes as the modal analysis's [`super::modal::EigenMethod::Auto`] does: all of them
+    /// densely up to [`AUTO_COMPLETE_MAX_DOFS`] DOFs, those up to the last band by the shift-invert
+    /// method above.
     pub fn of(model: &Model) -> Result<Option<ModalDamping>, ModalError> {
         let bands = &model.modal_damping_ratios;
-        if bands.is_empty() {
+        let Some(top) = bands.last() else {
             return Ok(None);
-        }
+        };
         let n = model.dof_count();
-        check_dense_size("modal damping", n, (MODAL_MAX_DOFS, DENSE_MATRICES), ", or Rayleigh damping")
-            .map_err(ModalError::TooLarge)?;
-        let mass = model.mass.to_dense();
-        let stiffness = model.modal_basis_stiffness.to_dense();
-        let rigid = rigid_body_modes(&stiffness)?;
-        let (basis, frequencies_rad_s) = undamped_modes(&mass, &stiffness, rigid)?;
-        drop((mass, stiffness));
+        // The undamped modes up to the last band (shapes M-orthonormal, ω rad/s, ascending).
+        let reach = 2.0 * PI * top.up_to_hz * (1.0 + BAND_EDGE_TOLERANCE);
+        let (shapes, frequencies_rad_s) = if n <= AUTO_COMPLETE_MAX_DOFS {
+            check_dense_size("modal damping", n, (MODAL_MAX_DOFS, DENSE_MATRICES), ", or Rayleigh damping")
+                .map_err(ModalError::TooLarge)?;
+            let mass = model.mass.to_dense();
+            let stiffness = model.modal_basis_stiffness.to_dense();
+            let rigid = rigid_body_modes(&stiffness)?;
+            let (basis, mut frequencies) = undamped_modes(&mass, &stiffness, rigid)?;
+            frequencies.retain(|&omega| omega <= reach);
+            let shapes = (0..frequencies.len()).map(|j| (0..n).map(|i| basis[(i, j)]).collect()).collect();
+            (shapes, frequencies)
+        } else {
+            undamped_modes_below(&model.mass, &model.modal_basis_stiffness, reach)?
+        };
         let mut modes = Vec::new();
         let mut columns = Vec::new();
         for (j, &omega) in frequencies_rad_s.iter().enumerate() {
@@ -86,10 +98,10 @@ impl ModalDamping {
                 continue;
             }
             // √(2ζω) M φ_j
-            let shape: Vec<f64> = (0..n).map(|i| basis[(i, j)]).collect();
+            let shape: &[f64] = &shapes[j];
             let start = columns.len();
             columns.resize(start + n, 0.0);
-            model.mass.mul_add(rate.sqrt(), &shape, &mut columns[start..]);
+            model.mass.mul_add(rate.sqrt(), shape, &mut columns[start..]);
             modes.push(DampedMode { frequency_hz, damping_ratio: band.damping_ratio });
         }
         Ok(Some(ModalDamping { factor: LowRank::from_columns(n, columns), modes }))

@@ -114,25 +114,122 @@ impl ShiftInvert {
             _ => {}
         }
         let operator = Operator::new(self, model, speeds_rad_s)?;
-        let mut arnoldi = Arnoldi::new(2 * operator.n);
-        let mut size = arnoldi.round(match wanted {
-            Wanted::Lowest(count) => 4 * count + 20,
-            Wanted::Below { .. } => 40,
-        });
-        loop {
-            arnoldi.extend_to(size, &operator)?;
-            if let Some(found) = arnoldi.converged(&operator, wanted)? {
-                return Ok(found.into_spectrum(shapes));
+        Ok(find(&operator, wanted)?.into_spectrum(shapes))
+    }
+}
+
+/// The roots `wanted` asks for, growing the Krylov space by a third until they have converged.
+fn find<'o>(operator: &'o Operator<'o>, wanted: Wanted) -> Result<Found<'o>, ModalError> {
+    let mut arnoldi = Arnoldi::new(2 * operator.n);
+    let mut size = arnoldi.round(match wanted {
+        Wanted::Lowest(count) => 4 * count + 20,
+        Wanted::Below { .. } => 40,
+    });
+    loop {
+        arnoldi.extend_to(size, operator)?;
+        if let Some(found) = arnoldi.converged(operator, wanted)? {
+            return Ok(found);
+        }
+        if size == arnoldi.limit() {
+            return Err(ModalError::EigenSolverFailed(format!(
+                "the shift-invert Arnoldi method did not converge within {size} vectors: ask for fewer \
+                 modes or a lower frequency limit"
+            )));
+        }
+        size = arnoldi.round(size + size / 3 + BLOCK);
+    }
+}
+
+/// The undamped modes of a non-rotating structure, K φ = ω² M φ with K symmetric positive
+/// semi-definite, up to `max_frequency_rad_s`: ascending, M-orthonormal real shapes with their ω,
+/// rigid-body modes left out (the sparse counterpart of [`super::undamped_modes`]).
+///
+/// Each mode is a root pair ±iω whose shape is a complex multiple of φ, or, for a double root (the
+/// two planes of an axisymmetric rotor), any complex combination of the pair's φ. The real and
+/// imaginary parts of a cluster's shapes span its real eigenspace; M-orthonormalised, they give as
+/// many shapes as the cluster has roots.
+pub(crate) fn undamped_modes_below(
+    mass: &SparseMatrix,
+    stiffness: &SparseMatrix,
+    max_frequency_rad_s: f64,
+) -> Result<(Vec<Vec<f64>>, Vec<f64>), ModalError> {
+    let n = mass.size();
+    let operator = Operator::from_matrices(mass, stiffness.clone(), SparseMatrix::zeros(n), None)?;
+    let found = find(&operator, Wanted::Below { max_frequency_rad_s, extra: 0 })?;
+    let (mut shapes, mut frequencies) = (Vec::new(), Vec::new());
+    let roots = &found.vibrating;
+    let mut k = 0;
+    while k < roots.len() {
+        let omega = roots[k].0.im;
+        let size = roots[k..].iter().take_while(|(s, _)| s.im - omega <= CLUSTER_TOLERANCE * omega).count();
+        // The parts largest first, each kept when more than 1e-6 of the largest is left of it: a
+        // shape's part that is round-off (its phase made it nearly real or imaginary) never enters.
+        let mut parts: Vec<(f64, Vec<f64>)> = roots[k..k + size]
+            .iter()
+            .flat_map(|(_, q)| {
+                [q.iter().map(|v| v.re).collect::<Vec<f64>>(), q.iter().map(|v| v.im).collect()]
+            })
+            .map(|part| (m_norm(mass, &part), part))
+            .collect();
+        parts.sort_by(|a, b| b.0.total_cmp(&a.0));
+        let largest = parts.first().map_or(0.0, |p| p.0);
+        let mut basis: Vec<Vec<f64>> = Vec::new();
+        for (_, part) in parts {
+            if let Some(shape) = m_orthonormal(mass, &basis, part, 1e-6 * largest) {
+                basis.push(shape);
             }
-            if size == arnoldi.limit() {
-                return Err(ModalError::EigenSolverFailed(format!(
-                    "the shift-invert Arnoldi method did not converge within {size} vectors: ask for fewer \
-                     modes or a lower frequency limit"
-                )));
+        }
+        if basis.len() < size {
+            return Err(ModalError::EigenSolverFailed(format!(
+                "the {size} undamped modes at {:.6} Hz gave {} independent real shapes",
+                omega / (2.0 * std::f64::consts::PI),
+                basis.len()
+            )));
+        }
+        for (j, shape) in basis.into_iter().take(size).enumerate() {
+            shapes.push(shape);
+            frequencies.push(roots[k + j].0.im);
+        }
+        k += size;
+    }
+    Ok((shapes, frequencies))
+}
+
+/// aᵀ M b.
+fn m_dot(mass: &SparseMatrix, a: &[f64], b: &[f64]) -> f64 {
+    let mut mb = vec![0.0; b.len()];
+    mass.mul_add(1.0, b, &mut mb);
+    a.iter().zip(&mb).map(|(x, y)| x * y).sum::<f64>()
+}
+
+/// √(vᵀ M v).
+fn m_norm(mass: &SparseMatrix, v: &[f64]) -> f64 {
+    m_dot(mass, v, v).sqrt()
+}
+
+/// `v` made M-orthogonal to the M-orthonormal `basis` and M-normalised (modified Gram–Schmidt,
+/// twice), or `None` when no more than `threshold` of its M-norm is left (it lies in their span).
+fn m_orthonormal(
+    mass: &SparseMatrix,
+    basis: &[Vec<f64>],
+    mut v: Vec<f64>,
+    threshold: f64,
+) -> Option<Vec<f64>> {
+    let m_dot = |a: &[f64], b: &[f64]| m_dot(mass, a, b);
+    for _ in 0..2 {
+        for b in basis {
+            let r = m_dot(b, &v);
+            for (x, y) in v.iter_mut().zip(b) {
+                *x -= r * y;
             }
-            size = arnoldi.round(size + size / 3 + BLOCK);
         }
     }
+    let norm = m_norm(mass, &v);
+    if norm <= threshold || norm.is_nan() {
+        return None;
+    }
+    v.iter_mut().for_each(|x| *x /= norm);
+    Some(v)
 }
 
 /// S = (A − σI)⁻¹ at one speed.
@@ -161,7 +258,6 @@ fn infinity_norm(matrix: &SparseMatrix) -> f64 {
 
 impl<'a> Operator<'a> {
     fn new(problem: &'a ShiftInvert, model: &'a Model, speeds_rad_s: [f64; 2]) -> Result<Self, ModalError> {
-        let n = model.dof_count();
         let [lpr, hpr] = speeds_rad_s;
         let stiffness = SparseMatrix::linear_combination(&[
             (1.0, &model.stiffness_at(speeds_rad_s)),
@@ -173,12 +269,20 @@ impl<'a> Operator<'a> {
             terms.push((1.0, &support_damping));
         }
         let damping = SparseMatrix::linear_combination(&terms);
+        Operator::from_matrices(&model.mass, stiffness, damping, problem.modal_damping.as_ref())
+    }
+
+    /// S of the problem (M, C_t + F Fᵀ, K), `modal_damping` F.
+    fn from_matrices(
+        mass: &'a SparseMatrix,
+        stiffness: SparseMatrix,
+        damping: SparseMatrix,
+        modal_damping: Option<&'a LowRank>,
+    ) -> Result<Self, ModalError> {
+        let n = mass.size();
         let sigma = SHIFT_RAD_S;
-        let q = SparseMatrix::linear_combination(&[
-            (1.0, &stiffness),
-            (sigma, &damping),
-            (sigma * sigma, &model.mass),
-        ]);
+        let q =
+            SparseMatrix::linear_combination(&[(1.0, &stiffness), (sigma, &damping), (sigma * sigma, mass)]);
         let triplets: Vec<Triplet<usize, usize, f64>> =
             q.iter().map(|(i, j, v)| Triplet { row: i, col: j, val: v }).collect();
         let singular =
@@ -186,7 +290,6 @@ impl<'a> Operator<'a> {
         let matrix = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &triplets)
             .map_err(|e| ModalError::EigenSolverFailed(format!("{e:?}")))?;
         let lu = matrix.sp_lu().map_err(|_| singular())?;
-        let modal_damping = problem.modal_damping.as_ref();
         let woodbury = modal_damping.map(|f| {
             let r = f.rank();
             let mut y = Mat::from_fn(n, r, |i, j| f.column(j)[i]);
@@ -209,12 +312,8 @@ impl<'a> Operator<'a> {
         let skew_damping = damping.iter().all(|(i, j, v)| v == -damping.get(j, i));
         Ok(Operator {
             n,
-            mass: &model.mass,
-            norms: [
-                infinity_norm(&model.mass),
-                infinity_norm(&damping) + modal_norm,
-                infinity_norm(&stiffness),
-            ],
+            mass,
+            norms: [infinity_norm(mass), infinity_norm(&damping) + modal_norm, infinity_norm(&stiffness)],
             conservative: symmetric_stiffness && skew_damping && modal_damping.is_none(),
             stiffness,
             damping,
