@@ -29,9 +29,15 @@ RAMP_RPM = (4500.0, 6500.0)  # the run-up of `rubsim bench`
 
 
 def simulate_fmu_figures(fmu_path, duration, communication_step, internal_step, speed_rpm):
-    """Wall s per simulated s of fmpy.simulate_fmu from rest: (ramp input, constant speed, one step)."""
+    """Wall s per simulated s of fmpy.simulate_fmu from rest: (ramp input, constant speed, one step).
+
+    The FMU is unzipped and its model description read once, so that the figures time the runs, not
+    fmpy's setup."""
     import fmpy
     import numpy as np
+
+    unzipped = fmpy.extract(fmu_path)
+    description = fmpy.read_model_description(unzipped)
 
     ramp = np.array([(0.0, RAMP_RPM[0] * RPM), (duration, RAMP_RPM[1] * RPM)],
                     dtype=[("time", np.float64), ("lpr_speed", np.float64)])
@@ -39,7 +45,8 @@ def simulate_fmu_figures(fmu_path, duration, communication_step, internal_step, 
 
     def timed(**options):
         began = time.perf_counter()
-        fmpy.simulate_fmu(fmu_path, stop_time=duration, **options)
+        fmpy.simulate_fmu(unzipped, stop_time=duration, model_description=description, validate=False,
+                          **options)
         return (time.perf_counter() - began) / duration
 
     return (
