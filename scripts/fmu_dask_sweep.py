@@ -57,7 +57,10 @@ def simulate_partition(frictions, fmu_path, speed_rpm, duration, step):
     frictions = list(frictions)
     if not frictions:
         return []
-    description = read_model_description(fmu_path)
+    # Not validated here: lxml's schema parser is not thread-safe, and partitions on a threaded
+    # scheduler would parse the schema at once ("Document is not valid XML Schema"); the model
+    # description is validated by the harness's own fmpy test.
+    description = read_model_description(fmu_path, validate=False)
     vr = {v.name: v.valueReference for v in description.modelVariables}
     directory = extract(fmu_path)
     fmu = FMU2Slave(guid=description.guid, unzipDirectory=directory, modelIdentifier="rubsim", instanceName="sweep")
