@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="rubsim" guid="{17d3e18a-f7b2-e74d-99b4-8acab1fca364}" description="Counter-rotating dual rotor with inter-shaft rub (the PROPOSAL parameter set): Timoshenko FE, coupled bending-torsion, rub contact with Coulomb friction, Newmark-beta" author="rubsim" version="0.1.0" generationTool="rubsim 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
-  <CoSimulation modelIdentifier="rubsim" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+<fmiModelDescription fmiVersion="2.0" modelName="rubsim" guid="{58827378-4866-48dc-e3ae-afb73a2dd1fb}" description="Counter-rotating dual rotor with inter-shaft rub (the PROPOSAL parameter set): Timoshenko FE, coupled bending-torsion, rub contact with Coulomb friction, Newmark-beta" author="rubsim" version="0.1.0" generationTool="rubsim 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="rubsim" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad/s">
       <BaseUnit s="-1" rad="1"/>

@@ -15,7 +15,10 @@ Then fmpy's own driver, `simulate_fmu`, on its own time grid (t_k = k · 1e-4 s,
 varies in its last bits), for one simulated second from rest: with the LPR speed as a ramp input
 4500 → 6500 rpm (the master's controller driving the speed), at constant speed, and in one
 communication step (the solver alone behind fmpy). The ramp's wall time is given as a multiple of the
-one-step run's. (fmpy warns that the input hpr_speed is missing: it is unused, the HPR follows the
+one-step run's. Last, the same ramp through fmpy's FMU2Slave with the ramp's slope sent at every
+communication point (fmi2SetRealInputDerivatives): the FMU then ramps the speed within each step
+instead of holding it (simulate_fmu's set_input_derivatives fails in fmpy 0.3.x on an FMU with one
+continuous input). (fmpy warns that the input hpr_speed is missing: it is unused, the HPR follows the
 speed ratio.)
 """
 
@@ -53,7 +56,35 @@ def simulate_fmu_figures(fmu_path, duration, communication_step, internal_step, 
         timed(output_interval=communication_step, input=ramp, start_values={"time_step": internal_step}),
         timed(output_interval=communication_step, start_values=constant),
         timed(output_interval=duration, start_values=constant),
+        ramp_with_derivatives(unzipped, description, duration, communication_step, internal_step),
     )
+
+
+def ramp_with_derivatives(unzipped, description, duration, communication_step, internal_step):
+    """Wall s per simulated s of the ramp through FMU2Slave, value and slope at every communication
+    point on fmpy's grid (t_k = k h), every output read."""
+    from fmpy.fmi2 import FMU2Slave
+
+    vr = {v.name: v.valueReference for v in description.modelVariables}
+    outputs = [v.valueReference for v in description.modelVariables if v.causality == "output" and v.type == "Real"]
+    fmu = FMU2Slave(guid=description.guid, unzipDirectory=unzipped, modelIdentifier="rubsim", instanceName="ramp")
+    start, slope = RAMP_RPM[0] * RPM, (RAMP_RPM[1] - RAMP_RPM[0]) * RPM / duration
+    began = time.perf_counter()
+    fmu.instantiate()
+    fmu.setupExperiment(startTime=0.0)
+    fmu.setReal([vr["lpr_speed"], vr["time_step"]], [start, internal_step])
+    fmu.enterInitializationMode()
+    fmu.exitInitializationMode()
+    steps = round(duration / communication_step)
+    for k in range(steps):
+        t, next_t = k * communication_step, (k + 1) * communication_step
+        fmu.setReal([vr["lpr_speed"]], [start + slope * t])
+        fmu.setRealInputDerivatives([vr["lpr_speed"]], [1], [slope])
+        fmu.doStep(currentCommunicationPoint=t, communicationStepSize=next_t - t)
+        fmu.getReal(outputs)
+    fmu.terminate()
+    fmu.freeInstance()
+    return (time.perf_counter() - began) / duration
 
 
 def main():
@@ -124,7 +155,7 @@ def main():
         raise SystemExit("the two runs of the segment disagree")
 
     if args.grid_duration > 0:
-        ramp, constant, single = simulate_fmu_figures(
+        ramp, constant, single, derivatives = simulate_fmu_figures(
             args.fmu, args.grid_duration, args.communication_step, args.internal_step, args.speed_rpm)
         print(f"fmpy.simulate_fmu from rest over {args.grid_duration:g} s on its own grid (output_interval "
               f"{args.communication_step:g} s), internal step {args.internal_step:g} s:")
@@ -134,6 +165,9 @@ def main():
               f"{constant / single:.2f}x the solver alone")
         print(f"  the solver alone (one communication step of {args.grid_duration:g} s at {args.speed_rpm:.0f} rpm): "
               f"{single:.3f} s wall per simulated s")
+        print(f"  the ramp through FMU2Slave with its slope at every communication point "
+              f"(fmi2SetRealInputDerivatives): {derivatives:.3f} s wall per simulated s, "
+              f"{derivatives / single:.2f}x the solver alone")
 
 
 if __name__ == "__main__":

@@ -226,3 +226,49 @@ fn a_status_the_fmu_does_not_keep_is_discard_and_harmless() {
         fmi2FreeInstance(c);
     }
 }
+
+fn set_derivative(c: fmi2Component, vr: fmi2ValueReference, order: i32, value: f64) -> fmi2Status {
+    unsafe { fmi2SetRealInputDerivatives(c, &vr, 1, &order, &value) }
+}
+
+#[test]
+fn an_input_derivative_ramps_the_speed_until_the_input_is_set_again() {
+    // canInterpolateInputs: inputs and their derivatives are given at the start of a communication
+    // step (as a master sets them, both at every communication point); a first derivative ramps the
+    // speed over the step, and the LPR angle is its exact integral. A new value without a derivative
+    // is held.
+    let c = instantiate();
+    let (speed, rate, h) = (500.0, 2000.0, 1e-3);
+    assert_eq!(set_real(c, LPR_SPEED, speed), OK);
+    start(c, None);
+    for k in 0..2 {
+        let tc = k as f64 * h;
+        assert_eq!(set_real(c, LPR_SPEED, speed + rate * tc), OK);
+        assert_eq!(set_derivative(c, LPR_SPEED, 1, rate), OK);
+        unsafe { assert_eq!(fmi2DoStep(c, tc, h, 0), OK) };
+    }
+    let t = 2.0 * h;
+    let ramped = speed * t + 0.5 * rate * t * t;
+    assert!(
+        (get_real(c, LPR_ANGLE) - ramped).abs() < 1e-12 * ramped,
+        "{} vs {ramped}",
+        get_real(c, LPR_ANGLE)
+    );
+    // The value at t continues the ramp; without a derivative it is held from there.
+    assert_eq!(set_real(c, LPR_SPEED, speed + rate * t), OK);
+    unsafe { assert_eq!(fmi2DoStep(c, t, h, 0), OK) };
+    let held = ramped + (speed + rate * t) * h;
+    assert!((get_real(c, LPR_ANGLE) - held).abs() < 1e-12 * held, "{} vs {held}", get_real(c, LPR_ANGLE));
+
+    // Order 2 and above are accepted and ignored, with a warning; the rest is refused.
+    assert_eq!(set_derivative(c, LPR_SPEED, 2, 1.0), 1, "fmi2Warning");
+    expect_error_and_reset(c, set_derivative(c, LPR_SPEED, 0, 1.0), "order 0");
+    expect_error_and_reset(c, set_derivative(c, LPR_SPEED, 1, f64::NAN), "a NaN derivative");
+    expect_error_and_reset(c, set_derivative(c, LPR_ANGLE, 1, 1.0), "the derivative of an output");
+    // A ramp that would leave the speed range within the step is refused at the step.
+    assert_eq!(set_real(c, LPR_SPEED, 0.8 * MAX_SPEED_RAD_S), OK);
+    start(c, None);
+    assert_eq!(set_derivative(c, LPR_SPEED, 1, MAX_SPEED_RAD_S), OK);
+    expect_error_and_reset(c, unsafe { fmi2DoStep(c, 0.0, 0.5, 0) }, "a ramp beyond the speed range");
+    unsafe { fmi2FreeInstance(c) };
+}

@@ -35,7 +35,7 @@ fn a_step_that_varies_in_its_last_bits_is_the_bit_constant_one() {
     for k in 0..steps {
         let (t, next) = (k as f64 * delta, (k + 1) as f64 * delta);
         steps_seen.push((next - t).to_bits());
-        on_grid.advance(t, next - t, substeps, speeds, &mut Quiet).unwrap();
+        on_grid.advance(t, next - t, substeps, (speeds, [0.0; 2]), &mut Quiet).unwrap();
     }
     steps_seen.sort_unstable();
     steps_seen.dedup();
@@ -44,7 +44,7 @@ fn a_step_that_varies_in_its_last_bits_is_the_bit_constant_one() {
     let (mut constant, _) = runtime();
     let mut t = 0.0;
     for _ in 0..steps {
-        constant.advance(t, delta, substeps, speeds, &mut Quiet).unwrap();
+        constant.advance(t, delta, substeps, (speeds, [0.0; 2]), &mut Quiet).unwrap();
         t += delta;
     }
     assert!(
@@ -70,9 +70,9 @@ fn a_step_that_really_changes_is_taken_as_given() {
     // A communication step of another length (here by 1e-9 relative, far beyond any clock's
     // rounding) is cut into substeps of its own length and ends exactly at t + h.
     let (mut runtime, speeds) = runtime();
-    runtime.advance(0.0, 1e-4, 10, speeds, &mut Quiet).unwrap();
+    runtime.advance(0.0, 1e-4, 10, (speeds, [0.0; 2]), &mut Quiet).unwrap();
     let h = 1e-4 * (1.0 + 1e-9);
-    runtime.advance(1e-4, h, 10, speeds, &mut Quiet).unwrap();
+    runtime.advance(1e-4, h, 10, (speeds, [0.0; 2]), &mut Quiet).unwrap();
     assert_eq!(runtime.dynamics.substep_s, h / 10.0);
     assert_eq!(runtime.dynamics.state.time_s, 1e-4 + h);
 }

@@ -473,13 +473,24 @@ pub unsafe fn get_string_status<S: Slave>(
 }
 
 /// # Safety
-/// `c` as in [`call`].
-pub unsafe fn set_real_input_derivatives<S: Slave>(c: fmi2Component) -> fmi2Status {
-    unsafe {
-        call::<S>(c, "fmi2SetRealInputDerivatives", masks::SET_INPUT_DERIVATIVES, |_| {
-            unsupported("fmi2SetRealInputDerivatives (canInterpolateInputs is false)")
-        })
-    }
+/// `c` as in [`call`]; `vr`, `order` and `value` null (with `n` = 0) or `n` elements each.
+pub unsafe fn set_real_input_derivatives<S: Slave>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    order: *const fmi2Integer,
+    value: *const fmi2Real,
+) -> fmi2Status {
+    let function = "fmi2SetRealInputDerivatives";
+    let body = |instance: &mut Instance<S>| {
+        // SAFETY: `n` elements each, per this function's contract.
+        let (refs, orders) = unsafe { arrays(function, vr, n, order) }?;
+        // SAFETY: as above.
+        let (_, values) = unsafe { arrays(function, vr, n, value) }?;
+        let entries: Vec<_> = refs.iter().zip(orders).zip(values).map(|((r, o), v)| (*r, *o, *v)).collect();
+        instance.set_input_derivatives(&entries)
+    };
+    unsafe { call::<S>(c, function, masks::SET_INPUT_DERIVATIVES, body) }
 }
 
 /// # Safety
@@ -835,12 +846,12 @@ macro_rules! export_fmi2 {
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
                 c: fmi2Component,
-                _vr: *const fmi2ValueReference,
-                _n: usize,
-                _order: *const fmi2Integer,
-                _value: *const fmi2Real,
+                vr: *const fmi2ValueReference,
+                n: usize,
+                order: *const fmi2Integer,
+                value: *const fmi2Real,
             ) -> fmi2Status {
-                unsafe { ffi::set_real_input_derivatives::<S>(c) }
+                unsafe { ffi::set_real_input_derivatives::<S>(c, vr, n, order, value) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(

@@ -108,7 +108,7 @@ impl<T> FmuStates<T> {
 
 const MAGIC: &[u8] = b"RUBSIM-FMU-STATE";
 /// Raised whenever the layout of a saved state changes.
-const FORMAT_VERSION: u32 = 4;
+const FORMAT_VERSION: u32 = 5;
 const HEADER_BYTES: usize = MAGIC.len() + 4 + 8 + 8;
 
 /// FNV-1a, 64 bits, from `seed`.

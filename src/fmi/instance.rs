@@ -109,6 +109,8 @@ pub struct SavedState<M> {
     stop_time: Option<f64>,
     terminated: bool,
     values: BTreeMap<ValueRef, Value>,
+    /// The inputs' first time derivatives.
+    derivatives: BTreeMap<ValueRef, f64>,
     model: M,
 }
 
@@ -280,6 +282,45 @@ impl<S: Slave> Instance<S> {
         Ok(())
     }
 
+    /// fmi2SetRealInputDerivatives: the `order`-th time derivatives of continuous Real inputs. Like
+    /// the inputs' values they are given at the start of a communication step, over which the model
+    /// ramps each input from its value with its first derivative; a derivative stays until its input
+    /// is set again. Order 1 is taken; higher orders are accepted and ignored (fmi2Warning): the
+    /// interpolation is linear. All or nothing: one bad entry sets none.
+    pub fn set_input_derivatives(&mut self, entries: &[(ValueRef, i32, f64)]) -> Outcome {
+        let mut ignored = Vec::new();
+        for &(vr, order, value) in entries {
+            let variable = Self::variable(&self.table, vr, "Real")?;
+            if order < 1 {
+                return Err(error(format!(
+                    "fmi2SetRealInputDerivatives: the derivative order of {} must be 1 or more, got {order}",
+                    variable.name
+                )));
+            }
+            Values::check_derivative(variable, value)
+                .map_err(|m| error(format!("fmi2SetRealInputDerivatives: {m}")))?;
+            if order > 1 {
+                ignored.push(format!("order {order} of {}", variable.name));
+            }
+        }
+        for &(vr, order, value) in entries {
+            if order == 1 {
+                self.values.set_derivative(vr, value);
+            }
+        }
+        if ignored.is_empty() {
+            return Ok(());
+        }
+        Err(Problem {
+            status: Status::Warning,
+            message: format!(
+                "fmi2SetRealInputDerivatives: ignored {} (the FMU ramps its inputs linearly, with the first \
+                 derivatives)",
+                ignored.join(", ")
+            ),
+        })
+    }
+
     /// fmi2Get*: the model's value, or the value set, or the start value.
     pub fn get(&self, vr: ValueRef, type_name: &str) -> Outcome<Value> {
         Self::variable(&self.table, vr, type_name)?;
@@ -362,6 +403,7 @@ impl<S: Slave> Instance<S> {
             stop_time: self.stop_time,
             terminated: self.terminated,
             values: self.values.set_values().clone(),
+            derivatives: self.values.set_derivatives().clone(),
             model: self.slave.save(),
         }
     }
@@ -402,7 +444,9 @@ impl<S: Slave> Instance<S> {
                 saved.start_time
             ));
         }
-        Values::restored(self.table.clone(), saved.values.clone(), |vr, v| self.slave.check(vr, v))
+        Values::restored(self.table.clone(), saved.values.clone(), saved.derivatives.clone(), |vr, v| {
+            self.slave.check(vr, v)
+        })
     }
 
     /// fmi2GetFMUstate: saves into `reuse` when it is a live state of this instance (as the standard

@@ -77,7 +77,7 @@ fn write_document(info: &ModelInfo, units: &[Unit], table: &Table, guid: &str) -
         ("modelIdentifier", info.model_identifier.as_str()),
         ("needsExecutionTool", "false"),
         ("canHandleVariableCommunicationStepSize", "true"),
-        ("canInterpolateInputs", "false"),
+        ("canInterpolateInputs", "true"),
         ("maxOutputDerivativeOrder", "0"),
         ("canRunAsynchronuously", "false"),
         ("canBeInstantiatedOnlyOncePerProcess", "false"),

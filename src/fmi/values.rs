@@ -1,9 +1,11 @@
 //! The values the master set, parameters and inputs alike, checked against the variable table.
 //!
 //! [`Values::check`] is the one rule a value must pass: on fmi2Set* and again when a saved state
-//! brings values back, so a restored state can hold nothing a setter would have refused.
+//! brings values back, so a restored state can hold nothing a setter would have refused;
+//! [`Values::check_derivative`] is the rule for an input's time derivative
+//! (fmi2SetRealInputDerivatives), which a new value of the input clears.
 
-use super::variables::{Causality, Kind, Table, ValueRef, Variable};
+use super::variables::{Causality, Kind, Table, ValueRef, Variability, Variable};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::sync::Arc;
@@ -44,17 +46,19 @@ impl Value {
     }
 }
 
-/// The values the master set (parameters and inputs), over the start values of the table.
+/// The values the master set (parameters and inputs), over the start values of the table, and the
+/// first time derivatives it set for continuous Real inputs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Values {
     table: Arc<Table>,
     set: BTreeMap<ValueRef, Value>,
+    derivatives: BTreeMap<ValueRef, f64>,
 }
 
 impl Values {
     /// No value set: every variable at its start value.
     pub fn new(table: Arc<Table>) -> Values {
-        Values { table, set: BTreeMap::new() }
+        Values { table, set: BTreeMap::new(), derivatives: BTreeMap::new() }
     }
 
     /// The values in `set` over the start values, each checked as a setter would check it (and by
@@ -62,8 +66,15 @@ impl Values {
     pub fn restored(
         table: Arc<Table>,
         set: BTreeMap<ValueRef, Value>,
+        derivatives: BTreeMap<ValueRef, f64>,
         model_check: impl Fn(ValueRef, &Value) -> Result<(), String>,
     ) -> Result<Values, String> {
+        for (vr, derivative) in &derivatives {
+            let variable = table.find(*vr).ok_or_else(|| {
+                format!("a derivative for value reference {vr}, which this FMU does not have")
+            })?;
+            Self::check_derivative(variable, *derivative)?;
+        }
         for (vr, value) in &set {
             let variable = table
                 .find(*vr)
@@ -73,7 +84,25 @@ impl Values {
             }
             Self::check(variable, value, &model_check)?;
         }
-        Ok(Values { table, set })
+        Ok(Values { table, set, derivatives })
+    }
+
+    /// Whether `derivative` may be the first time derivative of `variable`: a continuous Real input,
+    /// and a finite rate; the reason names the variable.
+    pub fn check_derivative(variable: &Variable, derivative: f64) -> Result<(), String> {
+        let continuous_real = matches!(variable.kind, Kind::Real { .. })
+            && variable.causality == Causality::Input
+            && variable.variability == Variability::Continuous;
+        if !continuous_real {
+            return Err(format!(
+                "{} is not a continuous Real input: it has no input derivative",
+                variable.name
+            ));
+        }
+        if !derivative.is_finite() {
+            return Err(format!("the derivative of {} must be finite, got {derivative}", variable.name));
+        }
+        Ok(())
     }
 
     /// Whether `value` fits `variable`: its type, a finite real within [min, max], an integer within
@@ -119,9 +148,27 @@ impl Values {
         &self.table
     }
 
-    /// Records a value (the caller checked it with [`Values::check`]).
+    /// Records a value (the caller checked it with [`Values::check`]); an input's derivative goes
+    /// with its old value.
     pub fn set(&mut self, vr: ValueRef, value: Value) {
         self.set.insert(vr, value);
+        self.derivatives.remove(&vr);
+    }
+
+    /// Records the first time derivative of an input (the caller checked it with
+    /// [`Values::check_derivative`]), until the input is set again.
+    pub fn set_derivative(&mut self, vr: ValueRef, derivative: f64) {
+        self.derivatives.insert(vr, derivative);
+    }
+
+    /// The first time derivative of an input, per second: the one set since its value, or 0 (held).
+    pub fn derivative(&self, vr: ValueRef) -> f64 {
+        self.derivatives.get(&vr).copied().unwrap_or(0.0)
+    }
+
+    /// The derivatives the master set.
+    pub fn set_derivatives(&self) -> &BTreeMap<ValueRef, f64> {
+        &self.derivatives
     }
 
     /// Whether the master set `vr`.

@@ -9,7 +9,9 @@
 //! and the rotors start at rest at the input speeds ([`runtime`]). fmi2DoStep integrates exactly to
 //! t + h in equal Newmark substeps no longer than `time_step`, with the speed inputs held over the
 //! communication step (a change of input applies at the start of the step, the accelerations made
-//! consistent). The outputs are read off the state after each step.
+//! consistent), or, when the master gives their derivatives (fmi2SetRealInputDerivatives,
+//! `canInterpolateInputs`), ramped linearly from their values with them. The outputs are read off the
+//! state after each step.
 //!
 //! Each rub section's state judges the rub type over the last `rub_window` seconds from two times: the
 //! last substep in contact and the last one out of contact (none: no contact in the window; continuous: no gap in
@@ -65,12 +67,18 @@ fn parameters_of(values: &Values) -> BTreeMap<ValueRef, Value> {
 /// Signed rotor speeds from the inputs (the HPR's 0 without an HPR); the HPR's, when it follows the
 /// ratio, checked against the range the inputs have.
 fn speeds(values: &Values, config: &RotorConfig) -> Result<[f64; 2], String> {
-    let lpr = values.real(vr::LPR_SPEED);
+    speeds_and_rates(values, config).map(|(speeds, _)| speeds)
+}
+
+/// The rotor speeds from the inputs, and their rates from the inputs' derivatives
+/// (fmi2SetRealInputDerivatives; 0 for an input held), rad/s and rad/s².
+fn speeds_and_rates(values: &Values, config: &RotorConfig) -> Result<([f64; 2], [f64; 2]), String> {
+    let (lpr, lpr_rate) = (values.real(vr::LPR_SPEED), values.derivative(vr::LPR_SPEED));
     if config.hpr.is_none() {
-        return Ok([lpr, 0.0]);
+        return Ok(([lpr, 0.0], [lpr_rate, 0.0]));
     }
     if !values.boolean(vr::HPR_SPEED_FROM_RATIO) {
-        return Ok([lpr, values.real(vr::HPR_SPEED)]);
+        return Ok(([lpr, values.real(vr::HPR_SPEED)], [lpr_rate, values.derivative(vr::HPR_SPEED)]));
     }
     let hpr = config.speed_ratio() * lpr;
     if hpr.abs() > limits::MAX_SPEED_RAD_S {
@@ -79,7 +87,7 @@ fn speeds(values: &Values, config: &RotorConfig) -> Result<[f64; 2], String> {
             limits::MAX_SPEED_RAD_S
         ));
     }
-    Ok([lpr, hpr])
+    Ok(([lpr, hpr], [lpr_rate, config.speed_ratio() * lpr_rate]))
 }
 
 impl RotorSlave {
@@ -204,10 +212,20 @@ impl Slave for RotorSlave {
             )));
         }
         let runtime = &mut built.runtime;
-        let speeds = speeds(values, &runtime.config).map_err(StepFailure::Refused)?;
-        runtime.advance(time, step, substeps as usize, speeds, log).map_err(|stopped| StepFailure::Ended {
-            reached_s: runtime.dynamics.state.time_s,
-            reason: stopped.reason,
+        let (speeds, rates) = speeds_and_rates(values, &runtime.config).map_err(StepFailure::Refused)?;
+        // An input ramped by its derivative must stay within the range the inputs have.
+        for (rotor, (speed, rate)) in ["LPR", "HPR"].iter().zip(speeds.iter().zip(&rates)) {
+            let end = speed + rate * step;
+            if end.abs() > limits::MAX_SPEED_RAD_S {
+                return Err(StepFailure::Refused(format!(
+                    "the {rotor} speed ramped by its input derivative reaches {end:.1} rad/s at t + h, beyond the {} \
+                     rad/s the model accepts",
+                    limits::MAX_SPEED_RAD_S
+                )));
+            }
+        }
+        runtime.advance(time, step, substeps as usize, (speeds, rates), log).map_err(|stopped| {
+            StepFailure::Ended { reached_s: runtime.dynamics.state.time_s, reason: stopped.reason }
         })
     }
 

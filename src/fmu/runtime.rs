@@ -24,6 +24,10 @@ use crate::model::rub::RubResponse;
 use crate::solve::newmark::{Newmark, NewmarkSettings, State, StepError};
 use serde::{Deserialize, Serialize};
 
+/// A ramped input's value at the start of a step within this many ulps of the speed the last step
+/// ended at continues the ramp (no jump, no new consistent acceleration).
+const RAMP_ULPS: f64 = 8.0;
+
 /// How many times a failing substep is halved before the simulation ends (down to 1/16 of it).
 pub const MAX_HALVINGS: u32 = 4;
 
@@ -223,26 +227,39 @@ impl Runtime {
         }
     }
 
-    /// Advances from `time_s` by `step_s` in `substeps` equal substeps at the constant `speeds`,
-    /// ending exactly at `time_s + step_s`. On an error the state and the outputs are where the last
-    /// successful internal step left them.
+    /// Advances from `time_s` by `step_s` in `substeps` equal substeps, ending exactly at
+    /// `time_s + step_s`, with the rotor speeds `speeds + rates (t − time_s)`: held for rates of 0,
+    /// ramped linearly otherwise. On an error the state and the outputs are where the last successful
+    /// internal step left them.
     pub fn advance(
         &mut self,
         time_s: f64,
         step_s: f64,
         substeps: usize,
-        speeds: [f64; 2],
+        (speeds, rates): ([f64; 2], [f64; 2]),
         log: &mut dyn Log,
     ) -> Result<(), Stopped> {
         let state = &mut self.dynamics.state;
         state.time_s = time_s;
-        if state.rotors.speed_rad_s != speeds {
+        // A ramp continued from the last step ends that step at the input's value up to the rounding
+        // of speed + rate · h: that is no jump.
+        let continued = |now: f64, input: f64| {
+            (now - input).abs() <= RAMP_ULPS * f64::EPSILON * now.abs().max(input.abs())
+        };
+        let continues = rates != [0.0; 2]
+            && state.rotors.speed_rad_s.iter().zip(&speeds).all(|(&now, &input)| continued(now, input));
+        if state.rotors.speed_rad_s != speeds && !continues {
             // A new input applies from the start of the step; make the accelerations consistent.
             if let Err(e) = self.newmark.change_speeds(state, speeds) {
                 return Err(Stopped { reason: format!("{e} (when the speeds changed to {speeds:?} rad/s)") });
             }
         }
-        for (name, low, high) in self.model.extrapolated_supports_at(&[speeds]) {
+        let speed_at = |t: f64| -> [f64; 2] {
+            let elapsed = t - time_s;
+            [speeds[0] + rates[0] * elapsed, speeds[1] + rates[1] * elapsed]
+        };
+        let ends = [speeds, speed_at(time_s + step_s)];
+        for (name, low, high) in self.model.extrapolated_supports_at(&ends) {
             if !self.extrapolated.contains(&name) {
                 log.log(
                     LogCategory::Warning,
@@ -265,7 +282,8 @@ impl Runtime {
             let pieces = 1u32 << depth;
             let mut needed = depth;
             for _ in 0..pieces {
-                match self.piece(h / f64::from(pieces), speeds, depth, &mut retried) {
+                let start = self.dynamics.state.time_s;
+                match self.piece(start, h / f64::from(pieces), &speed_at, depth, &mut retried) {
                     Ok(d) => needed = needed.max(d),
                     Err(stopped) => {
                         self.record_rub();
@@ -312,10 +330,18 @@ impl Runtime {
         self.newmark.factorizations()
     }
 
-    /// One internal step of `h` at `depth` halvings, halved again where it fails; returns the
-    /// deepest level it needed and notes the failed attempts in `retried`.
-    fn piece(&mut self, h: f64, speeds: [f64; 2], depth: u32, retried: &mut Retried) -> Result<u32, Stopped> {
-        match self.newmark.step(&mut self.dynamics.state, h, speeds) {
+    /// One internal step of `h` from `start_s` at `depth` halvings, to the speeds `speed_at` its end,
+    /// halved again where it fails; returns the deepest level it needed and notes the failed attempts
+    /// in `retried`.
+    fn piece(
+        &mut self,
+        start_s: f64,
+        h: f64,
+        speed_at: &dyn Fn(f64) -> [f64; 2],
+        depth: u32,
+        retried: &mut Retried,
+    ) -> Result<u32, Stopped> {
+        match self.newmark.step(&mut self.dynamics.state, h, speed_at(start_s + h)) {
             Ok(report) => {
                 self.dynamics.newton_iterations = report.iterations as i32;
                 Ok(depth)
@@ -323,8 +349,8 @@ impl Runtime {
             Err(e) if e.is_numerical() && depth < MAX_HALVINGS => {
                 retried.count += 1;
                 retried.first.get_or_insert_with(|| e.to_string());
-                let first = self.piece(h / 2.0, speeds, depth + 1, retried)?;
-                let second = self.piece(h / 2.0, speeds, depth + 1, retried)?;
+                let first = self.piece(start_s, h / 2.0, speed_at, depth + 1, retried)?;
+                let second = self.piece(start_s + h / 2.0, h / 2.0, speed_at, depth + 1, retried)?;
                 Ok(first.max(second))
             }
             Err(e) => Err(Stopped { reason: self.explain(&e, h) }),

@@ -51,6 +51,41 @@ def fmpy_run_up(stop_time, step, reduced_order_model=False):
     return {name: result[name].tolist() for name in result.dtype.names}
 
 
+def fmpy_run_up_with_derivatives(stop_time, step):
+    """The run-up of fmpy_run_up through fmpy's FMU2Slave, with the ramp's value and its slope
+    (fmi2SetRealInputDerivatives, which canInterpolateInputs allows) at every communication point.
+    (simulate_fmu's set_input_derivatives cannot be used: fmpy 0.3.x sizes its derivative buffer for
+    nine inputs and fails on one.)"""
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import FMU2Slave
+
+    description = read_model_description(fmu_path())
+    vr = {v.name: v.valueReference for v in description.modelVariables}
+    fmu = FMU2Slave(guid=description.guid, unzipDirectory=extract(fmu_path()), modelIdentifier="rubsim",
+                    instanceName="ramp")
+    fmu.instantiate()
+    fmu.setupExperiment(startTime=0.0)
+    start, slope = 3000.0 * RPM, (7000.0 - 3000.0) * RPM / stop_time
+    fmu.setReal([vr["lpr_speed"]], [start])
+    fmu.enterInitializationMode()
+    fmu.exitInitializationMode()
+    outputs = [vr[name] for name in ["lpr_angle", "hpr_angle", "D4_x", "D4_y", "rub_normal_force"]]
+    steps = round(stop_time / step)
+    rows = {"time": [0.0], "lpr_angle": [0.0], "hpr_angle": [0.0], "D4_x": [], "D4_y": [], "rub_normal_force": []}
+    for k in range(steps):
+        t = k * step
+        fmu.setReal([vr["lpr_speed"]], [start + slope * t])
+        fmu.setRealInputDerivatives([vr["lpr_speed"]], [1], [slope])
+        fmu.doStep(currentCommunicationPoint=t, communicationStepSize=step)
+        values = fmu.getReal(outputs)
+        rows["time"].append((k + 1) * step)
+        for name, value in zip(["lpr_angle", "hpr_angle", "D4_x", "D4_y", "rub_normal_force"], values):
+            rows[name].append(value)
+    fmu.terminate()
+    fmu.freeInstance()
+    return rows
+
+
 def fmpy_log_of_bad_calls():
     """Illegal call sequence, NaN input, h <= 0 and an out-of-range parameter through FMU2Slave. fmpy's
     default logger prints what the FMU logs on stdout, where the test reads it."""

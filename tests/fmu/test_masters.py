@@ -40,6 +40,26 @@ def test_fmpy_run_up_and_libcosimpy_agree(master):
             assert abs(a - b) <= 1e-6 * max(abs(b), 1e-9) + 1e-15, f"{name} at {time[k]}: libcosim {a} vs fmpy {b}"
 
 
+def test_fmpy_input_derivatives_ramp_the_speed_within_each_step(master):
+    # With set_input_derivatives fmpy also sends the table's slope at each communication point
+    # (canInterpolateInputs): the FMU ramps the speed over the step instead of holding it, so the
+    # LPR angle is the exact integral of the linear run-up, not the rectangle rule of the held speeds.
+    stop, step = 0.3, 1e-4
+    ramped = master("fmpy_run_up_with_derivatives", stop, step).value
+    time = np.array(ramped["time"])
+    assert len(time) == round(stop / step) + 1
+    slope = (7000 - 3000) * RPM / stop
+    exact = 3000 * RPM * time + 0.5 * slope * time**2
+    assert np.allclose(ramped["lpr_angle"], exact, rtol=1e-9, atol=1e-9)
+    assert np.allclose(ramped["hpr_angle"], -1.2 * exact, rtol=1e-9, atol=1e-9)
+    held = master("fmpy_run_up", stop, step).value
+    # The held speeds lag the ramp by half a step on average: the angles part by about slope h t / 2.
+    lag = np.array(held["lpr_angle"]) - exact
+    assert abs(lag[-1] + 0.5 * slope * step * stop) < 1e-3 * slope * step * stop
+    for name in ["D4_x", "D4_y", "rub_normal_force"]:
+        assert np.all(np.isfinite(ramped[name])), name
+
+
 def test_the_reduced_order_model_is_a_parameter_fmpy_sets(master):
     # The same run-up on the full and on the Craig–Bampton model (reduced_order_model = true as a
     # start value): the disk orbit and the rub gap agree to a fraction of their size.
