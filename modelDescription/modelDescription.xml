@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="rubsim" guid="{58827378-4866-48dc-e3ae-afb73a2dd1fb}" description="Counter-rotating dual rotor with inter-shaft rub (the PROPOSAL parameter set): Timoshenko FE, coupled bending-torsion, rub contact with Coulomb friction, Newmark-beta" author="rubsim" version="0.1.0" generationTool="rubsim 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="rubsim" guid="{4a1150fc-86cc-8dc5-bf6f-69b20687fa10}" description="Counter-rotating dual rotor with inter-shaft rub (the PROPOSAL parameter set): Timoshenko FE, coupled bending-torsion, rub contact with Coulomb friction, Newmark-beta" author="rubsim" version="0.1.0" generationTool="rubsim 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="rubsim" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad/s">
@@ -40,7 +40,7 @@
   </LogCategories>
   <DefaultExperiment startTime="0.0" stopTime="1.0" stepSize="0.0001"/>
   <ModelVariables>
-    <ScalarVariable name="lpr_speed" valueReference="0" description="LPR speed Ω_L (signed, +z); held over a communication step" causality="input" variability="continuous">
+    <ScalarVariable name="lpr_speed" valueReference="0" description="LPR speed Ω_L (signed, +z); held over a communication step, or ramped with its derivative" causality="input" variability="continuous">
       <Real start="586.4306286700946" unit="rad/s" displayUnit="rpm" min="-10471.975511965977" max="10471.975511965977"/>
     </ScalarVariable>
     <ScalarVariable name="hpr_speed" valueReference="1" description="HPR speed Ω_H (signed; negative counter-rotates); used only when hpr_speed_from_ratio is false" causality="input" variability="continuous">

@@ -173,7 +173,7 @@ fn globals(rotor: &RotorConfig, layout: &Layout, rotor_file: &str) -> Result<Vec
     let mut entries = vec![speed_input(
         "lpr_speed",
         vr::LPR_SPEED,
-        "LPR speed Ω_L (signed, +z); held over a communication step",
+        "LPR speed Ω_L (signed, +z); held over a communication step, or ramped with its derivative",
         DEFAULT_LPR_SPEED,
     )];
     if has_hpr {
