@@ -12,7 +12,7 @@ use rubsim::model::{Dof, Model, SparseMatrix};
 use rubsim::rpm_to_rad_s;
 use rubsim::solve::banded::{BandLu, BandMatrix};
 use rubsim::solve::modal::{ModalOptions, ModalProblem};
-use rubsim::solve::newmark::{Newmark, NewmarkSettings, Reduction, State};
+use rubsim::solve::newmark::{HELD_STEPS, Newmark, NewmarkSettings, Reduction, State};
 use std::f64::consts::PI;
 
 /// The default rotor with the seal far from the bore (10 mm clearance): a linear system.
@@ -462,6 +462,53 @@ fn a_run_up_on_the_condensed_path_agrees_with_the_full_residual_reference() {
         assert!(refactored < 40, "{reduction:?}: {refactored} factorisations");
         assert!(worst < 1e-10, "{reduction:?}: largest relative difference {worst:e}");
     }
+}
+
+#[test]
+fn a_held_speed_and_a_new_step_length_take_the_iteration_matrix_back_to_the_speed() {
+    // A small change of speed (within the reference drift) held afterwards, as an FMU's input is:
+    // after HELD_STEPS steps the iteration matrix is built at the held speed, once, and the steps are
+    // back on the constant-speed path. A step of another length, which needs a new matrix anyway,
+    // builds it at its own speeds. The motion stays the full-residual reference's.
+    let config = RotorConfig::default_rotor();
+    let model = Model::new(&config).unwrap();
+    let settings = NewmarkSettings::from(&config.integrator);
+    let (mut fast, mut reference) =
+        (Newmark::new(&model, settings).unwrap(), Newmark::new(&model, settings).unwrap());
+    reference.use_reference_path(true);
+    let before = speeds(&config, 5600.0);
+    let (mut a, mut b) =
+        (fast.state_at_rest(0.0, before).unwrap(), reference.state_at_rest(0.0, before).unwrap());
+    let dt = 1e-5;
+    for _ in 0..200 {
+        fast.step(&mut a, dt, before).unwrap();
+        reference.step(&mut b, dt, before).unwrap();
+    }
+    let held = speeds(&config, 5605.0);
+    fast.change_speeds(&mut a, held).unwrap();
+    reference.change_speeds(&mut b, held).unwrap();
+    let factorizations = fast.factorizations();
+    let mut moved_at = None;
+    for k in 1..=2 * HELD_STEPS {
+        fast.step(&mut a, dt, held).unwrap();
+        reference.step(&mut b, dt, held).unwrap();
+        if moved_at.is_none() && a.reference_speeds_rad_s == held {
+            moved_at = Some(k);
+        }
+    }
+    assert_eq!(moved_at, Some(HELD_STEPS + 1), "the reference follows after HELD_STEPS held steps");
+    assert_eq!(fast.factorizations(), factorizations + 1, "one factorisation at the held speed");
+    let scale = a.a.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let difference = a.a.iter().zip(&b.a).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+    assert!(difference < 1e-8 * scale, "{difference:e} of {scale:e}");
+
+    // Another step length: its matrix at its own (here unchanged) speeds, and held speeds count anew
+    // only from a jump.
+    let slower = speeds(&config, 5608.0);
+    fast.change_speeds(&mut a, slower).unwrap();
+    assert_eq!(a.steps_at_constant_speed, 0);
+    fast.step(&mut a, dt / 2.0, slower).unwrap();
+    assert_eq!(a.reference_speeds_rad_s, slower);
 }
 
 #[test]

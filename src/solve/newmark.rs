@@ -144,6 +144,10 @@ pub struct State {
     /// forces they are kept through [`Newmark::initialize`] (they are an estimate, corrected in the
     /// step).
     pub acceleration_history: [(f64, Vec<f64>); 2],
+    /// Accepted steps in a row at one constant speed (a step that starts and ends at the same
+    /// speeds): once [`HELD_STEPS`] of them hold the speed away from the reference, the reference
+    /// follows it.
+    pub steps_at_constant_speed: u32,
 }
 
 impl Clone for State {
@@ -161,6 +165,7 @@ impl Clone for State {
             force_history: Default::default(),
             reference_speeds_rad_s: [0.0; 2],
             acceleration_history: Default::default(),
+            steps_at_constant_speed: 0,
         };
         copy.clone_from(self);
         copy
@@ -182,6 +187,7 @@ impl Clone for State {
             force_history,
             reference_speeds_rad_s,
             acceleration_history,
+            steps_at_constant_speed,
         } = source;
         self.time_s = *time_s;
         self.q.clone_from(q);
@@ -193,6 +199,7 @@ impl Clone for State {
         self.newton_jacobian.clone_from(newton_jacobian);
         self.newton_fresh_steps = *newton_fresh_steps;
         self.reference_speeds_rad_s = *reference_speeds_rad_s;
+        self.steps_at_constant_speed = *steps_at_constant_speed;
         let histories = [
             (&mut self.force_history, force_history),
             (&mut self.acceleration_history, acceleration_history),
@@ -663,6 +670,7 @@ impl Newmark {
             force_history: [(0.0, Vec::new()), (0.0, Vec::new())],
             reference_speeds_rad_s: speeds_rad_s,
             acceleration_history: [(0.0, vec![0.0; n]), (0.0, vec![0.0; n])],
+            steps_at_constant_speed: 0,
         };
         self.initialize(&mut state)?;
         Ok(state)
@@ -684,10 +692,12 @@ impl Newmark {
         let before = state.rotors;
         state.rotors.speed_rad_s = speeds_rad_s;
         state.rotors.acceleration_rad_s2 = [0.0; 2];
+        let held_before = std::mem::take(&mut state.steps_at_constant_speed);
         self.scratch.estimate.copy_from_slice(&state.a);
         self.scratch.forces_before.copy_from_slice(&state.nonlinear_forces);
         if let Err(e) = self.make_consistent(state, true) {
             state.rotors = before;
+            state.steps_at_constant_speed = held_before;
             return Err(e);
         }
         // Both histories take the jump, so that their extrapolations keep only the smooth trend.
@@ -792,7 +802,16 @@ impl Newmark {
             acceleration_rad_s2: [0, 1].map(|r| (end_speeds_rad_s[r] - start[r]) / dt),
         };
 
-        let reference = moved_reference(state.reference_speeds_rad_s, end_speeds_rad_s);
+        // The reference follows the speeds where a factorisation is due anyway (a step length other
+        // than the last step's) and where they have been held (the step's own speeds, kept), else
+        // when they drift. All of it is read off the state, so a restored state replays.
+        let new_length = state.acceleration_history[0].0 != dt;
+        let held = start == end_speeds_rad_s && state.steps_at_constant_speed >= HELD_STEPS;
+        let reference = if new_length || held {
+            end_speeds_rad_s
+        } else {
+            moved_reference(state.reference_speeds_rad_s, end_speeds_rad_s)
+        };
         let refactored = self.ensure_factorization(dt, reference, time_s)?;
         let (beta, gamma) = (self.settings.beta, self.settings.gamma);
         let sc = &mut self.scratch;
@@ -838,6 +857,8 @@ impl Newmark {
         state.time_s = time_s;
         state.rotors = rotors;
         state.reference_speeds_rad_s = reference;
+        state.steps_at_constant_speed =
+            if start == end_speeds_rad_s { state.steps_at_constant_speed.saturating_add(1) } else { 0 };
         // The new vectors change places with the old (the scratch is rewritten before it is read),
         // the old acceleration with the oldest of the history.
         std::mem::swap(&mut state.q, &mut self.scratch.q);
@@ -1356,6 +1377,10 @@ enum NextCarry {
 /// gyroscopic terms of the offset are carried in the step's equation instead
 /// ([`Newmark::solve_condensed`]). A run-up refactors every 0.3 % of speed.
 const REFERENCE_DRIFT: f64 = 3e-3;
+
+/// Steps at one held speed after which the reference moves to it: a factorisation costs about as
+/// much as a few steps, and each step off the reference pays its gyroscopic correction.
+pub const HELD_STEPS: u32 = 100;
 
 /// Steps that form their own Newton matrix after a carried one fell short.
 const FRESH_STEPS_AFTER_A_MISS: u32 = 32;
