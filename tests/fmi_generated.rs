@@ -301,7 +301,7 @@ fn refusal(fmu: &Generated, rotor: &str) -> String {
     }
     let interface = Arc::new(fmu.interface.clone());
     let mut values = Values::new(interface.description().table.clone());
-    values.set(ROTOR_FILE, Value::String(path.display().to_string()));
+    values.set(ROTOR_FILE, Value::String(path.display().to_string()), 0.0);
     let mut slave = RotorSlave::instantiate(interface, Some(fmu.resources.clone()));
     let message = slave.initialize(&values, 0.0, &mut Quiet).expect_err("refused");
     // The same through the C functions.
@@ -505,7 +505,7 @@ fn speeds_beyond_a_bearing_table_are_logged_once() {
     }
     let mut values = Values::new(interface.description().table.clone());
     let lpr_speed = interface.description().table.named("lpr_speed").unwrap().value_reference;
-    values.set(lpr_speed, Value::Real(11500.0 * std::f64::consts::PI / 30.0));
+    values.set(lpr_speed, Value::Real(11500.0 * std::f64::consts::PI / 30.0), 0.0);
     let mut slave = RotorSlave::instantiate(interface, Some(resources.clone()));
     let mut log = Kept(Vec::new());
     slave.initialize(&values, 0.0, &mut log).unwrap();

@@ -232,32 +232,47 @@ fn set_derivative(c: fmi2Component, vr: fmi2ValueReference, order: i32, value: f
 }
 
 #[test]
-fn an_input_derivative_ramps_the_speed_until_the_input_is_set_again() {
-    // canInterpolateInputs: inputs and their derivatives are given at the start of a communication
-    // step (as a master sets them, both at every communication point); a first derivative ramps the
-    // speed over the step, and the LPR angle is its exact integral. A new value without a derivative
-    // is held.
-    let c = instantiate();
+fn an_input_derivative_ramps_the_speed_from_where_it_was_set() {
+    // canInterpolateInputs: a first derivative makes the input a ramp from its value at the time it
+    // was set, and the LPR angle is the ramp's exact integral. A master may set the value and the
+    // derivative at every communication point, in either order, or once: the same ramp.
     let (speed, rate, h) = (500.0, 2000.0, 1e-3);
+    let t = 3.0 * h;
+    let ramped = speed * t + 0.5 * rate * t * t;
+    for way in ["value then derivative at every point", "derivative then value at every point", "once"] {
+        let c = instantiate();
+        assert_eq!(set_real(c, LPR_SPEED, speed), OK);
+        start(c, None);
+        for k in 0..3 {
+            let tc = k as f64 * h;
+            match way {
+                "once" if k > 0 => {}
+                "derivative then value at every point" => {
+                    assert_eq!(set_derivative(c, LPR_SPEED, 1, rate), OK);
+                    assert_eq!(set_real(c, LPR_SPEED, speed + rate * tc), OK);
+                }
+                _ => {
+                    assert_eq!(set_real(c, LPR_SPEED, speed + rate * tc), OK);
+                    assert_eq!(set_derivative(c, LPR_SPEED, 1, rate), OK);
+                }
+            }
+            unsafe { assert_eq!(fmi2DoStep(c, tc, h, 0), OK) };
+        }
+        let angle = get_real(c, LPR_ANGLE);
+        assert!((angle - ramped).abs() < 1e-12 * ramped, "{way}: {angle} vs {ramped}");
+        unsafe { fmi2FreeInstance(c) };
+    }
+
+    // A rate of 0 holds the input again, at its value.
+    let c = instantiate();
     assert_eq!(set_real(c, LPR_SPEED, speed), OK);
     start(c, None);
-    for k in 0..2 {
-        let tc = k as f64 * h;
-        assert_eq!(set_real(c, LPR_SPEED, speed + rate * tc), OK);
-        assert_eq!(set_derivative(c, LPR_SPEED, 1, rate), OK);
-        unsafe { assert_eq!(fmi2DoStep(c, tc, h, 0), OK) };
-    }
-    let t = 2.0 * h;
-    let ramped = speed * t + 0.5 * rate * t * t;
-    assert!(
-        (get_real(c, LPR_ANGLE) - ramped).abs() < 1e-12 * ramped,
-        "{} vs {ramped}",
-        get_real(c, LPR_ANGLE)
-    );
-    // The value at t continues the ramp; without a derivative it is held from there.
-    assert_eq!(set_real(c, LPR_SPEED, speed + rate * t), OK);
-    unsafe { assert_eq!(fmi2DoStep(c, t, h, 0), OK) };
-    let held = ramped + (speed + rate * t) * h;
+    assert_eq!(set_derivative(c, LPR_SPEED, 1, rate), OK);
+    unsafe { assert_eq!(fmi2DoStep(c, 0.0, h, 0), OK) };
+    assert_eq!(set_real(c, LPR_SPEED, speed + rate * h), OK);
+    assert_eq!(set_derivative(c, LPR_SPEED, 1, 0.0), OK);
+    unsafe { assert_eq!(fmi2DoStep(c, h, h, 0), OK) };
+    let held = speed * h + 0.5 * rate * h * h + (speed + rate * h) * h;
     assert!((get_real(c, LPR_ANGLE) - held).abs() < 1e-12 * held, "{} vs {held}", get_real(c, LPR_ANGLE));
 
     // Order 2 and above are accepted and ignored, with a warning; the rest is refused.

@@ -145,15 +145,25 @@ pub fn campbell_with_progress(
     let problem = ModalProblem::new(model, options)?;
     // Crossings are sought up to CROSSING_REACH times the band.
     let reach_hz = CROSSING_REACH * settings.max_frequency_hz;
-    let results = modes_over_speeds(&problem, &settings.speeds_rpm, reach_hz, settings.threads, progress)?;
+    let mut results =
+        modes_over_speeds(&problem, &settings.speeds_rpm, reach_hz, settings.threads, progress)?;
 
     // Track every mode below the frequency limit at some speed, plus two for the ones that enter.
-    let available = results.iter().map(|r| r.modes.len()).min().unwrap_or(0);
     let below_limit = results
         .iter()
         .map(|r| r.modes.iter().filter(|m| m.frequency_hz <= settings.max_frequency_hz).count())
         .max()
         .unwrap_or(0);
+    // A speed whose modes left the reach before that many (a branch that rises fast) is asked for
+    // them by number.
+    let wanted = below_limit + TRACKED_ABOVE;
+    for result in results.iter_mut().filter(|r| r.modes.len() < wanted) {
+        let more = problem.lowest_modes(result.lpr_speed_rad_s, wanted, &|_, _| {})?;
+        if more.modes.len() > result.modes.len() {
+            *result = more;
+        }
+    }
+    let available = results.iter().map(|r| r.modes.len()).min().unwrap_or(0);
     let tracked = (below_limit + TRACKED_ABOVE).min(available);
 
     let mut branches: Vec<Branch> = Vec::with_capacity(tracked);

@@ -80,14 +80,19 @@ pub fn crossings(
 /// [`CROSSING_REACH`] times the diagram's frequency limit (each refined by [`crossing_in`]).
 pub fn brackets(diagram: &CampbellDiagram, excitation: RotorId) -> Vec<Bracket> {
     let line = |rpm: f64| excitation_frequency_hz(diagram.speed_ratio, excitation, rpm);
-    let count = diagram.sorted_frequencies_hz.iter().map(Vec::len).min().unwrap_or(0);
+    // A speed lists its modes up to the reach and a few more: the k-th frequency it does not list
+    // lies above the reach.
+    let frequency =
+        |i: usize, k: usize| diagram.sorted_frequencies_hz[i].get(k).copied().unwrap_or(f64::INFINITY);
+    let count = diagram.sorted_frequencies_hz.iter().map(Vec::len).max().unwrap_or(0);
     let mut found = Vec::new();
     for k in 0..count {
         // Stop early: above the tracked band no crossing is wanted.
-        if diagram.sorted_frequencies_hz.iter().all(|f| f[k] > diagram.max_frequency_hz * CROSSING_REACH) {
+        let speeds = 0..diagram.sorted_frequencies_hz.len();
+        if speeds.clone().all(|i| frequency(i, k) > diagram.max_frequency_hz * CROSSING_REACH) {
             break;
         }
-        let gap = |i: usize| diagram.sorted_frequencies_hz[i][k] - line(diagram.speeds_rpm[i]);
+        let gap = |i: usize| frequency(i, k) - line(diagram.speeds_rpm[i]);
         for i in 0..diagram.speeds_rpm.len().saturating_sub(1) {
             let (g0, g1) = (gap(i), gap(i + 1));
             if g0 == 0.0 || g0.signum() == g1.signum() {
@@ -112,7 +117,18 @@ pub fn crossing_in(
 ) -> Result<Crossing, ModalError> {
     let (excitation, k) = (bracket.excitation, bracket.sorted_index);
     let line = |rpm: f64| excitation_frequency_hz(speed_ratio, excitation, rpm);
-    let rpm = refine(problem, k, &line, bracket.low, bracket.high)?;
+    // An end where the grid did not list the k-th frequency (above its reach): computed here.
+    let gap_at = |(rpm, gap): (f64, f64)| -> Result<(f64, f64), ModalError> {
+        if gap.is_finite() {
+            return Ok((rpm, gap));
+        }
+        let frequencies = problem.lowest_frequencies_hz(rpm_to_rad_s(rpm), k + 1)?;
+        let fk = frequencies
+            .get(k)
+            .ok_or_else(|| ModalError::EigenSolverFailed(format!("no mode {} at {rpm} rpm", k + 1)))?;
+        Ok((rpm, fk - line(rpm)))
+    };
+    let rpm = refine(problem, k, &line, gap_at(bracket.low)?, gap_at(bracket.high)?)?;
     let result = problem.lowest_modes(rpm_to_rad_s(rpm), k + 1, &|_, _| {})?;
     let mode = &result.modes[k];
     Ok(Crossing {

@@ -20,7 +20,7 @@
 use super::fmu_states::{self, FmuStates, Freed};
 use super::logger::{Logger, capture_panics};
 use super::types::Status;
-use super::values::{Value, Values};
+use super::values::{Ramp, Value, Values};
 use super::variables::{Table, ValueRef, Variable};
 use super::{LogCategory, Slave, StepFailure};
 use serde::{Deserialize, Serialize};
@@ -109,8 +109,8 @@ pub struct SavedState<M> {
     stop_time: Option<f64>,
     terminated: bool,
     values: BTreeMap<ValueRef, Value>,
-    /// The inputs' first time derivatives.
-    derivatives: BTreeMap<ValueRef, f64>,
+    /// The ramps of the inputs given derivatives.
+    ramps: BTreeMap<ValueRef, Ramp>,
     model: M,
 }
 
@@ -278,15 +278,14 @@ impl<S: Slave> Instance<S> {
             )));
         }
         Values::check(variable, &value, |vr, v| self.slave.check(vr, v)).map_err(error)?;
-        self.values.set(vr, value);
+        self.values.set(vr, value, self.time);
         Ok(())
     }
 
-    /// fmi2SetRealInputDerivatives: the `order`-th time derivatives of continuous Real inputs. Like
-    /// the inputs' values they are given at the start of a communication step, over which the model
-    /// ramps each input from its value with its first derivative; a derivative stays until its input
-    /// is set again. Order 1 is taken; higher orders are accepted and ignored (fmi2Warning): the
-    /// interpolation is linear. All or nothing: one bad entry sets none.
+    /// fmi2SetRealInputDerivatives: the `order`-th time derivatives of continuous Real inputs. Order
+    /// 1 makes the input a [`Ramp`] from its value at the current time (set again, the value moves
+    /// the ramp's start; a rate of 0 holds it); higher orders are accepted and ignored (fmi2Warning):
+    /// the interpolation is linear. All or nothing: one bad entry sets none.
     pub fn set_input_derivatives(&mut self, entries: &[(ValueRef, i32, f64)]) -> Outcome {
         let mut ignored = Vec::new();
         for &(vr, order, value) in entries {
@@ -305,7 +304,7 @@ impl<S: Slave> Instance<S> {
         }
         for &(vr, order, value) in entries {
             if order == 1 {
-                self.values.set_derivative(vr, value);
+                self.values.set_derivative(vr, value, self.time);
             }
         }
         if ignored.is_empty() {
@@ -403,7 +402,7 @@ impl<S: Slave> Instance<S> {
             stop_time: self.stop_time,
             terminated: self.terminated,
             values: self.values.set_values().clone(),
-            derivatives: self.values.set_derivatives().clone(),
+            ramps: self.values.ramps().clone(),
             model: self.slave.save(),
         }
     }
@@ -444,7 +443,7 @@ impl<S: Slave> Instance<S> {
                 saved.start_time
             ));
         }
-        Values::restored(self.table.clone(), saved.values.clone(), saved.derivatives.clone(), |vr, v| {
+        Values::restored(self.table.clone(), saved.values.clone(), saved.ramps.clone(), |vr, v| {
             self.slave.check(vr, v)
         })
     }

@@ -3,7 +3,7 @@
 //! [`Values::check`] is the one rule a value must pass: on fmi2Set* and again when a saved state
 //! brings values back, so a restored state can hold nothing a setter would have refused;
 //! [`Values::check_derivative`] is the rule for an input's time derivative
-//! (fmi2SetRealInputDerivatives), which a new value of the input clears.
+//! (fmi2SetRealInputDerivatives): with one, the input is a [`Ramp`] from the time it was last set.
 
 use super::variables::{Causality, Kind, Table, ValueRef, Variability, Variable};
 use serde::{Deserialize, Serialize};
@@ -47,18 +47,29 @@ impl Value {
 }
 
 /// The values the master set (parameters and inputs), over the start values of the table, and the
-/// first time derivatives it set for continuous Real inputs.
+/// ramps its input derivatives make of continuous Real inputs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Values {
     table: Arc<Table>,
     set: BTreeMap<ValueRef, Value>,
-    derivatives: BTreeMap<ValueRef, f64>,
+    ramps: BTreeMap<ValueRef, Ramp>,
+}
+
+/// An input with a first time derivative: `u(t) = u + rate (t − from_s)`, u its value, from the
+/// time its value or its derivative was last set (so a master that sets both at every
+/// communication point, or only once, or in either order, describes the same line).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Ramp {
+    /// du/dt, the input's unit per second.
+    pub rate: f64,
+    /// When the value or the rate was last set, s.
+    pub from_s: f64,
 }
 
 impl Values {
     /// No value set: every variable at its start value.
     pub fn new(table: Arc<Table>) -> Values {
-        Values { table, set: BTreeMap::new(), derivatives: BTreeMap::new() }
+        Values { table, set: BTreeMap::new(), ramps: BTreeMap::new() }
     }
 
     /// The values in `set` over the start values, each checked as a setter would check it (and by
@@ -66,14 +77,17 @@ impl Values {
     pub fn restored(
         table: Arc<Table>,
         set: BTreeMap<ValueRef, Value>,
-        derivatives: BTreeMap<ValueRef, f64>,
+        ramps: BTreeMap<ValueRef, Ramp>,
         model_check: impl Fn(ValueRef, &Value) -> Result<(), String>,
     ) -> Result<Values, String> {
-        for (vr, derivative) in &derivatives {
+        for (vr, ramp) in &ramps {
             let variable = table.find(*vr).ok_or_else(|| {
                 format!("a derivative for value reference {vr}, which this FMU does not have")
             })?;
-            Self::check_derivative(variable, *derivative)?;
+            Self::check_derivative(variable, ramp.rate)?;
+            if !ramp.from_s.is_finite() {
+                return Err(format!("the ramp of {} starts at a time that is not finite", variable.name));
+            }
         }
         for (vr, value) in &set {
             let variable = table
@@ -84,7 +98,7 @@ impl Values {
             }
             Self::check(variable, value, &model_check)?;
         }
-        Ok(Values { table, set, derivatives })
+        Ok(Values { table, set, ramps })
     }
 
     /// Whether `derivative` may be the first time derivative of `variable`: a continuous Real input,
@@ -148,27 +162,34 @@ impl Values {
         &self.table
     }
 
-    /// Records a value (the caller checked it with [`Values::check`]); an input's derivative goes
-    /// with its old value.
-    pub fn set(&mut self, vr: ValueRef, value: Value) {
+    /// Records a value at time `time_s` (the caller checked it with [`Values::check`]); an input's
+    /// ramp then starts from it.
+    pub fn set(&mut self, vr: ValueRef, value: Value, time_s: f64) {
         self.set.insert(vr, value);
-        self.derivatives.remove(&vr);
+        if let Some(ramp) = self.ramps.get_mut(&vr) {
+            ramp.from_s = time_s;
+        }
     }
 
-    /// Records the first time derivative of an input (the caller checked it with
-    /// [`Values::check_derivative`]), until the input is set again.
-    pub fn set_derivative(&mut self, vr: ValueRef, derivative: f64) {
-        self.derivatives.insert(vr, derivative);
+    /// Records the first time derivative of an input at time `time_s` (the caller checked it with
+    /// [`Values::check_derivative`]): the input ramps from its value at that time, until a new rate
+    /// (0 holds it again).
+    pub fn set_derivative(&mut self, vr: ValueRef, rate: f64, time_s: f64) {
+        self.ramps.insert(vr, Ramp { rate, from_s: time_s });
     }
 
-    /// The first time derivative of an input, per second: the one set since its value, or 0 (held).
-    pub fn derivative(&self, vr: ValueRef) -> f64 {
-        self.derivatives.get(&vr).copied().unwrap_or(0.0)
+    /// A Real input at time `time_s` and its rate: its value (held, rate 0), or its ramp's.
+    pub fn input_at(&self, vr: ValueRef, time_s: f64) -> (f64, f64) {
+        let value = self.real(vr);
+        match self.ramps.get(&vr) {
+            Some(ramp) => (value + ramp.rate * (time_s - ramp.from_s), ramp.rate),
+            None => (value, 0.0),
+        }
     }
 
-    /// The derivatives the master set.
-    pub fn set_derivatives(&self) -> &BTreeMap<ValueRef, f64> {
-        &self.derivatives
+    /// The ramps the master's derivatives made.
+    pub fn ramps(&self) -> &BTreeMap<ValueRef, Ramp> {
+        &self.ramps
     }
 
     /// Whether the master set `vr`.

@@ -64,30 +64,34 @@ fn parameters_of(values: &Values) -> BTreeMap<ValueRef, Value> {
         .collect()
 }
 
-/// Signed rotor speeds from the inputs (the HPR's 0 without an HPR); the HPR's, when it follows the
-/// ratio, checked against the range the inputs have.
-fn speeds(values: &Values, config: &RotorConfig) -> Result<[f64; 2], String> {
-    speeds_and_rates(values, config).map(|(speeds, _)| speeds)
-}
-
-/// The rotor speeds from the inputs, and their rates from the inputs' derivatives
-/// (fmi2SetRealInputDerivatives; 0 for an input held), rad/s and rad/s².
-fn speeds_and_rates(values: &Values, config: &RotorConfig) -> Result<([f64; 2], [f64; 2]), String> {
-    let (lpr, lpr_rate) = (values.real(vr::LPR_SPEED), values.derivative(vr::LPR_SPEED));
-    if config.hpr.is_none() {
-        return Ok(([lpr, 0.0], [lpr_rate, 0.0]));
+/// The signed rotor speeds from the inputs at `time_s` (the HPR's 0 without an HPR), and their rates
+/// from the inputs' derivatives (fmi2SetRealInputDerivatives; 0 for an input held), rad/s and
+/// rad/s²; each speed checked against the range the inputs have (the HPR's when it follows the
+/// ratio, or a ramp's).
+fn speeds_and_rates(
+    values: &Values,
+    config: &RotorConfig,
+    time_s: f64,
+) -> Result<([f64; 2], [f64; 2]), String> {
+    let (lpr, lpr_rate) = values.input_at(vr::LPR_SPEED, time_s);
+    let (speeds, rates) = match (&config.hpr, values.boolean(vr::HPR_SPEED_FROM_RATIO)) {
+        (None, _) => ([lpr, 0.0], [lpr_rate, 0.0]),
+        (Some(_), false) => {
+            let (hpr, hpr_rate) = values.input_at(vr::HPR_SPEED, time_s);
+            ([lpr, hpr], [lpr_rate, hpr_rate])
+        }
+        (Some(_), true) => ([lpr, config.speed_ratio() * lpr], [lpr_rate, config.speed_ratio() * lpr_rate]),
+    };
+    for (rotor, speed) in ["LPR", "HPR"].iter().zip(speeds) {
+        if speed.abs() > limits::MAX_SPEED_RAD_S {
+            return Err(format!(
+                "the {rotor} speed {speed:.1} rad/s at t = {time_s} s (its input, the speed ratio's or the ramp \
+                 its derivative makes) is beyond the {} rad/s the model accepts",
+                limits::MAX_SPEED_RAD_S
+            ));
+        }
     }
-    if !values.boolean(vr::HPR_SPEED_FROM_RATIO) {
-        return Ok(([lpr, values.real(vr::HPR_SPEED)], [lpr_rate, values.derivative(vr::HPR_SPEED)]));
-    }
-    let hpr = config.speed_ratio() * lpr;
-    if hpr.abs() > limits::MAX_SPEED_RAD_S {
-        return Err(format!(
-            "the HPR speed speed_ratio × lpr_speed = {hpr:.1} rad/s is beyond the {} rad/s the model accepts",
-            limits::MAX_SPEED_RAD_S
-        ));
-    }
-    Ok(([lpr, hpr], [lpr_rate, config.speed_ratio() * lpr_rate]))
+    Ok((speeds, rates))
 }
 
 impl RotorSlave {
@@ -121,7 +125,7 @@ impl RotorSlave {
             return Err(format!("rotor file {source} does not fit this FMU's variables: {difference}"));
         }
         let sites = Sites::resolve(layout, &model)?;
-        let speeds = speeds(values, &config)?;
+        let (speeds, _) = speeds_and_rates(values, &config, time_s)?;
         let runtime = Runtime::build(config, model, sites, time_s, speeds)?;
         Ok(Built { parameters: parameters_of(values), runtime })
     }
@@ -212,18 +216,10 @@ impl Slave for RotorSlave {
             )));
         }
         let runtime = &mut built.runtime;
-        let (speeds, rates) = speeds_and_rates(values, &runtime.config).map_err(StepFailure::Refused)?;
-        // An input ramped by its derivative must stay within the range the inputs have.
-        for (rotor, (speed, rate)) in ["LPR", "HPR"].iter().zip(speeds.iter().zip(&rates)) {
-            let end = speed + rate * step;
-            if end.abs() > limits::MAX_SPEED_RAD_S {
-                return Err(StepFailure::Refused(format!(
-                    "the {rotor} speed ramped by its input derivative reaches {end:.1} rad/s at t + h, beyond the {} \
-                     rad/s the model accepts",
-                    limits::MAX_SPEED_RAD_S
-                )));
-            }
-        }
+        // The speeds at both ends of the step within range (a ramp is linear between them).
+        let (speeds, rates) =
+            speeds_and_rates(values, &runtime.config, time).map_err(StepFailure::Refused)?;
+        speeds_and_rates(values, &runtime.config, time + step).map_err(StepFailure::Refused)?;
         runtime.advance(time, step, substeps as usize, (speeds, rates), log).map_err(|stopped| {
             StepFailure::Ended { reached_s: runtime.dynamics.state.time_s, reason: stopped.reason }
         })

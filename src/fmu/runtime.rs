@@ -242,13 +242,14 @@ impl Runtime {
         let state = &mut self.dynamics.state;
         state.time_s = time_s;
         // A ramp continued from the last step ends that step at the input's value up to the rounding
-        // of speed + rate · h: that is no jump.
-        let continued = |now: f64, input: f64| {
-            (now - input).abs() <= RAMP_ULPS * f64::EPSILON * now.abs().max(input.abs())
+        // of the speed and of rate · t (the master's clock and ours): that is no jump.
+        let continued = |now: f64, input: f64, rate: f64| {
+            let scale = now.abs().max(input.abs()) + rate.abs() * (time_s.abs() + step_s);
+            (now - input).abs() <= RAMP_ULPS * f64::EPSILON * scale
         };
-        let continues = rates != [0.0; 2]
-            && state.rotors.speed_rad_s.iter().zip(&speeds).all(|(&now, &input)| continued(now, input));
-        if state.rotors.speed_rad_s != speeds && !continues {
+        let now = state.rotors.speed_rad_s;
+        let continues = (0..2).all(|r| continued(now[r], speeds[r], rates[r]));
+        if now != speeds && !continues {
             // A new input applies from the start of the step; make the accelerations consistent.
             if let Err(e) = self.newmark.change_speeds(state, speeds) {
                 return Err(Stopped { reason: format!("{e} (when the speeds changed to {speeds:?} rad/s)") });

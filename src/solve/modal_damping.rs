@@ -63,7 +63,8 @@ impl ModalDamping {
     /// The modal damping of `model`'s rotor file, or `None` when it asks for none. It takes the
     /// undamped modes as the modal analysis's [`super::modal::EigenMethod::Auto`] does: all of them
     /// densely up to [`AUTO_COMPLETE_MAX_DOFS`] DOFs, those up to the last band by the shift-invert
-    /// method above.
+    /// method above (densely again, up to [`MODAL_MAX_DOFS`], when the bands cover more modes than
+    /// its Krylov space holds).
     pub fn of(model: &Model) -> Result<Option<ModalDamping>, ModalError> {
         let bands = &model.modal_damping_ratios;
         let Some(top) = bands.last() else {
@@ -73,17 +74,18 @@ impl ModalDamping {
         // The undamped modes up to the last band (shapes M-orthonormal, ω rad/s, ascending).
         let reach = 2.0 * PI * top.up_to_hz * (1.0 + BAND_EDGE_TOLERANCE);
         let (shapes, frequencies_rad_s) = if n <= AUTO_COMPLETE_MAX_DOFS {
-            check_dense_size("modal damping", n, (MODAL_MAX_DOFS, DENSE_MATRICES), ", or Rayleigh damping")
-                .map_err(ModalError::TooLarge)?;
-            let mass = model.mass.to_dense();
-            let stiffness = model.modal_basis_stiffness.to_dense();
-            let rigid = rigid_body_modes(&stiffness)?;
-            let (basis, mut frequencies) = undamped_modes(&mass, &stiffness, rigid)?;
-            frequencies.retain(|&omega| omega <= reach);
-            let shapes = (0..frequencies.len()).map(|j| (0..n).map(|i| basis[(i, j)]).collect()).collect();
-            (shapes, frequencies)
+            dense_modes_below(model, reach)?
         } else {
-            undamped_modes_below(&model.mass, &model.modal_basis_stiffness, reach)?
+            undamped_modes_below(&model.mass, &model.modal_basis_stiffness, reach).or_else(|e| {
+                // Bands over more modes than the Krylov space holds: densely, where that fits.
+                dense_modes_below(model, reach).map_err(|_| match e {
+                    ModalError::EigenSolverFailed(reason) => ModalError::EigenSolverFailed(format!(
+                        "the undamped modes up to the last modal damping band ({:.0} Hz): {reason}",
+                        top.up_to_hz
+                    )),
+                    other => other,
+                })
+            })?
         };
         let mut modes = Vec::new();
         let mut columns = Vec::new();
@@ -116,4 +118,19 @@ impl ModalDamping {
     pub fn modes(&self) -> &[DampedMode] {
         &self.modes
     }
+}
+
+/// The undamped modes of `model` up to `reach_rad_s` by the dense eigensolution, up to
+/// [`MODAL_MAX_DOFS`]: M-orthonormal shapes and their ω, ascending.
+fn dense_modes_below(model: &Model, reach_rad_s: f64) -> Result<(Vec<Vec<f64>>, Vec<f64>), ModalError> {
+    let n = model.dof_count();
+    check_dense_size("modal damping", n, (MODAL_MAX_DOFS, DENSE_MATRICES), ", or Rayleigh damping")
+        .map_err(ModalError::TooLarge)?;
+    let mass = model.mass.to_dense();
+    let stiffness = model.modal_basis_stiffness.to_dense();
+    let rigid = rigid_body_modes(&stiffness)?;
+    let (basis, mut frequencies) = undamped_modes(&mass, &stiffness, rigid)?;
+    frequencies.retain(|&omega| omega <= reach_rad_s);
+    let shapes = (0..frequencies.len()).map(|j| (0..n).map(|i| basis[(i, j)]).collect()).collect();
+    Ok((shapes, frequencies))
 }

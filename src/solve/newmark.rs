@@ -135,8 +135,9 @@ pub struct State {
     /// to the step's end. Step lengths rather than times, so that the extrapolation depends on the
     /// steps alone, not on how the clock's round-off accumulated.
     pub force_history: [(f64, Vec<f64>); 2],
-    /// The signed speeds the iteration matrix is built at ([`Newmark::step`]): the speeds of the step
-    /// that last moved them, kept while the speeds stay within [`REFERENCE_DRIFT`] of them.
+    /// The signed speeds the iteration matrix is built at ([`Newmark::step`]): the end speeds of the
+    /// step that last moved them, kept while the speeds stay within [`REFERENCE_DRIFT`] of them; a
+    /// step of a new length, and a speed held [`HELD_STEPS`] steps, move them too.
     pub reference_speeds_rad_s: [f64; 2],
     /// The accelerations at the two accepted steps before this one, most recent first, each with
     /// the length of the step that followed it (0: none yet): the estimate of the step's end
@@ -145,8 +146,8 @@ pub struct State {
     /// step).
     pub acceleration_history: [(f64, Vec<f64>); 2],
     /// Accepted steps in a row at one constant speed (a step that starts and ends at the same
-    /// speeds): once [`HELD_STEPS`] of them hold the speed away from the reference, the reference
-    /// follows it.
+    /// speeds; a speed jump starts the count anew): after [`HELD_STEPS`] of them the reference is
+    /// the held speed.
     pub steps_at_constant_speed: u32,
 }
 

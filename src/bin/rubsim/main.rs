@@ -112,7 +112,7 @@ struct CampbellArgs {
 /// The eigensolver of the modal commands.
 #[derive(Clone, Copy, ValueEnum)]
 enum Eigensolver {
-    /// The complete basis up to 600 DOFs, shift-invert above.
+    /// The complete basis up to 250 DOFs, shift-invert above.
     Auto,
     /// Every root, dense: O(n³), for models up to 3000 DOFs.
     Complete,

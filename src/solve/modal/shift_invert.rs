@@ -35,7 +35,8 @@
 //! of a free rigid spin under mass-proportional damping).
 //!
 //! Cost per speed: one sparse LU and m solves of O(nnz) for a space of m vectors, O(n m²) for the
-//! orthogonalisation and O(m³) for H's eigenproblems; memory O(n m).
+//! orthogonalisation and O(m³) for H's eigenproblems, and O(m³) more for each cluster of equal
+//! roots (at rest, every lateral mode of an axisymmetric rotor); memory O(n m).
 
 use super::{ModalError, ModalOptions, Spectrum, Wanted, is_overdamped, slowest_first, solver_failed};
 use crate::model::{Model, SparseMatrix};
@@ -65,6 +66,10 @@ const ARNOLDI_TOLERANCE: f64 = 1e-11;
 
 /// The largest backward error a reported root may have in the quadratic problem.
 pub const BACKWARD_ERROR_TOLERANCE: f64 = 1e-10;
+
+/// Without damping (C_t skew, K symmetric) a root's real part below this fraction of |s| is round-off
+/// and is set to 0: the roots of a conservative gyroscopic system are imaginary.
+const CONSERVATIVE_REAL_PART: f64 = 1e-8;
 
 /// A root with |s| below this fraction of σ (1 mHz) is a rigid-body motion, s = 0 to round-off.
 /// Undamped, s = 0 is a defective double root (the motion r and the drift t r), which round-off
@@ -122,7 +127,7 @@ impl ShiftInvert {
 fn find<'o>(operator: &'o Operator<'o>, wanted: Wanted) -> Result<Found<'o>, ModalError> {
     let mut arnoldi = Arnoldi::new(2 * operator.n);
     let mut size = arnoldi.round(match wanted {
-        Wanted::Lowest(count) => 4 * count + 20,
+        Wanted::Lowest(count) => count.saturating_mul(4).saturating_add(20),
         Wanted::Below { .. } => 40,
     });
     loop {
@@ -155,11 +160,14 @@ pub(crate) fn undamped_modes_below(
 ) -> Result<(Vec<Vec<f64>>, Vec<f64>), ModalError> {
     let n = mass.size();
     let operator = Operator::from_matrices(mass, stiffness.clone(), SparseMatrix::zeros(n), None)?;
-    let found = find(&operator, Wanted::Below { max_frequency_rad_s, extra: 0 })?;
-    let (mut shapes, mut frequencies) = (Vec::new(), Vec::new());
+    // A little beyond the limit, so that a cluster at the limit comes whole; cut below at whole
+    // clusters.
+    let reach = max_frequency_rad_s * (1.0 + 2.0 * CLUSTER_TOLERANCE);
+    let found = find(&operator, Wanted::Below { max_frequency_rad_s: reach, extra: 0 })?;
+    let (mut shapes, mut frequencies): (Vec<Vec<f64>>, Vec<f64>) = (Vec::new(), Vec::new());
     let roots = &found.vibrating;
     let mut k = 0;
-    while k < roots.len() {
+    while k < roots.len() && roots[k].0.im <= max_frequency_rad_s {
         let omega = roots[k].0.im;
         let size = roots[k..].iter().take_while(|(s, _)| s.im - omega <= CLUSTER_TOLERANCE * omega).count();
         // The parts largest first, each kept when more than 1e-6 of the largest is left of it: a
@@ -172,24 +180,26 @@ pub(crate) fn undamped_modes_below(
             .map(|part| (m_norm(mass, &part), part))
             .collect();
         parts.sort_by(|a, b| b.0.total_cmp(&a.0));
+        // Made M-orthogonal to the shapes before too: exactly so for modes of other frequencies, and
+        // it removes what a close neighbour's shape left in these.
         let largest = parts.first().map_or(0.0, |p| p.0);
-        let mut basis: Vec<Vec<f64>> = Vec::new();
+        let before = shapes.len();
         for (_, part) in parts {
-            if let Some(shape) = m_orthonormal(mass, &basis, part, 1e-6 * largest) {
-                basis.push(shape);
+            if shapes.len() - before == size {
+                break;
+            }
+            if let Some(shape) = m_orthonormal(mass, &shapes, part, 1e-6 * largest) {
+                shapes.push(shape);
             }
         }
-        if basis.len() < size {
+        if shapes.len() - before < size {
             return Err(ModalError::EigenSolverFailed(format!(
                 "the {size} undamped modes at {:.6} Hz gave {} independent real shapes",
                 omega / (2.0 * std::f64::consts::PI),
-                basis.len()
+                shapes.len() - before
             )));
         }
-        for (j, shape) in basis.into_iter().take(size).enumerate() {
-            shapes.push(shape);
-            frequencies.push(roots[k + j].0.im);
-        }
+        frequencies.extend(roots[k..k + size].iter().map(|(s, _)| s.im));
         k += size;
     }
     Ok((shapes, frequencies))
@@ -537,7 +547,8 @@ impl Arnoldi {
                 break;
             }
             let mut s = c64::new(SHIFT_RAD_S, 0.0) + thetas[k].inv();
-            if operator.conservative {
+            // Round-off only: a real part that is not small (a divergent root of an indefinite K) stays.
+            if operator.conservative && s.re.abs() <= CONSERVATIVE_REAL_PART * s.norm() {
                 s.re = 0.0;
             }
             roots.push(Ritz { s, coefficients: (0..m).map(|i| vectors[(i, k)] / norm).collect() });
