@@ -24,8 +24,9 @@ use crate::model::rub::RubResponse;
 use crate::solve::newmark::{Newmark, NewmarkSettings, State, StepError};
 use serde::{Deserialize, Serialize};
 
-/// A ramped input's value at the start of a step within this many ulps of the speed the last step
-/// ended at continues the ramp (no jump, no new consistent acceleration).
+/// An input's value at the start of a step within this many ulps (of the speed plus rate · t, the
+/// rounding of a ramp's value) of the speed the last step ended at continues from it: no jump, no
+/// new consistent acceleration.
 const RAMP_ULPS: f64 = 8.0;
 
 /// How many times a failing substep is halved before the simulation ends (down to 1/16 of it).
