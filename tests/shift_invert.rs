@@ -6,7 +6,7 @@
 use rubsim::config::{RotorConfig, RotorId};
 use rubsim::model::Model;
 use rubsim::rpm_to_rad_s;
-use rubsim::solve::modal::{EigenMethod, ModalError, ModalOptions, ModalProblem, ModalResult};
+use rubsim::solve::modal::{EigenMethod, ModalError, ModalOptions, ModalProblem, ModalResult, mac};
 
 const MODES: usize = 12;
 
@@ -15,13 +15,6 @@ fn solve(model: &Model, options: &ModalOptions, method: EigenMethod, rpm: f64, c
     let problem = ModalProblem::new(model, &options).unwrap();
     assert_eq!(problem.method(), method);
     problem.lowest_modes(rpm_to_rad_s(rpm), count, &|_, _| {}).unwrap()
-}
-
-/// |a^H b|² / (|a|² |b|²)
-fn mac(a: &[faer::c64], b: &[faer::c64]) -> f64 {
-    let dot: faer::c64 = a.iter().zip(b).map(|(x, y)| x.conj() * y).sum();
-    let norm = |v: &[faer::c64]| v.iter().map(|x| x.norm_sqr()).sum::<f64>();
-    dot.norm_sqr() / (norm(a) * norm(b))
 }
 
 fn compare(label: &str, model: &Model, options: &ModalOptions, rpm: f64) {

@@ -19,8 +19,8 @@ use super::critical::CROSSING_REACH;
 use crate::config::RotorId;
 use crate::model::Model;
 use crate::rpm_to_rad_s;
+pub use crate::solve::modal::mac;
 use crate::solve::modal::{ModalError, ModalOptions, ModalProblem, ModalResult, Mode, ModeKind, Whirl};
-use faer::c64;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// Speed grid and extent of a Campbell diagram.
@@ -230,13 +230,6 @@ pub fn modes_over_speeds(
         }
     });
     slots.into_iter().map(|slot| slot.expect("every speed computed")).collect()
-}
-
-/// Modal assurance criterion of two complex shapes.
-pub fn mac(a: &[c64], b: &[c64]) -> f64 {
-    let dot: c64 = a.iter().zip(b).map(|(x, y)| x.conj() * y).sum();
-    let norm = |v: &[c64]| v.iter().map(|x| x.norm_sqr()).sum::<f64>();
-    dot.norm_sqr() / (norm(a) * norm(b))
 }
 
 /// For each previous mode, the index of the candidate it continues into: greedy on descending MAC, ties

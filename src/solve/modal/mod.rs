@@ -589,6 +589,13 @@ fn describe(model: &Model, eigenvalue: c64, free_shape: &[c64], standstill: bool
     }
 }
 
+/// Modal assurance criterion of two complex shapes, |aᴴ b|² / (|a|² |b|²) (NaN when one is zero).
+pub fn mac(a: &[c64], b: &[c64]) -> f64 {
+    let dot: c64 = a.iter().zip(b).map(|(x, y)| x.conj() * y).sum();
+    let norm = |v: &[c64]| v.iter().map(|x| x.norm_sqr()).sum::<f64>();
+    dot.norm_sqr() / (norm(a) * norm(b))
+}
+
 /// The order of the overdamped roots: slowest decay first, then by frequency.
 pub(crate) fn slowest_first(a: c64, b: c64) -> std::cmp::Ordering {
     b.re.total_cmp(&a.re).then(a.im.total_cmp(&b.im))

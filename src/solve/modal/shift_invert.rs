@@ -38,11 +38,12 @@
 //! orthogonalisation and O(m³) for H's eigenproblems, and O(m³) more for each cluster of equal
 //! roots (at rest, every lateral mode of an axisymmetric rotor); memory O(n m).
 
-use super::{ModalError, ModalOptions, Spectrum, Wanted, is_overdamped, slowest_first, solver_failed};
+use super::{ModalError, ModalOptions, Spectrum, Wanted, is_overdamped, mac, slowest_first, solver_failed};
 use crate::model::{Model, SparseMatrix};
 use crate::solve::eigen;
 use crate::solve::low_rank::LowRank;
 use crate::solve::modal_damping::ModalDamping;
+use crate::solve::vector::dot;
 use faer::linalg::solvers::Solve;
 use faer::sparse::{SparseColMat, Triplet};
 use faer::{Accum, Mat, MatMut, MatRef, Par, c64};
@@ -165,6 +166,8 @@ pub(crate) fn undamped_modes_below(
     let reach = max_frequency_rad_s * (1.0 + 2.0 * CLUSTER_TOLERANCE);
     let found = find(&operator, Wanted::Below { max_frequency_rad_s: reach, extra: 0 })?;
     let (mut shapes, mut frequencies): (Vec<Vec<f64>>, Vec<f64>) = (Vec::new(), Vec::new());
+    // M φ of each shape kept, for the M-inner products with the next ones.
+    let mut mass_shapes: Vec<Vec<f64>> = Vec::new();
     let roots = &found.vibrating;
     let mut k = 0;
     while k < roots.len() && roots[k].0.im <= max_frequency_rad_s {
@@ -188,8 +191,11 @@ pub(crate) fn undamped_modes_below(
             if shapes.len() - before == size {
                 break;
             }
-            if let Some(shape) = m_orthonormal(mass, &shapes, part, 1e-6 * largest) {
+            if let Some((shape, mass_shape)) =
+                m_orthonormal(mass, &shapes, &mass_shapes, part, 1e-6 * largest)
+            {
                 shapes.push(shape);
+                mass_shapes.push(mass_shape);
             }
         }
         if shapes.len() - before < size {
@@ -205,41 +211,45 @@ pub(crate) fn undamped_modes_below(
     Ok((shapes, frequencies))
 }
 
-/// aᵀ M b.
-fn m_dot(mass: &SparseMatrix, a: &[f64], b: &[f64]) -> f64 {
-    let mut mb = vec![0.0; b.len()];
-    mass.mul_add(1.0, b, &mut mb);
-    a.iter().zip(&mb).map(|(x, y)| x * y).sum::<f64>()
+/// M v.
+fn mass_times(mass: &SparseMatrix, v: &[f64]) -> Vec<f64> {
+    let mut product = vec![0.0; v.len()];
+    mass.mul_add(1.0, v, &mut product);
+    product
 }
 
 /// √(vᵀ M v).
 fn m_norm(mass: &SparseMatrix, v: &[f64]) -> f64 {
-    m_dot(mass, v, v).sqrt()
+    dot(v, &mass_times(mass, v)).sqrt()
 }
 
-/// `v` made M-orthogonal to the M-orthonormal `basis` and M-normalised (modified Gram–Schmidt,
-/// twice), or `None` when no more than `threshold` of its M-norm is left (it lies in their span).
+/// `v` made M-orthogonal to the M-orthonormal `basis` (whose M b are `mass_basis`: the inner products
+/// (M b)ᵀ v need no product with M) and M-normalised (modified Gram–Schmidt, twice), with its M v; or
+/// `None` when no more than `threshold` of its M-norm is left (it lies in their span).
 fn m_orthonormal(
     mass: &SparseMatrix,
     basis: &[Vec<f64>],
+    mass_basis: &[Vec<f64>],
     mut v: Vec<f64>,
     threshold: f64,
-) -> Option<Vec<f64>> {
-    let m_dot = |a: &[f64], b: &[f64]| m_dot(mass, a, b);
+) -> Option<(Vec<f64>, Vec<f64>)> {
+    assert_eq!(basis.len(), mass_basis.len(), "M b for every b");
     for _ in 0..2 {
-        for b in basis {
-            let r = m_dot(b, &v);
+        for (b, mass_b) in basis.iter().zip(mass_basis) {
+            let r = dot(mass_b, &v);
             for (x, y) in v.iter_mut().zip(b) {
                 *x -= r * y;
             }
         }
     }
-    let norm = m_norm(mass, &v);
+    let mut mass_v = mass_times(mass, &v);
+    let norm = dot(&v, &mass_v).sqrt();
     if norm <= threshold || norm.is_nan() {
         return None;
     }
     v.iter_mut().for_each(|x| *x /= norm);
-    Some(v)
+    mass_v.iter_mut().for_each(|x| *x /= norm);
+    Some((v, mass_v))
 }
 
 /// S = (A − σI)⁻¹ at one speed.
@@ -333,11 +343,11 @@ impl<'a> Operator<'a> {
         })
     }
 
-    /// y += C_t x, modal damping included.
-    fn damping_mul_add(&self, x: &[f64], y: &mut [f64]) {
-        self.damping.mul_add(1.0, x, y);
+    /// y += scale · C_t x, modal damping included.
+    fn damping_mul_add(&self, scale: f64, x: &[f64], y: &mut [f64]) {
+        self.damping.mul_add(scale, x, y);
         if let Some(f) = self.modal_damping {
-            f.mul_add(1.0, x, y);
+            f.mul_add(scale, x, y);
         }
     }
 
@@ -355,11 +365,7 @@ impl<'a> Operator<'a> {
             }
             let rhs = lower.col_mut(j).try_as_col_major_mut().expect("contiguous columns").as_slice_mut();
             self.mass.mul_add(-1.0, &combined, rhs);
-            let mut damped = vec![0.0; n];
-            self.damping_mul_add(x1, &mut damped);
-            for (r, d) in rhs.iter_mut().zip(&damped) {
-                *r -= d;
-            }
+            self.damping_mul_add(-1.0, x1, rhs);
         }
         self.solve_in_place(lower.as_mut());
         for j in 0..b {
@@ -397,7 +403,7 @@ impl<'a> Operator<'a> {
             a.into_iter().zip(b).map(|(x, y)| c64::new(x, y)).collect()
         };
         let mq = product(&|x, y| self.mass.mul_add(1.0, x, y));
-        let cq = product(&|x, y| self.damping_mul_add(x, y));
+        let cq = product(&|x, y| self.damping_mul_add(1.0, x, y));
         let kq = product(&|x, y| self.stiffness.mul_add(1.0, x, y));
         let residual = (0..n).map(|i| (s * s * mq[i] + s * cq[i] + kq[i]).norm()).fold(0.0, f64::max);
         let size = q.iter().map(|v| v.norm()).fold(0.0, f64::max);
@@ -708,10 +714,8 @@ impl<'o> Found<'o> {
     }
 }
 
-/// True when `q` is a multiple of the rigid-body shape `r` (to 1e-6 of its size).
+/// True when `q` is a multiple of the rigid-body shape `r` (to 1e-6 of its size; a zero shape is
+/// none: its MAC is NaN).
 fn spans(r: &[c64], q: &[c64]) -> bool {
-    let rr: f64 = r.iter().map(|v| v.norm_sqr()).sum();
-    let qq: f64 = q.iter().map(|v| v.norm_sqr()).sum();
-    let rq: c64 = r.iter().zip(q).map(|(a, b)| a.conj() * b).sum();
-    rr > 0.0 && qq > 0.0 && 1.0 - rq.norm_sqr() / (rr * qq) < 1e-12
+    1.0 - mac(r, q) < 1e-12
 }
