@@ -135,25 +135,29 @@ pub struct Unit {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Table {
     variables: Vec<Variable>,
-    by_reference: HashMap<ValueRef, usize>,
+    /// (value reference, index in `variables`), sorted by value reference: a lookup is a binary
+    /// search, a few comparisons at every get and set.
+    by_reference: Vec<(ValueRef, usize)>,
 }
 
 impl Table {
     /// The table of `variables`; refused when two share a name or a value reference (the model
     /// description would be invalid, and a get or set ambiguous).
     pub fn new(variables: Vec<Variable>) -> Result<Table, String> {
-        let mut by_reference = HashMap::with_capacity(variables.len());
         let mut names = HashMap::with_capacity(variables.len());
         for (index, variable) in variables.iter().enumerate() {
-            if let Some(other) = by_reference.insert(variable.value_reference, index) {
-                return Err(format!(
-                    "{} and {} have the same value reference {}",
-                    variables[other].name, variable.name, variable.value_reference
-                ));
-            }
             if names.insert(variable.name.as_str(), index).is_some() {
                 return Err(format!("two variables are named {}", variable.name));
             }
+        }
+        let mut by_reference: Vec<(ValueRef, usize)> =
+            variables.iter().enumerate().map(|(index, v)| (v.value_reference, index)).collect();
+        by_reference.sort_unstable();
+        if let Some(pair) = by_reference.windows(2).find(|pair| pair[0].0 == pair[1].0) {
+            return Err(format!(
+                "{} and {} have the same value reference {}",
+                variables[pair[0].1].name, variables[pair[1].1].name, pair[0].0
+            ));
         }
         Ok(Table { variables, by_reference })
     }
@@ -165,11 +169,48 @@ impl Table {
 
     /// The variable of value reference `vr`.
     pub fn find(&self, vr: ValueRef) -> Option<&Variable> {
-        self.by_reference.get(&vr).map(|&index| &self.variables[index])
+        let position = self.by_reference.binary_search_by_key(&vr, |&(reference, _)| reference).ok()?;
+        Some(&self.variables[self.by_reference[position].1])
     }
 
     /// The variable named `name`.
     pub fn named(&self, name: &str) -> Option<&Variable> {
         self.variables.iter().find(|v| v.name == name)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn real(name: &str, value_reference: ValueRef) -> Variable {
+        Variable {
+            name: name.into(),
+            value_reference,
+            description: String::new(),
+            causality: Causality::Output,
+            variability: Variability::Continuous,
+            kind: Kind::Real { start: None, unit: None, display_unit: None, min: None, max: None },
+        }
+    }
+
+    #[test]
+    fn finds_each_variable_by_its_reference_in_any_order() {
+        let table = Table::new(vec![real("c", 7), real("a", 1), real("b", 4)]).unwrap();
+        for (name, vr) in [("a", 1), ("b", 4), ("c", 7)] {
+            assert_eq!(table.find(vr).map(|v| v.name.as_str()), Some(name));
+        }
+        for missing in [0, 2, 5, 8, ValueRef::MAX] {
+            assert!(table.find(missing).is_none(), "{missing}");
+        }
+        assert_eq!(table.variables()[0].name, "c", "the model description's order is kept");
+    }
+
+    #[test]
+    fn refuses_a_shared_reference_or_name() {
+        let shared = Table::new(vec![real("a", 3), real("b", 1), real("c", 3)]).unwrap_err();
+        assert_eq!(shared, "a and c have the same value reference 3");
+        let named = Table::new(vec![real("a", 1), real("a", 2)]).unwrap_err();
+        assert_eq!(named, "two variables are named a");
     }
 }

@@ -357,11 +357,12 @@ struct Factorization {
     z: Influence,
     /// Z_S = Eᵀ Z.
     z_s: DMatrix<f64>,
-    /// C + Ω_L G_L + Ω_H G_H at `speeds` (None for the mass-only factorisation of `initialize`).
-    damping_total: Option<BandMatrix>,
-    /// ‖J⁻¹ G_r‖_F of each rotor, an upper bound of ‖J⁻¹ G_r‖₂, computed by the first step off the
-    /// reference speeds ([`gyroscopic_bounds`]).
-    gyroscopic_bounds: Option<[f64; 2]>,
+    /// C + Ω_L G_L + Ω_H G_H at `speeds` (for the mass-only factorisation of `initialize`, C: its
+    /// `speeds` are zero, and the gyroscopic terms come in as the offset).
+    damping_total: BandMatrix,
+    /// ‖J⁻¹ g_j‖ for each nonzero column g_j of G_r (in the order of `Newmark::gyroscopic_columns`),
+    /// computed by the first step off the reference speeds ([`gyroscopic_column_norms`]).
+    gyroscopic_column_norms: Option<[Vec<f64>; 2]>,
     /// The condensed Newton matrix I − D Z_S on this factorisation's Z_S.
     newton: NewtonMatrix,
 }
@@ -740,19 +741,20 @@ impl Newmark {
                     z_s: z.on(self.forces.dofs()),
                     z,
                     lu,
-                    damping_total: None,
-                    gyroscopic_bounds: None,
+                    damping_total: self.damping.clone(),
+                    gyroscopic_column_norms: None,
                     newton: NewtonMatrix::new(self.forces.dofs().len()),
                 }
             }
         };
         self.scratch.force.copy_from_slice(&state.nonlinear_forces);
         // Its Newton matrix (D = ∂F/∂a alone) is of no use to the steps: formed here, not carried.
+        // The gyroscopic terms are the offset from its zero speeds, exact at once (q̇ is given).
         let result = self.solve_condensed(
             &mut factorization,
             &state.rotors,
             &state.rub_approach_speeds_m_s,
-            (0.0, 0.0, [0.0; 2]),
+            (0.0, 0.0, state.rotors.speed_rad_s),
             Carry::FreshFor(1),
             state.time_s,
         );
@@ -935,8 +937,8 @@ impl Newmark {
             z_s: z.on(self.forces.dofs()),
             z,
             lu,
-            damping_total: Some(damping_total),
-            gyroscopic_bounds: None,
+            damping_total,
+            gyroscopic_column_norms: None,
             newton: NewtonMatrix::new(self.forces.dofs().len()),
         });
         Ok(true)
@@ -953,8 +955,8 @@ impl Newmark {
     /// and q̇ = ṽ + c_v a: it is solved with q̇ from an estimate e of a (`scratch.estimate`, the
     /// extrapolated acceleration), and then corrected, a ← a − J⁻¹ c_v Σ δ_r G_r (a − e), e ← a, Newton
     /// resuming from its forces, until the correction is within the Newton tolerance. Its size is at
-    /// most c_v Σ |δ_r| ‖J⁻¹G_r‖_F ‖a − e‖, two small numbers: where that bound is within the
-    /// tolerance, as at nearly every step, the correction is not computed at all.
+    /// most c_v Σ_r |δ_r| Σ_j |a_j − e_j| ‖J⁻¹ g_j‖ over the columns g_j of G_r: where that bound is
+    /// within the tolerance, the correction is not computed at all.
     fn solve_condensed(
         &mut self,
         factorization: &mut Factorization,
@@ -969,14 +971,7 @@ impl Newmark {
         let dofs = self.forces.dofs();
         let s = dofs.len();
         // a_lin = −J⁻¹ (C_t ṽ + K q̃), kept in `residual`.
-        let damping = match &factorization.damping_total {
-            Some(total) => total,
-            None => {
-                sc.damping_now.clone_from(&self.damping);
-                add_gyroscopic(&mut sc.damping_now, &self.gyroscopic, rotors.speed_rad_s);
-                &sc.damping_now
-            }
-        };
+        let damping = &factorization.damping_total;
         sc.residual.fill(0.0);
         let linear = [(damping, sc.v_pred.as_slice()), (&self.stiffness, sc.q_pred.as_slice())];
         let off_reference = offset != [0.0; 2];
@@ -1134,26 +1129,33 @@ impl Newmark {
             }
             sc.a.copy_from_slice(&sc.residual);
             factorization.z.add_product(&sc.force, &mut sc.a);
-            if !off_reference {
+            // With c_v = 0 (q̇ given) the offset's terms were exact.
+            if !off_reference || c_v == 0.0 {
                 break;
             }
             // The correction J⁻¹ c_v Σ δ_r G_r (a − e), taken off a_lin and a; a is the next estimate.
-            // Its size is at most c_v Σ |δ_r| ‖J⁻¹ G_r‖_F ‖a − e‖: below the tolerance, as at nearly
-            // every step, it is left out.
+            // Its size is at most c_v Σ_r |δ_r| Σ_j |a_j − e_j| ‖J⁻¹ g_j‖ over the columns g_j of G_r
+            // (the triangle inequality): below the tolerance, it is left out.
             for ((rate, a), e) in sc.gyroscopic_rate.iter_mut().zip(&sc.a).zip(&sc.estimate) {
                 *rate = a - e;
             }
-            let bounds = match factorization.gyroscopic_bounds {
-                Some(bounds) => bounds,
-                None => *factorization.gyroscopic_bounds.insert(gyroscopic_bounds(
+            let column_norms = match &mut factorization.gyroscopic_column_norms {
+                Some(norms) => &*norms,
+                None => factorization.gyroscopic_column_norms.insert(gyroscopic_column_norms(
                     &self.gyroscopic,
                     &self.gyroscopic_columns,
                     &mut factorization.lu,
                     &mut sc.gyroscopic_correction,
                 )),
             };
-            let bound = c_v * (offset[0].abs() * bounds[0] + offset[1].abs() * bounds[1]);
-            if bound * norm(&sc.gyroscopic_rate) <= self.settings.tolerance * scale {
+            let bound: f64 = (0..2)
+                .map(|r| {
+                    let columns = self.gyroscopic_columns[r].iter().zip(&column_norms[r]);
+                    let sum: f64 = columns.map(|(&j, norm)| sc.gyroscopic_rate[j].abs() * norm).sum();
+                    offset[r].abs() * sum
+                })
+                .sum();
+            if c_v * bound <= self.settings.tolerance * scale {
                 break;
             }
             sc.gyroscopic_correction.fill(0.0);
@@ -1614,26 +1616,24 @@ impl Influence {
     }
 }
 
-/// ‖J⁻¹ G_r‖_F of each rotor r (an upper bound of ‖J⁻¹ G_r‖₂): one solve for each of G_r's nonzero
-/// `columns`, in `work` (n).
-fn gyroscopic_bounds(
+/// ‖J⁻¹ g_j‖ for each column j of `columns[r]` of G_r, one solve a column (`work`: n long).
+fn gyroscopic_column_norms(
     gyroscopic: &[BandMatrix; 2],
     columns: &[Vec<usize>; 2],
     lu: &mut BandLowRankLu,
     work: &mut [f64],
-) -> [f64; 2] {
+) -> [Vec<f64>; 2] {
     [0, 1].map(|r| {
-        let squares: f64 = columns[r]
+        columns[r]
             .iter()
             .map(|&j| {
                 for (i, w) in work.iter_mut().enumerate() {
                     *w = gyroscopic[r].get(i, j);
                 }
                 lu.solve_in_place(work);
-                dot(work, work)
+                norm(work)
             })
-            .sum();
-        squares.sqrt()
+            .collect()
     })
 }
 
