@@ -396,6 +396,40 @@ fn band_lu_matches_a_dense_solve() {
 }
 
 #[test]
+fn band_lu_matches_a_dense_solve_at_every_half_bandwidth() {
+    // Full bands of half bandwidth 1 to 18 (the topology rotors' blocks have 10 to 15), on a size
+    // just past and well past the windowed sweeps' threshold of 2H rows, against faer's dense LU.
+    use faer::linalg::solvers::Solve;
+    for half in 1..=18usize {
+        for n in [2 * half + 1, 5 * half + 7] {
+            // Diagonally dominant, non-symmetric, with no zero inside the band.
+            let dense = Mat::from_fn(n, n, |i, j| {
+                let d = i.abs_diff(j);
+                if d > half {
+                    0.0
+                } else if d == 0 {
+                    4.0 * half as f64 + (i as f64 * 0.37).sin()
+                } else {
+                    ((i * 31 + j * 17) as f64 * 0.11).cos() / d as f64
+                }
+            });
+            assert_eq!(BandMatrix::bandwidths(&dense), (half, half));
+            let mut lu = BandLu::factor(BandMatrix::from_dense(&dense, half, half)).unwrap();
+            assert_eq!(lu.block_sizes(), vec![n], "one block");
+            let rhs: Vec<f64> = (0..n).map(|i| (i as f64 * 0.1).cos() + 0.5).collect();
+            let mut x = rhs.clone();
+            lu.solve_in_place(&mut x);
+            let reference = dense.partial_piv_lu().solve(&Mat::from_fn(n, 1, |i, _| rhs[i]));
+            assert_eq!(x.len(), reference.nrows());
+            let scale = (0..n).map(|i| reference[(i, 0)].abs()).fold(0.0, f64::max);
+            for (i, xi) in x.iter().enumerate() {
+                assert!((xi - reference[(i, 0)]).abs() < 1e-13 * scale, "H = {half}, n = {n}, entry {i}");
+            }
+        }
+    }
+}
+
+#[test]
 fn condensed_newton_agrees_with_the_full_residual_reference() {
     // Through a rubbing transient at 5600 rpm, with friction, hysteresis off: both paths converge to
     // the same steps within the Newton tolerance.

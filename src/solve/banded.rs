@@ -403,7 +403,8 @@ impl RowBand {
 }
 
 impl RowBand {
-    /// Both sweeps for half bandwidths lower = upper = H ≥ 2 (and more than 2H rows), the H unknowns
+    /// Both sweeps for half bandwidths lower = upper = H ≥ 2 (and more than 2H rows; [`Block::sweeps`]
+    /// takes it for H = 7 to 16, the bands of the rotors' bending blocks), the H unknowns
     /// a row needs carried in a local window (registers) instead of reloaded: a vector reload of an
     /// unknown stored a moment before misses the store-to-load forwarding and stalls the chain at
     /// every row. (Two blocks side by side would overlap their chains, but two windows do not fit
@@ -488,6 +489,14 @@ impl Block {
         match (f.lower, f.upper) {
             (7, 7) if m > 14 => f.solve_windowed::<7>(&self.inverse_pivots, x),
             (8, 8) if m > 16 => f.solve_windowed::<8>(&self.inverse_pivots, x),
+            (9, 9) if m > 18 => f.solve_windowed::<9>(&self.inverse_pivots, x),
+            (10, 10) if m > 20 => f.solve_windowed::<10>(&self.inverse_pivots, x),
+            (11, 11) if m > 22 => f.solve_windowed::<11>(&self.inverse_pivots, x),
+            (12, 12) if m > 24 => f.solve_windowed::<12>(&self.inverse_pivots, x),
+            (13, 13) if m > 26 => f.solve_windowed::<13>(&self.inverse_pivots, x),
+            (14, 14) if m > 28 => f.solve_windowed::<14>(&self.inverse_pivots, x),
+            (15, 15) if m > 30 => f.solve_windowed::<15>(&self.inverse_pivots, x),
+            (16, 16) if m > 32 => f.solve_windowed::<16>(&self.inverse_pivots, x),
             _ => {
                 for i in 0..m {
                     f.forward_row(i, x);
