@@ -414,7 +414,13 @@ fn band_lu_matches_a_dense_solve_at_every_half_bandwidth() {
                 }
             });
             assert_eq!(BandMatrix::bandwidths(&dense), (half, half));
-            let mut lu = BandLu::factor(BandMatrix::from_dense(&dense, half, half)).unwrap();
+            let band = BandMatrix::from_dense(&dense, half, half);
+            let mut column = vec![f64::NAN; n];
+            for j in 0..n {
+                band.column_into(j, &mut column);
+                assert!((0..n).all(|i| column[i] == dense[(i, j)]), "H = {half}, n = {n}, column {j}");
+            }
+            let mut lu = BandLu::factor(band).unwrap();
             assert_eq!(lu.block_sizes(), vec![n], "one block");
             let rhs: Vec<f64> = (0..n).map(|i| (i as f64 * 0.1).cos() + 0.5).collect();
             let mut x = rhs.clone();

@@ -143,6 +143,16 @@ impl BandMatrix {
         if j + self.lower < i || j > i + self.upper { 0.0 } else { self.data[self.slot(i, j)] }
     }
 
+    /// Column j into `out` (n long): the band's rows of it, zeros elsewhere.
+    pub fn column_into(&self, j: usize, out: &mut [f64]) {
+        assert!(j < self.n && out.len() == self.n, "sizes");
+        out.fill(0.0);
+        let rows = j.saturating_sub(self.upper)..(j + self.lower + 1).min(self.n);
+        for i in rows {
+            out[i] = self.data[self.slot(i, j)];
+        }
+    }
+
     /// Adds to entry (i, j), which must lie inside the band.
     pub fn add(&mut self, i: usize, j: usize, value: f64) {
         assert!(j + self.lower >= i && j <= i + self.upper, "({i}, {j}) is outside the band");

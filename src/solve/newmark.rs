@@ -1627,9 +1627,7 @@ fn gyroscopic_column_norms(
         columns[r]
             .iter()
             .map(|&j| {
-                for (i, w) in work.iter_mut().enumerate() {
-                    *w = gyroscopic[r].get(i, j);
-                }
+                gyroscopic[r].column_into(j, work);
                 lu.solve_in_place(work);
                 norm(work)
             })
