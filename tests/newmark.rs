@@ -396,6 +396,54 @@ fn band_lu_matches_a_dense_solve() {
 }
 
 #[test]
+fn a_speed_jump_leaves_the_equation_of_motion_satisfied() {
+    // change_speeds with q and q̇ ≠ 0 (in rub at 5600 rpm): the new acceleration satisfies
+    // M a + (C + Ω_L G_L + Ω_H G_H) q̇ + K q = E F at the new speeds, checked with the model's own
+    // matrices; the old acceleration does not.
+    let config = RotorConfig::default_rotor();
+    let model = Model::new(&config).unwrap();
+    let mut newmark = Newmark::new(&model, NewmarkSettings::from(&config.integrator)).unwrap();
+    let mut state = newmark.state_at_rest(0.0, speeds(&config, 5600.0)).unwrap();
+    for _ in 0..3000 {
+        newmark.step(&mut state, 1e-5, speeds(&config, 5600.0)).unwrap();
+    }
+    let n = model.dof_count();
+    let dofs = newmark.nonlinear_dofs().to_vec();
+    let residual = |state: &State, a: &[f64], forces: &[f64]| -> (f64, f64) {
+        let [w_l, w_h] = state.rotors.speed_rad_s;
+        let mut r = vec![0.0; n];
+        let mut scale = 0.0f64;
+        for (i, ri) in r.iter_mut().enumerate() {
+            assert!(a.len() == n && state.v.len() == n && state.q.len() == n);
+            for (j, ((a_j, v_j), q_j)) in a.iter().zip(&state.v).zip(&state.q).enumerate() {
+                let c_t = model.damping[(i, j)]
+                    + w_l * model.gyroscopic_lpr[(i, j)]
+                    + w_h * model.gyroscopic_hpr[(i, j)];
+                let terms = [model.mass[(i, j)] * a_j, c_t * v_j, model.stiffness[(i, j)] * q_j];
+                *ri += terms.iter().sum::<f64>();
+                scale = terms.iter().fold(scale, |m, t| m.max(t.abs()));
+            }
+        }
+        assert_eq!(dofs.len(), forces.len());
+        for (&dof, f) in dofs.iter().zip(forces) {
+            r[dof] -= f;
+        }
+        (r.iter().fold(0.0, |m: f64, x| m.max(x.abs())), scale)
+    };
+    assert!(state.v.iter().any(|v| v.abs() > 1e-3), "q̇ ≠ 0");
+    let forces = newmark.forces().force.clone();
+    let (before, scale) = residual(&state, &state.a, &forces);
+    assert!(before < 1e-8 * scale, "consistent before the jump: {before:e} of {scale:e}");
+    let old_acceleration = state.a.clone();
+    newmark.change_speeds(&mut state, speeds(&config, 6000.0)).unwrap();
+    let forces = newmark.forces().force.clone();
+    let (after, scale) = residual(&state, &state.a, &forces);
+    let (stale, _) = residual(&state, &old_acceleration, &forces);
+    assert!(after < 1e-8 * scale, "consistent after the jump: {after:e} of {scale:e}");
+    assert!(stale > 1e3 * after.max(1e-12 * scale), "the jump matters: {stale:e} against {after:e}");
+}
+
+#[test]
 fn band_lu_matches_a_dense_solve_at_every_half_bandwidth() {
     // Full bands of half bandwidth 1 to 18 (the topology rotors' blocks have 10 to 15), on a size
     // just past and well past the windowed sweeps' threshold of 2H rows, against faer's dense LU.

@@ -357,8 +357,8 @@ struct Factorization {
     z: Influence,
     /// Z_S = Eᵀ Z.
     z_s: DMatrix<f64>,
-    /// C + Ω_L G_L + Ω_H G_H at `speeds` (for the mass-only factorisation of `initialize`, C: its
-    /// `speeds` are zero, and the gyroscopic terms come in as the offset).
+    /// C + Ω_L G_L + Ω_H G_H at `speeds` (for the mass-only factorisation of the consistent
+    /// accelerations, C: its `speeds` are zero, and the gyroscopic terms come in as the offset).
     damping_total: BandMatrix,
     /// ‖J⁻¹ g_j‖ for each nonzero column g_j of G_r (in the order of `Newmark::gyroscopic_columns`),
     /// computed by the first step off the reference speeds ([`gyroscopic_column_norms`]).
@@ -392,7 +392,7 @@ pub struct Newmark {
     gyroscopic_sum: Option<(BandMatrix, Vec<u8>)>,
     forces: NonlinearForces,
     factorization: Option<Factorization>,
-    /// M factorised, for consistent accelerations ([`Newmark::initialize`]).
+    /// M factorised, for consistent accelerations ([`Newmark::initialize`], [`Newmark::change_speeds`]).
     mass_factorization: Option<Factorization>,
     /// Forces at the last accepted state.
     evaluation: ForceEvaluation,
@@ -956,7 +956,8 @@ impl Newmark {
     /// extrapolated acceleration), and then corrected, a ← a − J⁻¹ c_v Σ δ_r G_r (a − e), e ← a, Newton
     /// resuming from its forces, until the correction is within the Newton tolerance. Its size is at
     /// most c_v Σ_r |δ_r| Σ_j |a_j − e_j| ‖J⁻¹ g_j‖ over the columns g_j of G_r: where that bound is
-    /// within the tolerance, the correction is not computed at all.
+    /// within the tolerance, the correction is not computed at all. With c_v = 0 (the consistent
+    /// acceleration, q̇ given) the offset's terms are exact and there is no correction.
     fn solve_condensed(
         &mut self,
         factorization: &mut Factorization,
@@ -975,13 +976,16 @@ impl Newmark {
         sc.residual.fill(0.0);
         let linear = [(damping, sc.v_pred.as_slice()), (&self.stiffness, sc.q_pred.as_slice())];
         let off_reference = offset != [0.0; 2];
+        // q̇ = ṽ + c_v e; with c_v = 0 (q̇ given) the estimate is not read at all.
+        let estimated = c_v != 0.0;
         match (&self.gyroscopic_sum, off_reference) {
             (_, false) => subtract_products(&mut sc.residual, linear),
             // Σ_r δ_r G_r q̇ = G (w ⊙ q̇), w the offset of each coordinate's rotor: in the same pass.
             (Some((sum, owner)), true) => {
                 let rates = sc.gyroscopic_rate.iter_mut().zip(&sc.v_pred).zip(&sc.estimate).zip(owner);
                 for (((rate, v), a), &rotor) in rates {
-                    *rate = offset.get(usize::from(rotor)).map_or(0.0, |delta| delta * (v + c_v * a));
+                    let q_dot = if estimated { v + c_v * a } else { *v };
+                    *rate = offset.get(usize::from(rotor)).map_or(0.0, |delta| delta * q_dot);
                 }
                 let [c, k] = linear;
                 subtract_products(&mut sc.residual, [c, k, (sum, sc.gyroscopic_rate.as_slice())]);
@@ -989,7 +993,7 @@ impl Newmark {
             (None, true) => {
                 subtract_products(&mut sc.residual, linear);
                 for ((rate, v), a) in sc.gyroscopic_rate.iter_mut().zip(&sc.v_pred).zip(&sc.estimate) {
-                    *rate = v + c_v * a;
+                    *rate = if estimated { v + c_v * a } else { *v };
                 }
                 for (g, &delta) in self.gyroscopic.iter().zip(&offset).filter(|(_, d)| **d != 0.0) {
                     g.mul_add(-delta, &sc.gyroscopic_rate, &mut sc.residual);
@@ -1129,8 +1133,9 @@ impl Newmark {
             }
             sc.a.copy_from_slice(&sc.residual);
             factorization.z.add_product(&sc.force, &mut sc.a);
-            // With c_v = 0 (q̇ given) the offset's terms were exact.
-            if !off_reference || c_v == 0.0 {
+            // With c_v = 0 (q̇ given) the offset's terms were exact. (It also leaves `estimate`
+            // alone, which `change_speeds` reads afterwards.)
+            if !off_reference || !estimated {
                 break;
             }
             // The correction J⁻¹ c_v Σ δ_r G_r (a − e), taken off a_lin and a; a is the next estimate.
