@@ -413,13 +413,12 @@ impl RowBand {
 }
 
 impl RowBand {
-    /// Both sweeps for half bandwidths lower = upper = H ≥ 2 (and more than 2H rows; [`Block::sweeps`]
-    /// takes it for H = 7 to 16, the bands of the rotors' bending blocks), the H unknowns
-    /// a row needs carried in a local window (registers, as far as they go) instead of reloaded: a
-    /// vector reload of an
-    /// unknown stored a moment before misses the store-to-load forwarding and stalls the chain at
-    /// every row. (Two blocks side by side would overlap their chains, but two windows do not fit
-    /// in the registers.)
+    /// Both sweeps for half bandwidths lower = upper = H ≥ 2 and more than 2H rows ([`Block::sweeps`]
+    /// takes it for H = 7 to 16, the bands of the rotors' bending blocks). The H unknowns a row
+    /// needs are carried in a local window (registers, as far as they go) instead of reloaded: a
+    /// vector reload of an unknown stored a moment before misses the store-to-load forwarding and
+    /// stalls the chain at every row. (Two blocks side by side would overlap their chains, but two
+    /// windows do not fit in the registers.)
     fn solve_windowed<const H: usize>(&self, inverse_pivots: &[f64], x: &mut [f64]) {
         let n = self.n;
         let width = self.width();
