@@ -385,13 +385,20 @@ fn band_lu_matches_a_dense_solve() {
     // the drive hold 4 + 1), 36 + 8 on the HPR.
     assert_eq!(lu.block_sizes(), vec![84, 36, 20, 8]);
     let rhs: Vec<f64> = (0..model.dof_count()).map(|i| (i as f64 * 0.1).cos()).collect();
-    let mut x = rhs.clone();
-    lu.solve_in_place(&mut x);
+    assert_solves_as_dense(&mut lu, &dense, &rhs, 1e-12, "the default rotor's J");
+}
+
+/// The band LU's solve of `rhs` against faer's dense LU of `dense`, entry by entry within `tolerance`
+/// of the largest entry of the solution.
+fn assert_solves_as_dense(lu: &mut BandLu, dense: &Mat<f64>, rhs: &[f64], tolerance: f64, what: &str) {
     use faer::linalg::solvers::Solve;
+    let mut x = rhs.to_vec();
+    lu.solve_in_place(&mut x);
     let reference = dense.partial_piv_lu().solve(&Mat::from_fn(rhs.len(), 1, |i, _| rhs[i]));
+    assert_eq!(x.len(), reference.nrows());
     let scale = (0..rhs.len()).map(|i| reference[(i, 0)].abs()).fold(0.0, f64::max);
     for (i, xi) in x.iter().enumerate() {
-        assert!((xi - reference[(i, 0)]).abs() < 1e-12 * scale, "entry {i}");
+        assert!((xi - reference[(i, 0)]).abs() < tolerance * scale, "{what}: entry {i}");
     }
 }
 
@@ -447,7 +454,6 @@ fn a_speed_jump_leaves_the_equation_of_motion_satisfied() {
 fn band_lu_matches_a_dense_solve_at_every_half_bandwidth() {
     // Full bands of half bandwidth 1 to 18 (the topology rotors' blocks have 10 to 15), on a size
     // just past and well past the windowed sweeps' threshold of 2H rows, against faer's dense LU.
-    use faer::linalg::solvers::Solve;
     for half in 1..=18usize {
         for n in [2 * half + 1, 5 * half + 7] {
             // Diagonally dominant, non-symmetric, with no zero inside the band.
@@ -471,14 +477,7 @@ fn band_lu_matches_a_dense_solve_at_every_half_bandwidth() {
             let mut lu = BandLu::factor(band).unwrap();
             assert_eq!(lu.block_sizes(), vec![n], "one block");
             let rhs: Vec<f64> = (0..n).map(|i| (i as f64 * 0.1).cos() + 0.5).collect();
-            let mut x = rhs.clone();
-            lu.solve_in_place(&mut x);
-            let reference = dense.partial_piv_lu().solve(&Mat::from_fn(n, 1, |i, _| rhs[i]));
-            assert_eq!(x.len(), reference.nrows());
-            let scale = (0..n).map(|i| reference[(i, 0)].abs()).fold(0.0, f64::max);
-            for (i, xi) in x.iter().enumerate() {
-                assert!((xi - reference[(i, 0)]).abs() < 1e-13 * scale, "H = {half}, n = {n}, entry {i}");
-            }
+            assert_solves_as_dense(&mut lu, &dense, &rhs, 1e-13, &format!("H = {half}, n = {n}"));
         }
     }
 }

@@ -169,8 +169,13 @@ impl Table {
 
     /// The variable of value reference `vr`.
     pub fn find(&self, vr: ValueRef) -> Option<&Variable> {
+        self.index_of(vr).map(|index| &self.variables[index])
+    }
+
+    /// The position of the variable of value reference `vr` in [`Table::variables`].
+    pub fn index_of(&self, vr: ValueRef) -> Option<usize> {
         let position = self.by_reference.binary_search_by_key(&vr, |&(reference, _)| reference).ok()?;
-        Some(&self.variables[self.by_reference[position].1])
+        Some(self.by_reference[position].1)
     }
 
     /// The variable named `name`.
@@ -204,6 +209,7 @@ mod tests {
             assert!(table.find(missing).is_none(), "{missing}");
         }
         assert_eq!(table.variables()[0].name, "c", "the model description's order is kept");
+        assert_eq!([7, 1, 4].map(|vr| table.index_of(vr)), [Some(0), Some(1), Some(2)]);
     }
 
     #[test]

@@ -22,8 +22,8 @@ use std::path::Path;
 pub struct RotorInterface {
     description: Description,
     layout: Layout,
-    /// What each variable stands for, sorted by value reference (a binary search at every get).
-    meanings: Vec<(ValueRef, Meaning)>,
+    /// What each variable stands for, in the order of the description's variables.
+    meanings: Vec<Meaning>,
 }
 
 /// The model's facts; the description names the rotor's title.
@@ -53,9 +53,7 @@ impl RotorInterface {
         let model = Model::new(rotor).map_err(|e| e.to_string())?;
         let layout = Layout::of(rotor, &model);
         let entries = entries(rotor, &layout, rotor_file)?;
-        let mut meanings: Vec<(ValueRef, Meaning)> =
-            entries.iter().map(|e| (e.variable.value_reference, e.meaning.clone())).collect();
-        meanings.sort_unstable_by_key(|(vr, _)| *vr);
+        let meanings = entries.iter().map(|e| e.meaning.clone()).collect();
         let table = Table::new(entries.into_iter().map(|e: Entry| e.variable).collect()).map_err(|m| {
             format!("the rotor's variables clash: {m} (rename a disk, rub section or support)")
         })?;
@@ -78,8 +76,7 @@ impl RotorInterface {
 
     /// What the variable `vr` stands for.
     pub fn meaning(&self, vr: ValueRef) -> Option<&Meaning> {
-        let position = self.meanings.binary_search_by_key(&vr, |(reference, _)| *reference).ok()?;
-        Some(&self.meanings[position].1)
+        self.description.table.index_of(vr).map(|index| &self.meanings[index])
     }
 
     /// Whether the rotor has an HPR (and the FMU its speed input and ratio).
