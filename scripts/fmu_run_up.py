@@ -4,18 +4,24 @@
     scripts/run-fmu [--from-rpm 4500] [--to-rpm 6500] [--duration 2] [--out results/fmu]
 
 The LPR speed ramps linearly (the HPR follows at the speed ratio); the rotor starts at rest at the
-first speed. Writes run_up.csv (every output at every communication point) and run_up.png.
+first speed. Writes run_up.csv (the speeds, angles, disk and rub node orbits and the rub's outputs at
+every communication point) and run_up.png, then tracks the run with `rubsim track` (when
+target/release/rubsim is built, as scripts/build-fmu does): tracking.csv and tracking.svg, the 1×LPR
+and 1×HPR lines against speed beside the linear unbalance response of the FMU's own rotor file.
 """
 
 import argparse
 import math
+import subprocess
 import sys
 import time
+import zipfile
 from pathlib import Path
 
 import numpy as np
 
 RPM = 2.0 * math.pi / 60.0
+RUBSIM = Path(__file__).resolve().parents[1] / "target" / "release" / "rubsim"
 
 
 def main():
@@ -40,7 +46,15 @@ def main():
         [(0.0, args.from_rpm * RPM, ratio * args.from_rpm * RPM), (args.duration, args.to_rpm * RPM, ratio * args.to_rpm * RPM)],
         dtype=[("time", float), ("lpr_speed", float), ("hpr_speed", float)],
     )
-    outputs = ["lpr_speed", "D4_x", "D4_y", "D4_theta_z", "rub_radial_displacement", "rub_normal_force", "rub_lpr_torque", "rub_state"]
+    # What the picture shows, and what tracking reads: the rotor angles and every node's x and y (the
+    # disks' and the rub nodes'; a support's force_x is no motion).
+    outputs = ["lpr_speed", "D4_theta_z", "rub_radial_displacement", "rub_normal_force", "rub_lpr_torque", "rub_state"]
+    outputs += [
+        v.name
+        for v in description.modelVariables
+        if v.causality == "output"
+        and (v.name.endswith("_angle") or (v.name.endswith(("_x", "_y")) and "_force_" not in v.name))
+    ]
     started = time.time()
     result = simulate_fmu(
         args.fmu,
@@ -93,6 +107,21 @@ def main():
         print("no rub during the run-up")
     print(f"results: {csv_path}")
     print(f"picture: {png_path}")
+    track(args.fmu, description, start, csv_path, args.out)
+
+
+def track(fmu, description, start, csv_path, out):
+    """Runs `rubsim track` on the run's CSV with the rotor file the FMU ships."""
+    if not RUBSIM.exists():
+        print(f"no tracking: {RUBSIM} is not built (scripts/build-fmu builds it)")
+        return
+    rotor_file = out / Path(start["rotor_file"]).name
+    with zipfile.ZipFile(fmu) as archive:
+        rotor_file.write_bytes(archive.read(f"resources/{start['rotor_file']}"))
+    done = subprocess.run([str(RUBSIM), "track", str(csv_path), "--config", str(rotor_file), "--out", str(out)], capture_output=True, text=True)
+    print(done.stdout, end="")
+    if done.returncode != 0:
+        print(f"rubsim track failed: {done.stderr.strip()}")
 
 
 if __name__ == "__main__":

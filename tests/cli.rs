@@ -291,6 +291,74 @@ fn simulate_writes_the_time_history_and_picture() {
     let _ = std::fs::remove_dir_all(&out);
 }
 
+/// A run-up is tracked by simulate itself and by `track` from its response.csv alike.
+#[test]
+fn simulate_tracks_a_run_up_and_track_reads_the_history_back() {
+    let out = scratch_dir("run-up");
+    let opened = "rub.clearance_m=0.01";
+    let args = [
+        "simulate",
+        "--run-up",
+        "0:3000,0.6:3600",
+        "--duration-s",
+        "0.6",
+        "--steps-per-rev",
+        "128",
+        "--set",
+        opened,
+    ];
+    let (stdout, _) = succeed_into(&out, &args);
+    assert!(stdout.contains("1×LPR: ") && stdout.contains("1×HPR: "), "{stdout}");
+    let again = scratch_dir("track");
+    let history = out.join("response.csv");
+    let (stdout, _) = succeed_into(&again, &["track", history.to_str().unwrap(), "--set", opened]);
+    assert!(stdout.contains("tracked ") && stdout.contains("1×LPR: "), "{stdout}");
+    let [simulated, tracked] =
+        [&out, &again].map(|dir| csv_rows(&std::fs::read_to_string(dir.join("tracking.csv")).unwrap()));
+    // 0.6 s from 3000 rpm is 32.9 LPR revolutions: windows of 10 every 2, and a row per line and probe
+    // (4 disks, 2 rub nodes, the rub section).
+    assert_eq!(simulated.len(), 12 * 2 * 7);
+    assert_eq!(tracked.len(), simulated.len());
+    for (a, b) in simulated.iter().zip(&tracked) {
+        assert_eq!((&a["line"], &a["probe"]), (&b["line"], &b["probe"]));
+        for column in ["lpr_speed_rpm", "semi_major_m", "linear_semi_major_m"] {
+            let (x, y) = (number(a, column), number(b, column));
+            assert!((x - y).abs() <= 1e-6 * x.abs().max(1e-12), "{column}: {x} against {y}");
+        }
+    }
+    for dir in ["tracking.svg"].map(|f| again.join(f)) {
+        assert!(std::fs::read_to_string(dir).unwrap().contains("1×HPR: tracked"));
+    }
+    let _ = std::fs::remove_dir_all(&out);
+    let _ = std::fs::remove_dir_all(&again);
+}
+
+/// `track` refuses a file it cannot track, naming what is wrong, before writing anything.
+#[test]
+fn track_refuses_what_it_cannot_read() {
+    let dir = scratch_dir("track-input");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = |name: &str, text: &str| {
+        let path = dir.join(name);
+        std::fs::write(&path, text).unwrap();
+        path.to_str().unwrap().to_string()
+    };
+    let no_angle = file("no_angle.csv", "\"time\",\"D1_x\",\"D1_y\"\n0,0,0\n");
+    assert!(refused(&["track", &no_angle]).contains("no LPR angle column"));
+    let no_hpr = file("no_hpr.csv", "time,lpr_angle,D1_x,D1_y\n0,0,0,0\n");
+    assert!(refused(&["track", &no_hpr]).contains("no HPR angle column"));
+    let no_node = file("no_node.csv", "time,lpr_angle,hpr_angle,B1_force_x,B1_force_y\n0,0,0,0,0\n");
+    assert!(refused(&["track", &no_node]).contains("no node's x and y columns"));
+    let text = file("text.csv", "time,lpr_angle,hpr_angle,D1_x,D1_y\n0,0,0,0,0\n1e-3,0.1,-0.12,abc,0\n");
+    let message = refused(&["track", &text]);
+    assert!(message.contains("line 3, column D1_x: `abc` is not a number"), "{message}");
+    let short = file("short.csv", "time,lpr_angle,hpr_angle,D1_x,D1_y\n0,0,0,0,0\n1e-3,0.1,-0.12,0,0\n");
+    assert!(refused(&["track", &short]).contains("fewer than one tracking window"));
+    assert!(refused(&["track", &short, "--track-window-revs", "0"]).contains("--track-window-revs"));
+    assert!(refused(&["track", dir.join("absent.csv").to_str().unwrap()]).contains("cannot read it"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 #[test]
 fn simulate_records_the_nodes_asked_for() {
     let out = scratch_dir("watch");

@@ -2,6 +2,7 @@
 pub mod csv;
 pub mod plot;
 pub mod response;
+pub mod run_up;
 pub mod static_deflection;
 pub mod sweep;
 pub mod unbalance;

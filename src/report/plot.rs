@@ -3,6 +3,7 @@
 
 use crate::analysis::campbell::BranchPoint;
 use crate::analysis::critical::excitation_frequency_hz;
+use crate::analysis::harmonic_orbit::HarmonicOrbit;
 use crate::analysis::mode_shapes::ModeShape;
 use crate::analysis::stability::Onset;
 use crate::analysis::study::CampbellCase;
@@ -10,6 +11,8 @@ use crate::config::RotorId;
 use crate::model::NodeKind;
 use crate::solve::modal::{ModeKind, Whirl};
 use plotters::coord::Shift;
+use plotters::coord::combinators::LogCoord;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 pub(crate) const LPR_COLOR: RGBColor = RGBColor(31, 119, 180);
@@ -123,6 +126,100 @@ fn clip(mut a: (f64, f64), mut b: (f64, f64), y_max: f64) -> Option<[(f64, f64);
         }
     }
     Some([a, b])
+}
+
+/// The amplitude (logarithmic) and phase axes of a Bode plot.
+pub(crate) type AmplitudeChart<'a, 'b> =
+    ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, LogCoord<f64>>>;
+pub(crate) type PhaseChart<'a, 'b> =
+    ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// The size of a Bode plot's labels: one figure wide, or one of several panels side by side.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum BodeSize {
+    Full,
+    Panel,
+}
+
+/// A Bode plot's two charts over LPR speeds `x` (rpm): the semi-major axis on a log scale `amplitude`
+/// (µm) in `upper`, with an optional caption, and the x phase lag (0–360°) in `lower`.
+pub(crate) fn bode_axes<'a, 'b>(
+    upper: &'a DrawingArea<SVGBackend<'b>, Shift>,
+    lower: &'a DrawingArea<SVGBackend<'b>, Shift>,
+    x: (f64, f64),
+    amplitude: (f64, f64),
+    caption: Option<&str>,
+    size: BodeSize,
+) -> Result<(AmplitudeChart<'a, 'b>, PhaseChart<'a, 'b>), String> {
+    let (margin, labels, label_font, desc_font, y_area) = match size {
+        BodeSize::Full => (15, 11, 14, 16, 75),
+        BodeSize::Panel => (12, 8, 13, 15, 70),
+    };
+    let mut builder = ChartBuilder::on(upper);
+    if let Some(caption) = caption {
+        builder.caption(caption, (FONT, 15));
+    }
+    let mut amplitude_chart = builder
+        .margin(margin)
+        .x_label_area_size(35)
+        .y_label_area_size(y_area)
+        .build_cartesian_2d(x.0..x.1, (amplitude.0..amplitude.1).log_scale())
+        .map_err(error)?;
+    amplitude_chart
+        .configure_mesh()
+        .y_desc("Semi-major axis (µm, 0-peak)")
+        .x_labels(labels)
+        .x_label_formatter(&|v| format!("{v:.0}"))
+        .y_label_formatter(&|v| format!("{v}"))
+        .label_style((FONT, label_font))
+        .axis_desc_style((FONT, desc_font))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()
+        .map_err(error)?;
+    let mut phase_chart = ChartBuilder::on(lower)
+        .margin(margin)
+        .x_label_area_size(45)
+        .y_label_area_size(y_area)
+        .build_cartesian_2d(x.0..x.1, 0.0..360.0)
+        .map_err(error)?;
+    phase_chart
+        .configure_mesh()
+        .x_desc("LPR speed (rpm)")
+        .y_desc("x phase lag (°)")
+        .x_labels(labels)
+        .y_labels(9)
+        .x_label_formatter(&|v| format!("{v:.0}"))
+        .y_label_formatter(&|v| format!("{v:.0}"))
+        .label_style((FONT, label_font))
+        .axis_desc_style((FONT, desc_font))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()
+        .map_err(error)?;
+    Ok((amplitude_chart, phase_chart))
+}
+
+/// The x phase lag (°) of harmonic orbits against speed, as runs to draw: broken where the lag wraps
+/// through 0/360° (no vertical jumps) and left out where the semi-major axis is at most
+/// `floor_fraction` of the curve's largest (0: where it is zero and has no phase; a measured curve's
+/// noise has a phase that means nothing).
+pub(crate) fn phase_runs(curve: &[(f64, HarmonicOrbit)], floor_fraction: f64) -> Vec<Vec<(f64, f64)>> {
+    let floor = floor_fraction * curve.iter().map(|(_, o)| o.semi_major()).fold(0.0, f64::max);
+    let mut runs: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
+    for &(speed, orbit) in curve {
+        let run = runs.last_mut().expect("a run");
+        if orbit.semi_major() <= floor {
+            if !run.is_empty() {
+                runs.push(Vec::new());
+            }
+            continue;
+        }
+        let lag = orbit.probe(0.0).phase_lag_rad.to_degrees();
+        if run.last().is_some_and(|&(_, last)| (lag - last).abs() > 180.0) {
+            runs.push(Vec::new());
+        }
+        runs.last_mut().expect("a run").push((speed, lag));
+    }
+    runs.into_iter().filter(|r| r.len() > 1).collect()
 }
 
 /// The Campbell diagram of one case: branches coloured by dominant rotor, solid for forward and dashed

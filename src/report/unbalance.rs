@@ -3,7 +3,7 @@
 //! peaks with their amplification factors and margins; Bode and polar plots.
 
 use super::csv::significant as g;
-use super::plot::{FONT, PALETTE, draw_legend, error, range_of};
+use super::plot::{BodeSize, FONT, PALETTE, bode_axes, draw_legend, error, phase_runs, range_of};
 use crate::analysis::api684::Side;
 use crate::analysis::harmonic_orbit::HarmonicOrbit;
 use crate::analysis::unbalance::{ProbeSite, ResponseLine, UnbalanceResponse};
@@ -12,12 +12,12 @@ use plotters::prelude::*;
 use std::f64::consts::FRAC_PI_2;
 use std::fmt::Write;
 
-fn degrees(rad: f64) -> String {
+pub(crate) fn degrees(rad: f64) -> String {
     format!("{:.3}", rad.to_degrees() + 0.0)
 }
 
 /// Adding +0 turns −0 into 0 (the HPR's speed at rest).
-fn rpm(value: f64) -> String {
+pub(crate) fn rpm(value: f64) -> String {
     format!("{:.3}", value + 0.0)
 }
 
@@ -27,7 +27,7 @@ fn lag(amplitude: f64, lag_rad: f64) -> String {
 }
 
 /// x and y probes (amplitude, phase lag) and the orbit's axes of one orbit: 8 columns.
-fn orbit_columns(orbit: &HarmonicOrbit) -> String {
+pub(crate) fn orbit_columns(orbit: &HarmonicOrbit) -> String {
     let (x, y) = (orbit.probe(0.0), orbit.probe(FRAC_PI_2));
     format!(
         "{},{},{},{},{},{},{},{}",
@@ -192,23 +192,8 @@ pub fn bode_svg(response: &UnbalanceResponse, model: &Model, title: &str) -> Res
         root.fill(&WHITE).map_err(error)?;
         let root = root.titled(title, (FONT, 22)).map_err(error)?;
         let (upper, lower) = root.split_vertically(560);
-        let mut amplitude = ChartBuilder::on(&upper)
-            .margin(15)
-            .x_label_area_size(35)
-            .y_label_area_size(75)
-            .build_cartesian_2d(x_min..x_max, (bottom..top).log_scale())
-            .map_err(error)?;
-        amplitude
-            .configure_mesh()
-            .y_desc("Semi-major axis (µm, 0-peak)")
-            .x_labels(11)
-            .x_label_formatter(&|v| format!("{v:.0}"))
-            .y_label_formatter(&|v| format!("{v}"))
-            .label_style((FONT, 14))
-            .axis_desc_style((FONT, 16))
-            .light_line_style(RGBColor(235, 235, 235))
-            .draw()
-            .map_err(error)?;
+        let (mut amplitude, mut phase) =
+            bode_axes(&upper, &lower, (x_min, x_max), (bottom, top), None, BodeSize::Full)?;
         if let Some(range) = response.operating_range {
             let band = RGBColor(255, 215, 0).mix(0.18).filled();
             amplitude
@@ -283,44 +268,13 @@ pub fn bode_svg(response: &UnbalanceResponse, model: &Model, title: &str) -> Res
         }
         draw_legend(&mut amplitude, SeriesLabelPosition::UpperLeft, 13)?;
 
-        let mut phase = ChartBuilder::on(&lower)
-            .margin(15)
-            .x_label_area_size(45)
-            .y_label_area_size(75)
-            .build_cartesian_2d(x_min..x_max, 0.0..360.0)
-            .map_err(error)?;
-        phase
-            .configure_mesh()
-            .x_desc("LPR speed (rpm)")
-            .y_desc("x phase lag (°)")
-            .x_labels(11)
-            .y_labels(9)
-            .x_label_formatter(&|v| format!("{v:.0}"))
-            .y_label_formatter(&|v| format!("{v:.0}"))
-            .label_style((FONT, 14))
-            .axis_desc_style((FONT, 16))
-            .light_line_style(RGBColor(235, 235, 235))
-            .draw()
-            .map_err(error)?;
         for line in &response.lines {
             let dashed = line.rotor == crate::config::RotorId::Hpr;
             for (c, &p) in probes.iter().enumerate() {
                 let style = PALETTE[c % PALETTE.len()].stroke_width(2);
-                // Broken where the lag wraps through 0/360° (no vertical jumps drawn).
-                let mut run: Vec<(f64, f64)> = Vec::new();
-                let mut runs = Vec::new();
-                for (&s, o) in speeds.iter().zip(&line.orbits[p]) {
-                    if o.semi_major() == 0.0 {
-                        continue;
-                    }
-                    let lag = o.probe(0.0).phase_lag_rad.to_degrees();
-                    if run.last().is_some_and(|&(_, last): &(f64, f64)| (lag - last).abs() > 180.0) {
-                        runs.push(std::mem::take(&mut run));
-                    }
-                    run.push((s, lag));
-                }
-                runs.push(run);
-                for run in runs.into_iter().filter(|r| r.len() > 1) {
+                let curve: Vec<(f64, HarmonicOrbit)> =
+                    speeds.iter().copied().zip(line.orbits[p].iter().copied()).collect();
+                for run in phase_runs(&curve, 0.0) {
                     if dashed {
                         phase.draw_series(DashedLineSeries::new(run, 7, 4, style)).map_err(error)?;
                     } else {

@@ -51,6 +51,26 @@ def fmpy_run_up(stop_time, step, reduced_order_model=False):
     return {name: result[name].tolist() for name in result.dtype.names}
 
 
+def fmpy_record_run_up(stop_time, step, time_step, to_rpm, clearance, csv_path):
+    """An LPR run-up from 3000 rpm to `to_rpm` over `stop_time`, every output recorded at every
+    communication point and written by fmpy's write_csv (what scripts/fmu_run_up.py does); returns the
+    number of rows."""
+    from fmpy import simulate_fmu
+    from fmpy.util import write_csv
+
+    ramp = np.array([(0.0, 3000.0 * RPM), (stop_time, to_rpm * RPM)], dtype=[("time", float), ("lpr_speed", float)])
+    result = simulate_fmu(
+        fmu_path(),
+        stop_time=stop_time,
+        step_size=step,
+        output_interval=step,
+        input=ramp,
+        start_values={"time_step": time_step, "clearance": clearance},
+    )
+    write_csv(csv_path, result)
+    return len(result)
+
+
 def fmpy_run_up_with_derivatives(stop_time, step):
     """The run-up of fmpy_run_up through fmpy's FMU2Slave, with the ramp's value and its slope
     (fmi2SetRealInputDerivatives, which canInterpolateInputs allows) at every communication point.

@@ -1,6 +1,7 @@
 //! The `rubsim` command line: argument parsing, progress, and a thin call into the library for each
 //! command (modal.rs: campbell, modes, stability, config; response.rs: simulate; sweep.rs: sweep, study;
-//! unbalance.rs: unbalance; static_deflection.rs: static; bench.rs: bench).
+//! unbalance.rs: unbalance; static_deflection.rs: static; track.rs: track and simulate's run-up
+//! tracking; bench.rs: bench).
 
 mod bench;
 mod checks;
@@ -10,6 +11,7 @@ mod progress;
 mod response;
 mod static_deflection;
 mod sweep;
+mod track;
 mod unbalance;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
@@ -77,8 +79,19 @@ enum Command {
     ///
     /// Writes response.csv (every channel: rotor speeds and angles; x, y, θz of each disk and rub node;
     /// rub normal and friction force, torques, penetration, relative radial displacement, contact),
-    /// poincare.csv (once per LPR revolution) and response.svg.
+    /// poincare.csv (once per LPR revolution) and response.svg; through a run-up also tracking.csv
+    /// and tracking.svg (the 1×LPR and 1×HPR lines tracked against speed beside the linear unbalance
+    /// response, as `rubsim track` makes them).
     Simulate(SimulateArgs),
+    /// Run-up tracking of a recorded time history: the 1×LPR and 1×HPR amplitude and phase of every
+    /// recorded disk and rub section against speed (a rig test's tracking filter), beside the steady
+    /// unbalance response of the linear system (rub sections open) at the same speeds.
+    ///
+    /// Reads a CSV with a header: `rubsim simulate`'s response.csv, or an FMU run's (fmpy's
+    /// write_csv) with time, lpr_angle (and hpr_angle) and the disks' and rub nodes' _x and _y
+    /// outputs. Writes tracking.csv (per point, line and probe: tracked and linear orbit, their
+    /// deviation, the distance from the nearest peak in half-power bandwidths) and tracking.svg.
+    Track(TrackArgs),
     /// Speed sweep: bifurcation diagram, rub-type map, waterfall and motion class per speed.
     ///
     /// At each LPR speed the transient is integrated and discarded, then a steady window recorded.
@@ -296,7 +309,31 @@ struct SimulateArgs {
     #[arg(long)]
     node: Option<String>,
     #[command(flatten)]
+    tracking: TrackingOptions,
+    #[command(flatten)]
     budget: Budget,
+}
+
+/// The tracking filter of a run-up (simulate --run-up, track).
+#[derive(Args)]
+struct TrackingOptions {
+    /// Length of each tracking window, LPR revolutions (the 1×LPR and 1×HPR lines are fitted
+    /// together over it, so it must hold one beat between them).
+    #[arg(long, default_value_t = 10.0, allow_hyphen_values = true)]
+    track_window_revs: f64,
+    /// Spacing of the tracked points, LPR revolutions.
+    #[arg(long, default_value_t = 2.0, allow_hyphen_values = true)]
+    track_step_revs: f64,
+}
+
+#[derive(Args)]
+struct TrackArgs {
+    #[command(flatten)]
+    common: Common,
+    /// The recorded time history (CSV): response.csv of `rubsim simulate`, or an FMU run's.
+    history: PathBuf,
+    #[command(flatten)]
+    tracking: TrackingOptions,
 }
 
 #[derive(Args)]
@@ -427,6 +464,7 @@ fn main() -> ExitCode {
         Command::Unbalance(args) => unbalance::run_unbalance(&args),
         Command::Static(args) => static_deflection::run_static(&args),
         Command::Simulate(args) => response::run_simulate(&args),
+        Command::Track(args) => track::run_track(&args),
         Command::Sweep(args) => sweep::run_sweep(&args),
         Command::Study(args) => sweep::run_study(&args),
         Command::Bench(args) => bench::run_bench(&args),

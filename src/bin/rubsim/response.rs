@@ -2,8 +2,9 @@
 
 use super::output::{picture, prepare, write};
 use super::progress::Progress;
-use super::{SimulateArgs, checks, load};
+use super::{SimulateArgs, checks, load, track};
 use rubsim::analysis::response::{Recording, SpeedProfile, default_watches, simulate, watches_by_name};
+use rubsim::analysis::run_up::RecordedRun;
 use rubsim::model::Model;
 use rubsim::report::response::{poincare_table, response_svg, time_history_table};
 use rubsim::solve::newmark::{Newmark, NewmarkSettings};
@@ -55,6 +56,7 @@ pub fn run_simulate(args: &SimulateArgs) -> Result<(), Error> {
     };
     checks::at_least("--record-every", args.record_every, 1, "1 records every step")?;
     checks::non_negative("--record-from-s", args.record_from_s)?;
+    let tracking = track::settings(&args.tracking)?;
     if let Some(duration) = args.duration_s {
         checks::positive("--duration-s", duration)?;
     }
@@ -154,7 +156,7 @@ pub fn run_simulate(args: &SimulateArgs) -> Result<(), Error> {
             (None, false) => format!("{} rpm", lpr_points[0].1),
         }
     );
-    let written = [
+    let mut written = vec![
         write(out, "response.csv", &time_history_table(&history))?,
         write(out, "poincare.csv", &poincare_table(&history))?,
         write(out, "response.svg", &picture(response_svg(&history, &node, &title), "response.svg")?)?,
@@ -185,6 +187,18 @@ pub fn run_simulate(args: &SimulateArgs) -> Result<(), Error> {
             site.law.contact.clearance_m() * 1e6,
             100.0 * contact
         );
+    }
+    if args.run_up.is_some() && track::has_unbalance(&model) {
+        let run = RecordedRun::from_history(&model, &history, &recording.watches);
+        let title = format!("Run-up tracking — {}", title.split_once(" — ").map_or(title.as_str(), |t| t.1));
+        // The run itself succeeded: a run too short to track is said, not an error.
+        match track::tracked(&model, &run, &tracking) {
+            Ok(run_up) => written.extend(track::write_tracking(&model, &run_up, &tracking, out, &title)?),
+            Err(e) => checks::warn(&e.to_string()),
+        }
+        if history.rubs.iter().any(|r| r.in_contact.iter().any(|&c| c)) {
+            println!("  (the rub was in contact during the run: the linear response leaves it out)");
+        }
     }
     println!("wrote:");
     for path in written {
