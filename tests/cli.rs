@@ -321,6 +321,9 @@ fn simulate_tracks_a_run_up_and_track_reads_the_history_back() {
     assert_eq!(tracked.len(), simulated.len());
     for (a, b) in simulated.iter().zip(&tracked) {
         assert_eq!((&a["line"], &a["probe"]), (&b["line"], &b["probe"]));
+        if number(a, "linear_semi_major_m") == 0.0 {
+            continue; // a line the linear system does not carry to the probe: fit noise either way
+        }
         for column in ["lpr_speed_rpm", "semi_major_m", "linear_semi_major_m"] {
             let (x, y) = (number(a, column), number(b, column));
             assert!((x - y).abs() <= 1e-6 * x.abs().max(1e-12), "{column}: {x} against {y}");
@@ -469,11 +472,19 @@ fn study_runs_every_case_and_writes_one_summary() {
         .unwrap();
     assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
     let summary = std::fs::read_to_string(out.join("study_summary.csv")).unwrap();
-    // Two cases (run in parallel), two speeds each, up and down, in the order of the arguments.
-    let rows: Vec<&str> = summary.lines().skip(1).collect();
+    // Two cases (run in parallel), two speeds each, up and down, in the order of the arguments; the
+    // parameters as numbers, every row as long as the header.
+    let rows = csv_rows(&summary);
     assert_eq!(rows.len(), 2 * 4, "{summary}");
-    assert!(rows[..4].iter().all(|r| r.starts_with("\"μ = 0.1,")), "{summary}");
-    assert!(rows[4..].iter().all(|r| r.starts_with("\"μ = 0.2,")), "{summary}");
+    let width = summary.lines().next().unwrap().split(',').count();
+    assert!(summary.lines().all(|l| l.split(',').count() == width), "{summary}");
+    for (k, row) in rows.iter().enumerate() {
+        let (folder, friction) = if k < 4 { ("mu0.1_E1e10", 0.1) } else { ("mu0.2_E1e10", 0.2) };
+        assert_eq!(row["case"], folder);
+        assert_eq!(number(row, "friction_coefficient"), friction);
+        assert_eq!(number(row, "coating_modulus_pa"), 1e10);
+        assert!([5000.0, 5600.0].contains(&number(row, "lpr_speed_rpm")), "{row:?}");
+    }
     for case in ["mu0.1_E1e10", "mu0.2_E1e10"] {
         assert!(out.join(case).join("rub_map.svg").exists(), "{case}");
     }
@@ -517,7 +528,8 @@ fn damped_modes_list_vibration_modes_and_the_overdamped_roots_apart() {
         assert!(number(row, "frequency_hz") > 10.0 && number(row, "damping_ratio") < 0.995, "{row:?}");
         let zeta = number(row, "damping_ratio");
         let delta = 2.0 * std::f64::consts::PI * zeta / (1.0 - zeta * zeta).sqrt();
-        assert!((number(row, "log_decrement") - delta).abs() <= 1e-9 * delta.max(1.0), "{row:?}");
+        // Both columns to 7 significant digits.
+        assert!((number(row, "log_decrement") - delta).abs() <= 2e-6 * delta, "{row:?}");
     }
     assert!((number(&rows[0], "frequency_hz") / 76.1 - 1.0).abs() < 2e-3, "{:?}", rows[0]);
     let bending = rows.iter().find(|r| r["kind"] == "lateral").unwrap();

@@ -431,7 +431,8 @@ def read_csv(path: Path) -> list[dict]:
 
 
 def rubsim_modes(rows: list[dict], case: str, lpr_rpm: float) -> list[dict]:
-    return [r for r in rows if r["case"] == case and abs(float(r["lpr_speed_rpm"]) - lpr_rpm) < 1e-6]
+    # The CSV gives speeds to 1e-3 rpm.
+    return [r for r in rows if r["case"] == case and abs(float(r["lpr_speed_rpm"]) - lpr_rpm) <= 5e-4 + 1e-12 * lpr_rpm]
 
 
 def rubsim_sorted(rows: list[dict], kind: str, whirl_key: str | None = None, whirl: str | None = None):

@@ -9,10 +9,44 @@ use crate::config::RotorId;
 use crate::solve::modal::{ModalResult, ModeKind};
 use std::fmt::Write;
 
-/// Seven significant digits (what a plot or a comparison needs, without full decimal expansions);
-/// 0 and non-finite values as they are, −0 as 0.
-pub(crate) fn significant(value: f64) -> String {
-    if value == 0.0 || !value.is_finite() { format!("{}", value + 0.0) } else { format!("{value:.6e}") }
+/// `value` rounded to `digits` significant digits and written in the fewest that give that back, in
+/// scientific notation (3e3, 1.234568e-5: what numpy and pandas read as numbers); 0 and non-finite
+/// values as they are, −0 as 0.
+fn rounded(value: f64, digits: usize) -> String {
+    if value == 0.0 || !value.is_finite() {
+        return format!("{}", value + 0.0);
+    }
+    let rounded: f64 = format!("{value:.*e}", digits - 1).parse().expect("a formatted number reads back");
+    format!("{rounded:e}")
+}
+
+/// Seven significant digits: what a plot or a comparison needs of a measured quantity, without full
+/// decimal expansions.
+///
+/// ```
+/// # use rubsim::report::csv::significant;
+/// assert_eq!(significant(0.1 + 0.2), "3e-1");
+/// assert_eq!(significant(1.23456789e-5), "1.234568e-5");
+/// assert_eq!(significant(-0.0), "0");
+/// ```
+pub fn significant(value: f64) -> String {
+    rounded(value, 7)
+}
+
+/// Twelve significant digits, for the columns others are read against: time (1e-11 s at 10 s) and
+/// rotor angles (1e-8 rad after 3000 revolutions).
+pub fn precise(value: f64) -> String {
+    rounded(value, 12)
+}
+
+/// A speed in rpm to 1e-3 rpm, in fixed notation (−0 as 0: the HPR's speed at rest).
+pub fn rpm(value: f64) -> String {
+    format!("{:.3}", value + 0.0)
+}
+
+/// An angle in radians as degrees to 1e-3°.
+pub fn degrees(rad: f64) -> String {
+    format!("{:.3}", rad.to_degrees() + 0.0)
 }
 
 /// Campbell table of every case: one row per (case, speed, branch).
@@ -23,18 +57,18 @@ pub fn campbell_table(cases: &[CampbellCase], speed_ratio: f64) -> String {
     );
     for case in cases {
         let diagram = &case.diagram;
-        for (i, rpm) in diagram.speeds_rpm.iter().enumerate() {
+        for (i, speed) in diagram.speeds_rpm.iter().enumerate() {
             for (b, branch) in diagram.branches.iter().enumerate() {
                 let p = &branch.points[i];
                 let _ = writeln!(
                     out,
                     "{},{},{},{},{},{},{}",
                     case.key,
-                    rpm,
-                    speed_ratio * rpm,
+                    self::rpm(*speed),
+                    self::rpm(speed_ratio * speed),
                     b + 1,
                     branch.label(),
-                    p.frequency_hz,
+                    significant(p.frequency_hz),
                     point_columns(p)
                 );
             }
@@ -47,11 +81,11 @@ pub fn campbell_table(cases: &[CampbellCase], speed_ratio: f64) -> String {
 fn point_columns(p: &BranchPoint) -> String {
     format!(
         "{},{},{},{},{},{},{}",
-        p.damping_ratio,
-        p.log_decrement,
+        significant(p.damping_ratio),
+        significant(p.log_decrement),
         p.kind.name(),
         p.dominant_rotor,
-        p.lpr_energy_fraction,
+        significant(p.lpr_energy_fraction),
         p.whirl[0].short(),
         p.whirl[1].short()
     )
@@ -70,10 +104,10 @@ pub fn onset_table(cases: &[(CampbellCase, Option<Onset>)], speed_ratio: f64) ->
                 out,
                 "{},{},{},{},{},{}",
                 case.key,
-                onset.lpr_speed_rpm,
-                speed_ratio * onset.lpr_speed_rpm,
+                rpm(onset.lpr_speed_rpm),
+                rpm(speed_ratio * onset.lpr_speed_rpm),
                 onset.at_first_speed,
-                onset.mode.frequency_hz,
+                significant(onset.mode.frequency_hz),
                 point_columns(&onset.mode)
             );
         }
@@ -95,9 +129,9 @@ pub fn crossings_table(cases: &[CampbellCase]) -> String {
                 case.key,
                 c.excitation,
                 c.is_critical(),
-                c.lpr_speed_rpm,
-                c.exciting_rotor_speed_rpm,
-                c.frequency_hz,
+                rpm(c.lpr_speed_rpm),
+                rpm(c.exciting_rotor_speed_rpm),
+                significant(c.frequency_hz),
                 c.whirl().short(),
                 point_columns(&c.mode)
             );
@@ -119,24 +153,24 @@ pub fn mode_shapes_table(shapes: &[ModeShape]) -> String {
                 out,
                 "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
                 shape.number,
-                shape.frequency_hz,
-                shape.damping_ratio,
-                shape.log_decrement,
+                significant(shape.frequency_hz),
+                significant(shape.damping_ratio),
+                significant(shape.log_decrement),
                 shape.kind.name(),
                 shape.dominant_rotor,
                 whirl,
                 n.label,
                 n.rotor,
-                n.z_m,
-                n.x.re,
-                n.x.im,
-                n.y.re,
-                n.y.im,
-                n.theta_z.re,
-                n.theta_z.im,
-                n.orbit_major,
-                n.orbit_minor,
-                n.deflection
+                significant(n.z_m),
+                significant(n.x.re),
+                significant(n.x.im),
+                significant(n.y.re),
+                significant(n.y.im),
+                significant(n.theta_z.re),
+                significant(n.theta_z.im),
+                significant(n.orbit_major),
+                significant(n.orbit_minor),
+                significant(n.deflection)
             );
         }
     }
@@ -149,7 +183,14 @@ pub fn mode_shapes_table(shapes: &[ModeShape]) -> String {
 pub fn overdamped_roots_table(result: &ModalResult) -> String {
     let mut out = String::from("root,decay_rate_1_s,time_constant_s,turning_rate_rad_s\n");
     for (i, s) in result.overdamped_roots.iter().enumerate() {
-        let _ = writeln!(out, "{},{},{},{}", i + 1, -s.re, -1.0 / s.re, s.im);
+        let _ = writeln!(
+            out,
+            "{},{},{},{}",
+            i + 1,
+            significant(-s.re),
+            significant(-1.0 / s.re),
+            significant(s.im)
+        );
     }
     out
 }
@@ -161,9 +202,17 @@ pub fn overdamped_campbell_table(cases: &[CampbellCase]) -> String {
         String::from("case,lpr_speed_rpm,overdamped_roots,slowest_decay_rate_1_s,fastest_decay_rate_1_s\n");
     for case in cases {
         let diagram = &case.diagram;
-        for (rpm, rates) in diagram.speeds_rpm.iter().zip(&diagram.overdamped_decay_rates_1_s) {
+        for (speed, rates) in diagram.speeds_rpm.iter().zip(&diagram.overdamped_decay_rates_1_s) {
             let (slowest, fastest) = decay_range(rates.iter().copied());
-            let _ = writeln!(out, "{},{rpm},{},{slowest},{fastest}", case.key, rates.len());
+            let _ = writeln!(
+                out,
+                "{},{},{},{},{}",
+                case.key,
+                rpm(*speed),
+                rates.len(),
+                significant(slowest),
+                significant(fastest)
+            );
         }
     }
     out

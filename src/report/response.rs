@@ -1,5 +1,6 @@
 //! Tables and the picture of a time history: waveform, orbit, spectrum, Poincaré maps, rub force.
 
+use super::csv::{precise, rpm, significant};
 use super::plot::{FONT, HPR_COLOR, LPR_COLOR, error, range_of};
 use crate::analysis::response::TimeHistory;
 use crate::analysis::spectrum::amplitude_spectrum;
@@ -7,13 +8,30 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::fmt::Write;
 
+/// How a channel of [`TimeHistory::channels`] is written, by its name: time and the rotor angles to 12
+/// significant digits (they grow over the run, and a tracking filter reads the motion against them),
+/// speeds in rpm to 1e-3, the contact flag as 0 or 1, the rest to 7 significant digits.
+fn channel_format(name: &str) -> fn(f64) -> String {
+    if name == "time_s" || name.ends_with("_angle_rad") {
+        precise
+    } else if name.ends_with("_speed_rpm") {
+        rpm
+    } else if name.ends_with("_contact") {
+        |flag| format!("{flag}")
+    } else {
+        significant
+    }
+}
+
 /// Every recorded channel, one row per recorded step.
 pub fn time_history_table(history: &TimeHistory) -> String {
     let channels = history.channels();
+    let formats: Vec<fn(f64) -> String> = channels.iter().map(|(name, _)| channel_format(name)).collect();
     let mut out = channels.iter().map(|(name, _)| name.as_str()).collect::<Vec<_>>().join(",");
     out.push('\n');
     for row in 0..history.time_s.len() {
-        let line: Vec<String> = channels.iter().map(|(_, values)| values[row].to_string()).collect();
+        let line: Vec<String> =
+            channels.iter().zip(&formats).map(|((_, values), format)| format(values[row])).collect();
         out.push_str(&line.join(","));
         out.push('\n');
     }
@@ -30,10 +48,10 @@ pub fn poincare_table(history: &TimeHistory) -> String {
     }
     out.push('\n');
     for (k, sample) in history.poincare.iter().enumerate() {
-        let _ = write!(out, "{},{}", k + 1, sample.time_s);
+        let _ = write!(out, "{},{}", k + 1, precise(sample.time_s));
         for values in &sample.nodes {
             for v in values {
-                let _ = write!(out, ",{v}");
+                let _ = write!(out, ",{}", significant(*v));
             }
         }
         out.push('\n');

@@ -1,8 +1,8 @@
 //! Run-up tracking's table and picture: the tracked 1× lines beside the linear unbalance response.
 
-use super::csv::significant as g;
+use super::csv::{rpm, significant as g};
 use super::plot::{BodeSize, FONT, PALETTE, bode_axes, draw_legend, error, phase_runs};
-use super::unbalance::{orbit_columns, rpm};
+use super::unbalance::orbit_columns;
 use crate::analysis::harmonic_orbit::HarmonicOrbit;
 use crate::analysis::run_up::RunUp;
 use plotters::prelude::*;

@@ -1,5 +1,6 @@
 //! Tables and pictures of a speed sweep: the bifurcation diagram, the rub-type map and the waterfall.
 
+use super::csv::{rpm, significant};
 use super::plot::{FONT, HPR_COLOR, LPR_COLOR, PALETTE, draw_legend, error, range_of};
 use crate::analysis::motion::Motion;
 use crate::analysis::sweep::{Direction, RubType, SweepPoint, SweepResult};
@@ -27,11 +28,11 @@ pub fn summary_table(result: &SweepResult) -> String {
         let _ = write!(
             out,
             "{},{},{},{},{},{}",
-            p.lpr_speed_rpm,
+            rpm(p.lpr_speed_rpm),
             p.direction,
             p.motion.motion,
             p.motion.distinct_points,
-            p.motion.zero_one_k,
+            significant(p.motion.zero_one_k),
             p.poincare.len()
         );
         assert_eq!(p.sections.len(), result.sections.len(), "one entry per rub section");
@@ -39,28 +40,59 @@ pub fn summary_table(result: &SweepResult) -> String {
             let _ = write!(
                 out,
                 ",{},{},{},{},{},{},{},{},{},{}",
-                point.r_min_m,
-                point.r_max_m,
-                section.clearance_m,
+                significant(point.r_min_m),
+                significant(point.r_max_m),
+                significant(section.clearance_m),
                 point.rub.name(),
                 point.rub.code(),
-                point.contact_fraction,
-                point.max_normal_force_n,
+                significant(point.contact_fraction),
+                significant(point.max_normal_force_n),
                 point.motion.motion,
                 point.motion.distinct_points,
-                point.motion.zero_one_k
+                significant(point.motion.zero_one_k)
             );
         }
         let peaks = p.spectrum.peaks(0.01);
         for k in 0..3 {
             match peaks.get(k) {
                 Some((f, a)) => {
-                    let _ = write!(out, ",{f},{a}");
+                    let _ = write!(out, ",{},{}", significant(*f), significant(*a));
                 }
                 None => out.push_str(",,"),
             }
         }
-        let _ = writeln!(out, ",{}", p.mean_iterations);
+        let _ = writeln!(out, ",{}", significant(p.mean_iterations));
+    }
+    out
+}
+
+/// One case of a friction and coating study.
+#[derive(Debug, Clone, Copy)]
+pub struct StudyCase<'a> {
+    /// The case's folder (its sweep's tables and pictures).
+    pub folder: &'a str,
+    pub friction_coefficient: f64,
+    pub coating_modulus_pa: f64,
+    pub result: &'a SweepResult,
+}
+
+/// Every case's [`summary_table`] in one table, each row led by its case's folder and parameters as
+/// numbers. The cases' sweeps must have the same rub sections (one header).
+pub fn study_summary_table(cases: &[StudyCase<'_>]) -> String {
+    let mut out = String::from("case,friction_coefficient,coating_modulus_pa,");
+    let Some(first) = cases.first() else { return out };
+    out.push_str(summary_table(first.result).lines().next().unwrap_or_default());
+    out.push('\n');
+    for case in cases {
+        let leading = format!(
+            "{},{},{}",
+            case.folder,
+            significant(case.friction_coefficient),
+            significant(case.coating_modulus_pa)
+        );
+        for line in summary_table(case.result).lines().skip(1) {
+            let _ = writeln!(out, "{leading},{line}");
+        }
     }
     out
 }
@@ -74,16 +106,11 @@ pub fn poincare_table(result: &SweepResult) -> String {
         for (k, s) in p.poincare.iter().enumerate() {
             let _ = writeln!(
                 out,
-                "{},{},{},{},{},{},{},{},{}",
-                p.lpr_speed_rpm,
+                "{},{},{},{}",
+                rpm(p.lpr_speed_rpm),
                 p.direction,
                 k + 1,
-                s[0],
-                s[1],
-                s[2],
-                s[3],
-                s[4],
-                s[5]
+                s.iter().map(|v| significant(*v)).collect::<Vec<_>>().join(",")
             );
         }
     }
@@ -99,7 +126,15 @@ pub fn waterfall_table(result: &SweepResult, max_order: f64) -> String {
             if *f > max_order * f_l {
                 break;
             }
-            let _ = writeln!(out, "{},{},{f},{},{a}", p.lpr_speed_rpm, p.direction, f / f_l);
+            let _ = writeln!(
+                out,
+                "{},{},{},{},{}",
+                rpm(p.lpr_speed_rpm),
+                p.direction,
+                significant(*f),
+                significant(f / f_l),
+                significant(*a)
+            );
         }
     }
     out

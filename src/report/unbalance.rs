@@ -2,7 +2,7 @@
 //! (long format), the supports' forces, the lines' combined peak and the clearance it uses, the
 //! peaks with their amplification factors and margins; Bode and polar plots.
 
-use super::csv::significant as g;
+use super::csv::{degrees, rpm, significant as g};
 use super::plot::{BodeSize, FONT, PALETTE, bode_axes, draw_legend, error, phase_runs, range_of};
 use crate::analysis::api684::Side;
 use crate::analysis::harmonic_orbit::HarmonicOrbit;
@@ -11,15 +11,6 @@ use crate::model::Model;
 use plotters::prelude::*;
 use std::f64::consts::FRAC_PI_2;
 use std::fmt::Write;
-
-pub(crate) fn degrees(rad: f64) -> String {
-    format!("{:.3}", rad.to_degrees() + 0.0)
-}
-
-/// Adding +0 turns −0 into 0 (the HPR's speed at rest).
-pub(crate) fn rpm(value: f64) -> String {
-    format!("{:.3}", value + 0.0)
-}
 
 /// A phase lag, left empty where the amplitude is zero (no phase).
 fn lag(amplitude: f64, lag_rad: f64) -> String {

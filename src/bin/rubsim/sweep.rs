@@ -8,10 +8,10 @@ use rubsim::analysis::sweep::{SweepResult, SweepSettings, SweepStart, sweep};
 use rubsim::config::{NormalLaw, RotorConfig};
 use rubsim::model::Model;
 use rubsim::report::sweep::{
-    bifurcation_svg, poincare_table, rub_map_svg, study_svg, summary_table, waterfall_svg, waterfall_table,
+    StudyCase, bifurcation_svg, poincare_table, rub_map_svg, study_summary_table, study_svg, summary_table,
+    waterfall_svg, waterfall_table,
 };
 use rubsim::solve::newmark::NewmarkSettings;
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -75,12 +75,19 @@ fn run_one(rotor: &RotorConfig, settings: &SweepSettings, label: &str) -> Result
     Ok(result)
 }
 
+/// One case of a study: its folder, its title, its friction coefficient and coating modulus, Pa, and
+/// the rotor file with them.
+struct StudyRotor {
+    folder: String,
+    title: String,
+    friction: f64,
+    modulus: f64,
+    rotor: RotorConfig,
+}
+
 /// Runs the sweeps of a study with one progress line. A continuation sweep is one sequential run, so
 /// the cases share the cores (one worker a case); sweeps from rest are parallel inside and run in turn.
-fn run_cases(
-    cases: &[(String, String, RotorConfig)],
-    settings: &SweepSettings,
-) -> Result<Vec<SweepResult>, Error> {
+fn run_cases(cases: &[StudyRotor], settings: &SweepSettings) -> Result<Vec<SweepResult>, Error> {
     let total = speeds_of(settings) * cases.len();
     let progress = Progress::new("study", total, "speeds");
     let done = AtomicUsize::new(0);
@@ -101,8 +108,8 @@ fn run_cases(
                     scope.spawn(|| {
                         loop {
                             let i = next.fetch_add(1, Ordering::Relaxed);
-                            let Some((_, _, rotor)) = cases.get(i) else { break };
-                            *slots[i].lock().expect("study slot") = Some(run(rotor));
+                            let Some(case) = cases.get(i) else { break };
+                            *slots[i].lock().expect("study slot") = Some(run(&case.rotor));
                         }
                     });
                 }
@@ -112,7 +119,7 @@ fn run_cases(
                 .map(|slot| slot.into_inner().expect("study slot").expect("every case ran"))
                 .collect()
         } else {
-            cases.iter().map(|(_, _, rotor)| run(rotor)).collect()
+            cases.iter().map(|case| run(&case.rotor)).collect()
         };
     progress.finish();
     results.into_iter().collect()
@@ -225,7 +232,7 @@ pub fn run_study(args: &StudyArgs) -> Result<(), Error> {
     checks::distinct("--coating-modulus-pa", &args.coating_modulus_pa)?;
     let settings = settings(&args.sweep, args.friction.len() * args.coating_modulus_pa.len())?;
     let base = load(&args.common)?;
-    let mut cases: Vec<(String, String, RotorConfig)> = Vec::new();
+    let mut cases: Vec<StudyRotor> = Vec::new();
     // μ on every rub section, the coating modulus on every section of Liu's law (the others have none).
     let liu: Vec<usize> = (0..base.rub.len()).filter(|&i| base.rub[i].normal_law == NormalLaw::Liu).collect();
     if liu.is_empty() {
@@ -241,26 +248,35 @@ pub fn run_study(args: &StudyArgs) -> Result<(), Error> {
             overrides.extend(liu.iter().map(|i| format!("rub[{i}].coating_youngs_modulus_pa={modulus:e}")));
             let rotor = base.with_overrides(&overrides.iter().map(String::as_str).collect::<Vec<_>>())?;
             let name = format!("mu{friction}_E{modulus:e}");
-            cases.push((name, format!("μ = {friction}, coating E = {modulus:.3e} Pa"), rotor));
+            let title = format!("μ = {friction}, coating E = {modulus:.3e} Pa");
+            cases.push(StudyRotor { folder: name, title, friction, modulus, rotor });
         }
     }
     prepare(&args.common.out)?;
     let swept = run_cases(&cases, &settings)?;
     let mut written = Vec::new();
     let mut results: Vec<(String, SweepResult)> = Vec::new();
-    for ((name, title, _), result) in cases.iter().zip(swept) {
-        written.extend(write_sweep(&args.common.out.join(name), &result, args.sweep.max_order, title)?);
-        results.push((title.clone(), result));
+    assert_eq!(cases.len(), swept.len(), "one sweep per case");
+    for (case, result) in cases.iter().zip(swept) {
+        written.extend(write_sweep(
+            &args.common.out.join(&case.folder),
+            &result,
+            args.sweep.max_order,
+            &case.title,
+        )?);
+        results.push((case.title.clone(), result));
     }
-    let mut summary = String::from("case,");
-    let first_header = summary_table(&results[0].1);
-    summary.push_str(first_header.lines().next().unwrap_or_default());
-    summary.push('\n');
-    for (title, result) in &results {
-        for line in summary_table(result).lines().skip(1) {
-            let _ = writeln!(summary, "\"{title}\",{line}");
-        }
-    }
+    let rows: Vec<StudyCase<'_>> = cases
+        .iter()
+        .zip(&results)
+        .map(|(case, (_, result))| StudyCase {
+            folder: &case.folder,
+            friction_coefficient: case.friction,
+            coating_modulus_pa: case.modulus,
+            result,
+        })
+        .collect();
+    let summary = study_summary_table(&rows);
     written.push(write(&args.common.out, "study_summary.csv", &summary)?);
     written.push(write(
         &args.common.out,
