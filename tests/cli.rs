@@ -492,6 +492,29 @@ fn study_runs_every_case_and_writes_one_summary() {
     let _ = std::fs::remove_dir_all(&out);
 }
 
+/// A study split for a cluster: its cases listed, a case out of range and a gather without results
+/// refused, naming what is missing (scripts/study_dask.py runs the split on dask.distributed workers,
+/// tests/cluster).
+#[test]
+fn a_study_lists_its_cases_and_refuses_what_it_cannot_run_or_gather() {
+    let listed = rubsim()
+        .args(["study", "--friction", "0.1,0.2", "--coating-modulus-pa", "1e10,5e10", "--list-cases"])
+        .output()
+        .unwrap();
+    assert!(listed.status.success());
+    let stdout = String::from_utf8_lossy(&listed.stdout);
+    assert_eq!(
+        stdout.lines().collect::<Vec<_>>(),
+        ["0 mu0.1_E1e10", "1 mu0.1_E5e10", "2 mu0.2_E1e10", "3 mu0.2_E5e10"]
+    );
+    assert!(refused(&["study", "--case", "4"]).contains("--case 4: the study has 4 cases"));
+    let empty = scratch_dir("gather");
+    std::fs::create_dir_all(&empty).unwrap();
+    let message = refused_into(&empty, &["study", "--gather"]);
+    assert!(message.contains("sweep_result.postcard") && message.contains("--case"), "{message}");
+    let _ = std::fs::remove_dir_all(&empty);
+}
+
 /// Runs `rubsim args --out out`, fails the test with both outputs unless it succeeds; returns
 /// (stdout, stderr).
 fn succeed_into(out: &Path, args: &[&str]) -> (String, String) {

@@ -25,7 +25,7 @@
 use std::f64::consts::PI;
 use std::fmt;
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Motion {
     /// Repeats every `period` samples (LPR revolutions).
     Periodic {
@@ -49,7 +49,7 @@ impl fmt::Display for Motion {
 }
 
 /// The verdict and the evidence behind it.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct MotionClass {
     pub motion: Motion,
     /// Number of distinct Poincaré points (clusters within the tolerance).

@@ -16,7 +16,7 @@ use rustfft::{FftPlanner, num_complex::Complex};
 use std::f64::consts::PI;
 
 /// Single-sided amplitude spectrum.
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Spectrum {
     pub frequency_hz: Vec<f64>,
     pub amplitude: Vec<f64>,

@@ -26,7 +26,7 @@ pub enum SweepStart {
 }
 
 /// Direction of a continuation (a sweep from rest is reported as `Up`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Direction {
     Up,
     Down,
@@ -42,7 +42,7 @@ impl fmt::Display for Direction {
 }
 
 /// The rub type of a steady window (docs/physics.md section 9, the paper's Fig. 8).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum RubType {
     /// r_max < ΔR.
     None,
@@ -129,7 +129,7 @@ impl SweepSettings {
 }
 
 /// One rub section over the steady window at one speed.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RubSectionPoint {
     /// Relative radial displacement at the rub section over the window, m.
     pub r_min_m: f64,
@@ -145,7 +145,7 @@ pub struct RubSectionPoint {
 }
 
 /// The steady window at one speed.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SweepPoint {
     pub lpr_speed_rpm: f64,
     pub direction: Direction,
@@ -161,20 +161,32 @@ pub struct SweepPoint {
 }
 
 /// A rub section of a sweep: its name and clearance, m.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SweepSection {
     pub name: String,
     pub clearance_m: f64,
 }
 
 /// A whole sweep.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SweepResult {
     /// The rub sections, in the order of each point's `sections`.
     pub sections: Vec<SweepSection>,
     pub observed_disk: String,
     /// Ascending in speed within each direction; up first.
     pub points: Vec<SweepPoint>,
+}
+
+impl SweepResult {
+    /// The result as bytes (serde, postcard): what `rubsim study --case` leaves for `--gather`.
+    pub fn to_bytes(&self) -> Vec<u8> {
+        postcard::to_stdvec(self).expect("a sweep result serializes")
+    }
+
+    /// A result from [`SweepResult::to_bytes`].
+    pub fn from_bytes(bytes: &[u8]) -> Result<SweepResult, String> {
+        postcard::from_bytes(bytes).map_err(|e| format!("not a sweep result of this rubsim ({e})"))
+    }
 }
 
 /// Why a sweep could not run.

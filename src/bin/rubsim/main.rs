@@ -100,6 +100,9 @@ enum Command {
     Sweep(SweepArgs),
     /// Parameter study: the same sweep for every combination of friction coefficients and coating
     /// moduli, each in its own folder, plus study_summary.csv and study_rub_map.svg side by side.
+    ///
+    /// --list-cases, --case K and --gather split a study into independent runs, one a case, for a
+    /// cluster (scripts/study_dask.py runs them on dask.distributed workers).
     Study(StudyArgs),
     /// Benchmark: µs per time step, simulated seconds per wall second, and a speed sweep's wall time.
     Bench(BenchArgs),
@@ -409,6 +412,18 @@ struct StudyArgs {
     /// Coating elastic moduli, Pa, comma separated, each once.
     #[arg(long, value_delimiter = ',', default_value = "1e10,5e10", allow_hyphen_values = true)]
     coating_modulus_pa: Vec<f64>,
+    /// Print the cases, one a line (its number from 0 and its folder), and run nothing: what a
+    /// cluster's tasks are given (scripts/study_dask.py).
+    #[arg(long, conflicts_with_all = ["case", "gather"])]
+    list_cases: bool,
+    /// Run case K alone (from 0, as --list-cases numbers them) into its folder of --out, with the
+    /// result --gather reads (sweep_result.postcard).
+    #[arg(long, value_name = "K", conflicts_with = "gather", allow_negative_numbers = true)]
+    case: Option<usize>,
+    /// Run nothing: read every case's result from its folder of --out, as --case leaves it, and write
+    /// study_summary.csv and study_rub_map.svg.
+    #[arg(long)]
+    gather: bool,
 }
 
 #[derive(Args)]

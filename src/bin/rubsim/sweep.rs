@@ -230,7 +230,8 @@ pub fn run_sweep(args: &SweepArgs) -> Result<(), Error> {
 pub fn run_study(args: &StudyArgs) -> Result<(), Error> {
     checks::distinct("--friction", &args.friction)?;
     checks::distinct("--coating-modulus-pa", &args.coating_modulus_pa)?;
-    let settings = settings(&args.sweep, args.friction.len() * args.coating_modulus_pa.len())?;
+    let cases_run = if args.case.is_some() { 1 } else { args.friction.len() * args.coating_modulus_pa.len() };
+    let settings = settings(&args.sweep, cases_run)?;
     let base = load(&args.common)?;
     let mut cases: Vec<StudyRotor> = Vec::new();
     // μ on every rub section, the coating modulus on every section of Liu's law (the others have none).
@@ -252,20 +253,43 @@ pub fn run_study(args: &StudyArgs) -> Result<(), Error> {
             cases.push(StudyRotor { folder: name, title, friction, modulus, rotor });
         }
     }
-    prepare(&args.common.out)?;
-    let swept = run_cases(&cases, &settings)?;
-    let mut written = Vec::new();
-    let mut results: Vec<(String, SweepResult)> = Vec::new();
-    assert_eq!(cases.len(), swept.len(), "one sweep per case");
-    for (case, result) in cases.iter().zip(swept) {
-        written.extend(write_sweep(
-            &args.common.out.join(&case.folder),
-            &result,
-            args.sweep.max_order,
-            &case.title,
-        )?);
-        results.push((case.title.clone(), result));
+    let out = &args.common.out;
+    if args.list_cases {
+        for (k, case) in cases.iter().enumerate() {
+            println!("{k} {}", case.folder);
+        }
+        return Ok(());
     }
+    let mut written = Vec::new();
+    if let Some(k) = args.case {
+        if k >= cases.len() {
+            return Err(Error::Usage(format!(
+                "--case {k}: the study has {} cases, numbered from 0 (--list-cases lists them)",
+                cases.len()
+            )));
+        }
+        prepare(out)?;
+        let case = &cases[k];
+        let result = run_cases(std::slice::from_ref(case), &settings)?.remove(0);
+        written.extend(write_case(out, case, &result, args.sweep.max_order)?);
+        println!("\n{}", case.title);
+        print_points(&result);
+        print_written(&written);
+        return Ok(());
+    }
+    let results: Vec<SweepResult> = if args.gather {
+        cases.iter().map(|case| read_case(out, case)).collect::<Result<_, _>>()?
+    } else {
+        prepare(out)?;
+        let swept = run_cases(&cases, &settings)?;
+        assert_eq!(cases.len(), swept.len(), "one sweep per case");
+        for (case, result) in cases.iter().zip(&swept) {
+            written.extend(write_case(out, case, result, args.sweep.max_order)?);
+        }
+        swept
+    };
+    let results: Vec<(String, SweepResult)> =
+        cases.iter().map(|case| case.title.clone()).zip(results).collect();
     let rows: Vec<StudyCase<'_>> = cases
         .iter()
         .zip(&results)
@@ -287,9 +311,45 @@ pub fn run_study(args: &StudyArgs) -> Result<(), Error> {
         println!("\n{title}");
         print_points(result);
     }
+    print_written(&written);
+    Ok(())
+}
+
+/// The file in each case's folder that holds its sweep's result, for --gather.
+const CASE_RESULT: &str = "sweep_result.postcard";
+
+/// Writes a case's sweep into its folder of `out`, with its result for --gather.
+fn write_case(
+    out: &Path,
+    case: &StudyRotor,
+    result: &SweepResult,
+    max_order: f64,
+) -> Result<Vec<PathBuf>, Error> {
+    let dir = out.join(&case.folder);
+    let mut written = write_sweep(&dir, result, max_order, &case.title)?;
+    let path = dir.join(CASE_RESULT);
+    std::fs::write(&path, result.to_bytes())
+        .map_err(|e| Error::Output { path: path.display().to_string(), reason: e.to_string() })?;
+    written.push(path);
+    Ok(written)
+}
+
+/// A case's result as --case left it in its folder of `out`.
+fn read_case(out: &Path, case: &StudyRotor) -> Result<SweepResult, Error> {
+    let path = out.join(&case.folder).join(CASE_RESULT);
+    let bytes = std::fs::read(&path).map_err(|e| {
+        Error::Usage(format!(
+            "--gather: {} ({e}): run the study's case {} with --case first",
+            path.display(),
+            case.folder
+        ))
+    })?;
+    SweepResult::from_bytes(&bytes).map_err(|e| Error::Usage(format!("--gather: {}: {e}", path.display())))
+}
+
+fn print_written(written: &[PathBuf]) {
     println!("wrote:");
     for path in written {
         println!("  {}", path.display());
     }
-    Ok(())
 }
