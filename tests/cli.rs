@@ -328,6 +328,9 @@ fn simulate_tracks_a_run_up_and_track_reads_the_history_back() {
             let (x, y) = (number(a, column), number(b, column));
             assert!((x - y).abs() <= 1e-6 * x.abs().max(1e-12), "{column}: {x} against {y}");
         }
+        // The phase too: the angles read back from the CSV keep the tracked lines' sense.
+        let lag = (number(a, "x_phase_lag_deg") - number(b, "x_phase_lag_deg")).rem_euclid(360.0);
+        assert!(lag.min(360.0 - lag) < 1e-3, "{a:?} against {b:?}");
     }
     for dir in ["tracking.svg"].map(|f| again.join(f)) {
         assert!(std::fs::read_to_string(dir).unwrap().contains("1×HPR: tracked"));
@@ -354,7 +357,7 @@ fn track_refuses_what_it_cannot_read() {
     assert!(refused(&["track", &no_node]).contains("no node's x and y columns"));
     let text = file("text.csv", "time,lpr_angle,hpr_angle,D1_x,D1_y\n0,0,0,0,0\n1e-3,0.1,-0.12,abc,0\n");
     let message = refused(&["track", &text]);
-    assert!(message.contains("line 3, column D1_x: `abc` is not a number"), "{message}");
+    assert!(message.contains("line 3, column D1_x: `abc` is not a finite number"), "{message}");
     let short = file("short.csv", "time,lpr_angle,hpr_angle,D1_x,D1_y\n0,0,0,0,0\n1e-3,0.1,-0.12,0,0\n");
     assert!(refused(&["track", &short]).contains("fewer than one tracking window"));
     assert!(refused(&["track", &short, "--track-window-revs", "0"]).contains("--track-window-revs"));

@@ -6,8 +6,7 @@
 
 use rubsim::analysis::order_tracking::TrackingSettings;
 use rubsim::analysis::response::{Recording, SpeedProfile, default_watches, simulate};
-use rubsim::analysis::run_up::{RecordedRun, compare};
-use rubsim::analysis::unbalance::ProbeSite;
+use rubsim::analysis::run_up::{RecordedNode, RecordedRun, RunUpError, compare};
 use rubsim::config::{RotorConfig, RotorId};
 use rubsim::model::Model;
 use rubsim::rpm_to_rad_s;
@@ -43,12 +42,7 @@ fn a_slow_run_up_without_rub_follows_the_linear_unbalance_response() {
     );
 
     // The disks and the rub section's relative motion.
-    let shown: Vec<usize> = (0..run_up.probes.len())
-        .filter(|&p| match run_up.probes[p].site {
-            ProbeSite::RubSection(_) => true,
-            ProbeSite::Node(node) => model.disks.iter().any(|d| d.node == node),
-        })
-        .collect();
+    let shown = run_up.shown_probes(&model);
     assert_eq!(shown.len(), model.disks.len() + 1);
     let mut compared = 0;
     for (l, rotor) in run_up.tracking.rotors.iter().enumerate() {
@@ -84,4 +78,28 @@ fn a_slow_run_up_without_rub_follows_the_linear_unbalance_response() {
     let steady = run_up.linear_line(RotorId::Lpr).unwrap().peaks[d4][0].peak;
     assert!(tracked_peak < steady.amplitude, "{tracked_peak} against {}", steady.amplitude);
     assert!(tracked_rpm > steady.speed_rpm, "{tracked_rpm} against {}", steady.speed_rpm);
+}
+
+/// The linear response is the rotor file's speed ratio's: a run whose HPR turned otherwise (an FMU run
+/// with `hpr_speed_from_ratio` off) is refused, saying both ratios.
+#[test]
+fn a_run_at_another_speed_ratio_is_refused() {
+    let model = Model::new(&RotorConfig::default_rotor()).unwrap();
+    let time: Vec<f64> = (0..20_000).map(|k| k as f64 * 5e-5).collect();
+    let lpr: Vec<f64> = time.iter().map(|t| 400.0 * t).collect();
+    let hpr: Vec<f64> = lpr.iter().map(|a| -1.5 * a).collect();
+    let zeros = vec![0.0; time.len()];
+    let watch = default_watches(&model).remove(0);
+    let run = RecordedRun {
+        time_s: time,
+        angles_rad: vec![(RotorId::Lpr, lpr), (RotorId::Hpr, hpr)],
+        nodes: vec![RecordedNode { watch, x_m: zeros.clone(), y_m: zeros }],
+    };
+    let error = compare(&model, &run, &TrackingSettings::default()).unwrap_err();
+    assert!(matches!(error, RunUpError::SpeedRatio { .. }), "{error:?}");
+    let message = error.to_string();
+    assert!(
+        message.contains("-1.500000 times the LPR") && message.contains("speed_ratio is -1.2"),
+        "{message}"
+    );
 }

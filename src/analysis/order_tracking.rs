@@ -39,7 +39,7 @@
 use super::harmonic_orbit::HarmonicOrbit;
 use crate::config::RotorId;
 use faer::c64;
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DMatrix;
 use std::f64::consts::{PI, TAU};
 use std::fmt;
 
@@ -130,6 +130,13 @@ impl fmt::Display for TrackingError {
 
 impl std::error::Error for TrackingError {}
 
+/// The most points a tracking makes.
+pub const MAX_POINTS: usize = 1_000_000;
+
+/// The smallest |R_jj| / max |R_ii| of the fit's QR factor accepted: below it the columns (offset,
+/// drift, the lines' cosines and sines) are dependent to working precision.
+const CONDITION_LIMIT: f64 = 1e-10;
+
 /// The Hann weight at fraction u ∈ [0, 1] of a window, kept above zero at the ends so every sample
 /// counts a little.
 fn hann(u: f64) -> f64 {
@@ -170,7 +177,8 @@ pub fn track(input: &TrackingInput<'_>, settings: &TrackingSettings) -> Result<T
     if input.time_s.windows(2).any(|w| w[1] < w[0]) {
         return bad("the sample times must not decrease".into());
     }
-    // The windows are laid along |Θ_L| − |Θ_L(0)|, which must not go back.
+    // The windows are laid along the LPR's revolutions from the first sample, counted in its sense of
+    // turning, which must not go back.
     let sense = if lpr_angle.last() >= lpr_angle.first() { 1.0 } else { -1.0 };
     let progress: Vec<f64> = lpr_angle.iter().map(|a| sense * (a - lpr_angle[0]) / TAU).collect();
     if progress.windows(2).any(|w| w[1] < w[0]) {
@@ -184,16 +192,28 @@ pub fn track(input: &TrackingInput<'_>, settings: &TrackingSettings) -> Result<T
 
     let lines = input.angles_rad.len();
     let unknowns = 2 + 2 * lines;
+    let windows = ((total - window) / settings.step_revolutions + 1e-9).floor() + 1.0;
+    if windows > MAX_POINTS as f64 {
+        return bad(format!(
+            "a step of {} revolutions over {total:.0} gives {windows:.0} tracked points, more than {MAX_POINTS}: \
+             lengthen the step",
+            settings.step_revolutions
+        ));
+    }
     let mut points = Vec::new();
-    let mut centre = 0.5 * window;
-    while centre + 0.5 * window <= total + 1e-9 {
+    for k in 0..windows as usize {
+        let centre = 0.5 * window + k as f64 * settings.step_revolutions;
         let start = progress.partition_point(|&p| p < centre - 0.5 * window);
         let end = progress.partition_point(|&p| p <= centre + 0.5 * window);
-        centre += settings.step_revolutions;
         if end - start < unknowns + 1 {
             continue;
         }
         let (t0, t1) = (input.time_s[start], input.time_s[end - 1]);
+        if t1 <= t0 {
+            return bad(format!(
+                "the window at {t0:.3} s holds one time only: the sample times must advance"
+            ));
+        }
         let t_c = 0.5 * (t0 + t1);
         let half = 0.5 * (t1 - t0);
         let speeds: Vec<f64> =
@@ -221,34 +241,39 @@ pub fn track(input: &TrackingInput<'_>, settings: &TrackingSettings) -> Result<T
                 return Err(TrackingError::Inseparable { time_s: t_c, beat_revolutions: beat });
             }
         }
-        // Normal equations of the weighted fit, one right-hand side per channel coordinate.
-        let mut normal = DMatrix::<f64>::zeros(unknowns, unknowns);
-        let mut rhs = DMatrix::<f64>::zeros(unknowns, 2 * input.channels.len());
-        let mut basis = DVector::<f64>::zeros(unknowns);
-        for k in start..end {
+        // The weighted least-squares problem √w A c ≈ √w s, one right-hand side per channel coordinate,
+        // solved by QR (the normal equations would square its condition number).
+        let rows = end - start;
+        let mut design = DMatrix::<f64>::zeros(rows, unknowns);
+        let mut values = DMatrix::<f64>::zeros(rows, 2 * input.channels.len());
+        for (row, k) in (start..end).enumerate() {
             let tau = (input.time_s[k] - t_c) / half;
-            let weight = hann(0.5 * (tau + 1.0));
-            basis[0] = 1.0;
-            basis[1] = tau;
+            let root_weight = hann(0.5 * (tau + 1.0)).sqrt();
+            design[(row, 0)] = root_weight;
+            design[(row, 1)] = root_weight * tau;
             for (r, (_, angle)) in input.angles_rad.iter().enumerate() {
                 let (sin, cos) = angle[k].sin_cos();
-                basis[2 + 2 * r] = cos;
-                basis[3 + 2 * r] = sin;
+                design[(row, 2 + 2 * r)] = root_weight * cos;
+                design[(row, 3 + 2 * r)] = root_weight * sin;
             }
-            normal.ger(weight, &basis, &basis, 1.0);
             for (c, (_, x, y)) in input.channels.iter().enumerate() {
-                for (j, value) in [x[k], y[k]].into_iter().enumerate() {
-                    let mut column = rhs.column_mut(2 * c + j);
-                    column.axpy(weight * value, &basis, 1.0);
-                }
+                values[(row, 2 * c)] = root_weight * x[k];
+                values[(row, 2 * c + 1)] = root_weight * y[k];
             }
         }
-        let Some(cholesky) = normal.cholesky() else {
+        let qr = design.qr();
+        let r = qr.r();
+        let diagonal: Vec<f64> = r.diagonal().iter().map(|d| d.abs()).collect();
+        let largest = diagonal.iter().copied().fold(0.0, f64::max);
+        if diagonal.iter().any(|&d| d <= CONDITION_LIMIT * largest) {
             return bad(format!(
-                "the tracking fit at {t_c:.3} s is singular (too few samples a revolution?)"
+                "the tracking fit at {t_c:.3} s is singular to working precision: the lines and the offset \
+                 cannot be told apart over the window (lengthen it)"
             ));
+        }
+        let Some(solution) = r.solve_upper_triangular(&(qr.q().transpose() * values)) else {
+            return bad(format!("the tracking fit at {t_c:.3} s is singular"));
         };
-        let solution = cholesky.solve(&rhs);
         let amplitude =
             |r: usize, column: usize| c64::new(solution[(2 + 2 * r, column)], -solution[(3 + 2 * r, column)]);
         let orbits = (0..lines)
@@ -333,6 +358,9 @@ mod tests {
         // Speeds equal in size do not beat apart.
         let same = track(&input(vec![(RotorId::Lpr, &lpr), (RotorId::Hpr, &reversed)]), &settings);
         assert!(matches!(same, Err(TrackingError::Inseparable { .. })), "{same:?}");
+        let tiny = TrackingSettings { step_revolutions: 1e-20, ..settings };
+        let tiny = track(&input(vec![(RotorId::Lpr, &lpr)]), &tiny);
+        assert!(matches!(&tiny, Err(TrackingError::Input(m)) if m.contains("lengthen the step")), "{tiny:?}");
         let hpr_first = track(&input(vec![(RotorId::Hpr, &lpr)]), &settings);
         assert!(matches!(hpr_first, Err(TrackingError::Input(_))), "{hpr_first:?}");
         let at_rest = vec![0.5; time.len()];

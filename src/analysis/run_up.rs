@@ -56,18 +56,30 @@ pub struct RunUp {
     /// relative motion).
     pub probes: Vec<Probe>,
     pub tracking: Tracking,
-    /// The unbalance response with the rub sections open over the tracked speeds (and the speeds it
-    /// adds across each resonance).
+    /// The unbalance response with the rub sections open over the tracked speeds, 20 more beyond each
+    /// end (a fifth of the range) and the speeds it adds across each resonance.
     pub linear: UnbalanceResponse,
     /// For each tracked point, its speed's index in `linear.speeds_rpm`.
     pub linear_index: Vec<usize>,
 }
+
+/// The recorded HPR/LPR speed ratio may part from the rotor file's by this fraction of it.
+pub const SPEED_RATIO_TOLERANCE: f64 = 1e-3;
+
+/// Speeds the linear response adds beyond each end of the tracked range, to find the peaks there.
+const EXTENSION_SPEEDS: usize = 20;
 
 /// Why a run could not be compared.
 #[derive(Debug, Clone, PartialEq)]
 pub enum RunUpError {
     Tracking(TrackingError),
     Harmonic(HarmonicError),
+    /// The run's HPR did not turn at the rotor file's speed ratio.
+    SpeedRatio {
+        time_s: f64,
+        recorded: f64,
+        model: f64,
+    },
 }
 
 impl fmt::Display for RunUpError {
@@ -75,6 +87,11 @@ impl fmt::Display for RunUpError {
         match self {
             RunUpError::Tracking(e) => write!(f, "run-up tracking: {e}"),
             RunUpError::Harmonic(e) => write!(f, "the linear response at the tracked speeds: {e}"),
+            RunUpError::SpeedRatio { time_s, recorded, model } => write!(
+                f,
+                "at {time_s:.3} s the HPR turns at {recorded:.6} times the LPR, but the rotor file's speed_ratio \
+                 is {model}: the linear response is for that ratio (give the run's with --set speed_ratio=...)"
+            ),
         }
     }
 }
@@ -122,10 +139,16 @@ pub fn compare(model: &Model, run: &RecordedRun, settings: &TrackingSettings) ->
         channels.push((relative(|n| &n.x_m), relative(|n| &n.y_m)));
         probes.push(Probe { label: rub.name.clone(), site: ProbeSite::RubSection(k) });
     }
-    assert_eq!(probes.len(), channels.len(), "one channel per probe");
+    // The HPR's line where it turns (a speed ratio of 0 holds it at rest).
+    let angles_rad: Vec<(RotorId, &[f64])> = run
+        .angles_rad
+        .iter()
+        .filter(|(rotor, _)| *rotor == RotorId::Lpr || model.speed_ratio != 0.0)
+        .map(|(r, a)| (*r, a.as_slice()))
+        .collect();
     let input = TrackingInput {
         time_s: &run.time_s,
-        angles_rad: run.angles_rad.iter().map(|(r, a)| (*r, a.as_slice())).collect(),
+        angles_rad,
         channels: probes
             .iter()
             .zip(&channels)
@@ -133,10 +156,32 @@ pub fn compare(model: &Model, run: &RecordedRun, settings: &TrackingSettings) ->
             .collect(),
     };
     let tracking = track(&input, settings).map_err(RunUpError::Tracking)?;
+    // The linear response turns the HPR at the rotor file's speed ratio: the run must have too.
+    for point in &tracking.points {
+        if let [lpr, hpr] = point.speeds_rad_s[..] {
+            let ratio = hpr / lpr;
+            if (ratio - model.speed_ratio).abs() > SPEED_RATIO_TOLERANCE * model.speed_ratio.abs() {
+                return Err(RunUpError::SpeedRatio {
+                    time_s: point.time_s,
+                    recorded: ratio,
+                    model: model.speed_ratio,
+                });
+            }
+        }
+    }
 
     let mut speeds: Vec<f64> = tracking.points.iter().map(|p| p.lpr_speed_rpm()).collect();
     speeds.sort_by(f64::total_cmp);
     speeds.dedup();
+    // Peaks within a fifth of the range beyond either end count too (the grid finds peaks inside it).
+    if let (Some(&low), Some(&high)) = (speeds.first(), speeds.last()) {
+        let reach = 0.2 * (high - low).max(0.01 * high.abs());
+        let step = reach / EXTENSION_SPEEDS as f64;
+        let below =
+            (1..=EXTENSION_SPEEDS).rev().map(|k| low - step * k as f64).filter(|&s| s >= 0.0 || low < 0.0);
+        let above = (1..=EXTENSION_SPEEDS).map(|k| high + step * k as f64);
+        speeds = below.chain(speeds.iter().copied()).chain(above).collect();
+    }
     let system = HarmonicSystem::new(model, None).map_err(RunUpError::Harmonic)?;
     let linear = unbalance_response(&system, &UnbalanceSettings::new(speeds), &probes, &|_, _| {})
         .map_err(RunUpError::Harmonic)?;
@@ -156,6 +201,11 @@ pub fn compare(model: &Model, run: &RecordedRun, settings: &TrackingSettings) ->
 }
 
 impl RunUp {
+    /// The probes at disks and rub sections (what the summary and the picture show).
+    pub fn shown_probes(&self, model: &Model) -> Vec<usize> {
+        (0..self.probes.len()).filter(|&p| self.probes[p].is_shown(model)).collect()
+    }
+
     /// The linear response line of `rotor`, if its unbalance excites one.
     pub fn linear_line(&self, rotor: RotorId) -> Option<&super::unbalance::ResponseLine> {
         self.linear.lines.iter().find(|l| l.rotor == rotor)

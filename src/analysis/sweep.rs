@@ -177,18 +177,6 @@ pub struct SweepResult {
     pub points: Vec<SweepPoint>,
 }
 
-impl SweepResult {
-    /// The result as bytes (serde, postcard): what `rubsim study --case` leaves for `--gather`.
-    pub fn to_bytes(&self) -> Vec<u8> {
-        postcard::to_stdvec(self).expect("a sweep result serializes")
-    }
-
-    /// A result from [`SweepResult::to_bytes`].
-    pub fn from_bytes(bytes: &[u8]) -> Result<SweepResult, String> {
-        postcard::from_bytes(bytes).map_err(|e| format!("not a sweep result of this rubsim ({e})"))
-    }
-}
-
 /// Why a sweep could not run.
 #[derive(Debug, Clone, PartialEq)]
 pub enum SweepError {

@@ -45,6 +45,17 @@ pub struct Probe {
     pub site: ProbeSite,
 }
 
+impl Probe {
+    /// Whether the probe is at a disk or a rub section: what summaries and pictures show (the supports'
+    /// nodes are in the tables).
+    pub fn is_shown(&self, model: &Model) -> bool {
+        match self.site {
+            ProbeSite::RubSection(_) => true,
+            ProbeSite::Node(node) => model.disks.iter().any(|d| d.node == node),
+        }
+    }
+}
+
 /// A force output: a support or a squeeze-film damper between its two nodes.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ForceSite {
@@ -173,10 +184,7 @@ impl UnbalanceResponse {
 
     /// Whether `probe` is a disk or a rub section: the probes a summary and a picture show.
     pub fn is_shown(&self, model: &Model, probe: usize) -> bool {
-        match self.probes[probe].site {
-            ProbeSite::RubSection(_) => true,
-            ProbeSite::Node(node) => model.disks.iter().any(|d| d.node == node),
-        }
+        self.probes[probe].is_shown(model)
     }
 
     /// The resonances of `line` over the shown probes, by speed: the peaks grouped within

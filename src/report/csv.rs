@@ -44,9 +44,11 @@ pub fn rpm(value: f64) -> String {
     format!("{:.3}", value + 0.0)
 }
 
-/// An angle in radians as degrees to 1e-3°.
+/// An angle in [0, 2π) radians as degrees to 1e-3°, in [0, 360) (an angle that rounds to 360° is 0°).
 pub fn degrees(rad: f64) -> String {
-    format!("{:.3}", rad.to_degrees() + 0.0)
+    let thousandths = (rad.to_degrees() * 1e3).round();
+    let wrapped = if thousandths >= 360e3 { thousandths - 360e3 } else { thousandths };
+    format!("{:.3}", wrapped / 1e3 + 0.0)
 }
 
 /// Campbell table of every case: one row per (case, speed, branch).

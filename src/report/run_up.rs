@@ -1,6 +1,6 @@
 //! Run-up tracking's table and picture: the tracked 1× lines beside the linear unbalance response.
 
-use super::csv::{rpm, significant as g};
+use super::csv::{precise, rpm, significant as g};
 use super::plot::{BodeSize, FONT, PALETTE, bode_axes, draw_legend, error, phase_runs};
 use super::unbalance::orbit_columns;
 use crate::analysis::harmonic_orbit::HarmonicOrbit;
@@ -29,13 +29,13 @@ pub fn tracking_table(run_up: &RunUp) -> String {
                 });
                 let (deviation, distance) =
                     run_up.deviation(k, l, p).map_or((String::new(), String::new()), |d| {
-                        let finite = |v: f64| if v.is_finite() { format!("{v:.4}") } else { String::new() };
+                        let finite = |v: f64| if v.is_finite() { g(v) } else { String::new() };
                         (finite(d.relative), finite(d.bandwidths_from_peak))
                     });
                 let _ = writeln!(
                     out,
                     "{},{},{hpr_rpm},{},{},{},{reference},{deviation},{distance}",
-                    g(point.time_s),
+                    precise(point.time_s),
                     rpm(point.lpr_speed_rpm()),
                     rotor.key(),
                     probe.label,
@@ -79,8 +79,15 @@ pub fn tracking_svg(run_up: &RunUp, shown: &[usize], title: &str) -> Result<Stri
             let amplitudes: Vec<f64> = drawn
                 .iter()
                 .flat_map(|&(_, p)| {
+                    // The linear response over the tracked range only (it reaches beyond, for its peaks).
                     let lin = linear
-                        .map(|line| line.orbits[p].iter().map(|o| o.semi_major()))
+                        .map(|line| {
+                            linear_speeds
+                                .iter()
+                                .zip(&line.orbits[p])
+                                .filter(|(s, _)| **s >= x_min && **s <= x_max)
+                                .map(|(_, o)| o.semi_major())
+                        })
                         .into_iter()
                         .flatten();
                     tracked(p).into_iter().map(|o| o.semi_major()).chain(lin).collect::<Vec<_>>()
@@ -100,10 +107,9 @@ pub fn tracking_svg(run_up: &RunUp, shown: &[usize], title: &str) -> Result<Stri
                 let curves: Vec<(bool, Vec<(f64, HarmonicOrbit)>)> =
                     std::iter::once((false, speeds.iter().copied().zip(tracked(p)).collect()))
                         .chain(linear.map(|line| {
-                            (
-                                true,
-                                linear_speeds.iter().copied().zip(line.orbits[p].iter().copied()).collect(),
-                            )
+                            let within = |&(s, _): &(f64, HarmonicOrbit)| s >= x_min && s <= x_max;
+                            let curve = linear_speeds.iter().copied().zip(line.orbits[p].iter().copied());
+                            (true, curve.filter(within).collect())
                         }))
                         .collect();
                 for (dashed, curve) in curves {

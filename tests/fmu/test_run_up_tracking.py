@@ -14,13 +14,18 @@ RUBSIM = REPOSITORY / "target" / "release" / "rubsim"
 
 
 def tracked(path):
-    """tracking.csv as {(line, probe): (lpr rpm, semi-major m, linear semi-major m)} arrays."""
+    """tracking.csv as {(line, probe): (lpr rpm, semi-major m, linear semi-major m, x lag deg)} arrays."""
     curves = {}
     with open(path) as f:
         for row in csv.DictReader(f):
             key = (row["line"], row["probe"])
             curves.setdefault(key, []).append(
-                (float(row["lpr_speed_rpm"]), float(row["semi_major_m"]), float(row["linear_semi_major_m"]))
+                (
+                    float(row["lpr_speed_rpm"]),
+                    float(row["semi_major_m"]),
+                    float(row["linear_semi_major_m"]),
+                    float(row["x_phase_lag_deg"] or "nan"),
+                )
             )
     return {key: np.array(rows) for key, rows in curves.items()}
 
@@ -62,3 +67,10 @@ def test_an_fmu_run_up_is_tracked_as_rubsim_simulate_tracks_the_same_run(master,
         assert inside.sum() > 10, key
         error = np.abs(ours[inside, 1] - amplitude[inside]).max() / scale
         assert error < 1e-2, f"{key}: the tracked amplitudes part by {error:.2e} of the largest"
+        # The phase lags, where the line stands out (the FMU's angles keep the sense of each rotor's
+        # turning): the same points, taken in order.
+        count = min(len(ours), len(theirs))
+        strong = (ours[:count, 1] > 0.05 * scale) & (theirs[:count, 1] > 0.05 * scale)
+        assert strong.sum() > 10, key
+        lag = np.mod(ours[:count, 3] - theirs[:count, 3], 360.0)[strong]
+        assert np.minimum(lag, 360.0 - lag).max() < 2.0, f"{key}: the x phase lags part by up to {lag.max():.2f}°"

@@ -17,7 +17,7 @@ use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// The sweep settings of the options, checked; `cases` sweeps of them are to run (for the estimate of
-/// the time steps).
+/// the time steps; 0 when nothing runs).
 fn settings(options: &SweepOptions, cases: usize) -> Result<SweepSettings, Error> {
     checks::speed_grid(
         ("--min-rpm", options.min_rpm),
@@ -230,7 +230,12 @@ pub fn run_sweep(args: &SweepArgs) -> Result<(), Error> {
 pub fn run_study(args: &StudyArgs) -> Result<(), Error> {
     checks::distinct("--friction", &args.friction)?;
     checks::distinct("--coating-modulus-pa", &args.coating_modulus_pa)?;
-    let cases_run = if args.case.is_some() { 1 } else { args.friction.len() * args.coating_modulus_pa.len() };
+    // Listing and gathering run nothing: no step budget.
+    let cases_run = match (args.list_cases || args.gather, args.case) {
+        (true, _) => 0,
+        (false, Some(_)) => 1,
+        (false, None) => args.friction.len() * args.coating_modulus_pa.len(),
+    };
     let settings = settings(&args.sweep, cases_run)?;
     let base = load(&args.common)?;
     let mut cases: Vec<StudyRotor> = Vec::new();
@@ -271,20 +276,20 @@ pub fn run_study(args: &StudyArgs) -> Result<(), Error> {
         prepare(out)?;
         let case = &cases[k];
         let result = run_cases(std::slice::from_ref(case), &settings)?.remove(0);
-        written.extend(write_case(out, case, &result, args.sweep.max_order)?);
+        written.extend(write_case(out, case, &settings, &result, args.sweep.max_order)?);
         println!("\n{}", case.title);
         print_points(&result);
         print_written(&written);
         return Ok(());
     }
     let results: Vec<SweepResult> = if args.gather {
-        cases.iter().map(|case| read_case(out, case)).collect::<Result<_, _>>()?
+        cases.iter().map(|case| read_case(out, case, &settings)).collect::<Result<_, _>>()?
     } else {
         prepare(out)?;
         let swept = run_cases(&cases, &settings)?;
         assert_eq!(cases.len(), swept.len(), "one sweep per case");
         for (case, result) in cases.iter().zip(&swept) {
-            written.extend(write_case(out, case, result, args.sweep.max_order)?);
+            written.extend(write_case(out, case, &settings, result, args.sweep.max_order)?);
         }
         swept
     };
@@ -318,33 +323,55 @@ pub fn run_study(args: &StudyArgs) -> Result<(), Error> {
 /// The file in each case's folder that holds its sweep's result, for --gather.
 const CASE_RESULT: &str = "sweep_result.postcard";
 
+/// What a case leaves for --gather (serde, postcard): its sweep's result, and what it was run with.
+#[derive(serde::Serialize, serde::Deserialize)]
+struct CaseRecord {
+    run_with: String,
+    result: SweepResult,
+}
+
+/// What makes a case's result: its rotor file (with the study's parameters and --set) and the sweep
+/// settings but for the number of threads, which changes nothing in the result.
+fn run_with(case: &StudyRotor, settings: &SweepSettings) -> String {
+    let settings = SweepSettings { threads: 0, ..settings.clone() };
+    format!("{settings:?}\n{}", case.rotor.to_toml_string())
+}
+
 /// Writes a case's sweep into its folder of `out`, with its result for --gather.
 fn write_case(
     out: &Path,
     case: &StudyRotor,
+    settings: &SweepSettings,
     result: &SweepResult,
     max_order: f64,
 ) -> Result<Vec<PathBuf>, Error> {
     let dir = out.join(&case.folder);
     let mut written = write_sweep(&dir, result, max_order, &case.title)?;
+    let record = CaseRecord { run_with: run_with(case, settings), result: result.clone() };
+    let bytes = postcard::to_stdvec(&record).expect("a sweep result serializes");
     let path = dir.join(CASE_RESULT);
-    std::fs::write(&path, result.to_bytes())
+    std::fs::write(&path, bytes)
         .map_err(|e| Error::Output { path: path.display().to_string(), reason: e.to_string() })?;
     written.push(path);
     Ok(written)
 }
 
-/// A case's result as --case left it in its folder of `out`.
-fn read_case(out: &Path, case: &StudyRotor) -> Result<SweepResult, Error> {
+/// A case's result as --case left it in its folder of `out`, refused unless it was run with `settings`
+/// and this case's rotor file.
+fn read_case(out: &Path, case: &StudyRotor, settings: &SweepSettings) -> Result<SweepResult, Error> {
     let path = out.join(&case.folder).join(CASE_RESULT);
-    let bytes = std::fs::read(&path).map_err(|e| {
-        Error::Usage(format!(
-            "--gather: {} ({e}): run the study's case {} with --case first",
-            path.display(),
-            case.folder
-        ))
-    })?;
-    SweepResult::from_bytes(&bytes).map_err(|e| Error::Usage(format!("--gather: {}: {e}", path.display())))
+    let refuse = |reason: String| Error::Usage(format!("--gather: {}: {reason}", path.display()));
+    let bytes = std::fs::read(&path)
+        .map_err(|e| refuse(format!("{e}: run the study's case {} with --case first", case.folder)))?;
+    let record: CaseRecord = postcard::from_bytes(&bytes)
+        .map_err(|e| refuse(format!("not a case result of this rubsim ({e})")))?;
+    if record.run_with != run_with(case, settings) {
+        return Err(refuse(
+            "was run with other options or another rotor file than these: run the case again with --case"
+                .into(),
+        ));
+    }
+    Ok(record.result)
 }
 
 fn print_written(written: &[PathBuf]) {

@@ -6,8 +6,7 @@ use super::{TrackArgs, TrackingOptions, checks, load};
 use rubsim::Error;
 use rubsim::analysis::order_tracking::TrackingSettings;
 use rubsim::analysis::response::{Watch, watches_by_name};
-use rubsim::analysis::run_up::{RecordedNode, RecordedRun, RunUp, compare};
-use rubsim::analysis::unbalance::ProbeSite;
+use rubsim::analysis::run_up::{RecordedNode, RecordedRun, RunUp, RunUpError, compare};
 use rubsim::config::RotorId;
 use rubsim::model::Model;
 use rubsim::report::run_up::{tracking_svg, tracking_table};
@@ -33,7 +32,10 @@ pub fn has_unbalance(model: &Model) -> bool {
 
 /// Tracks `run` against the linear response of `model`.
 pub fn tracked(model: &Model, run: &RecordedRun, settings: &TrackingSettings) -> Result<RunUp, Error> {
-    compare(model, run, settings).map_err(|e| Error::Usage(e.to_string()))
+    compare(model, run, settings).map_err(|e| match e {
+        RunUpError::Harmonic(e) => Error::Harmonic(e),
+        e => Error::Usage(e.to_string()),
+    })
 }
 
 /// Writes tracking.csv and tracking.svg into `out`, prints how far the tracked lines are from the
@@ -46,12 +48,7 @@ pub fn write_tracking(
     title: &str,
 ) -> Result<Vec<PathBuf>, Error> {
     // The disks and the rub sections, as the unbalance response's pictures show them.
-    let shown: Vec<usize> = (0..run_up.probes.len())
-        .filter(|&p| match run_up.probes[p].site {
-            ProbeSite::RubSection(_) => true,
-            ProbeSite::Node(node) => model.disks.iter().any(|d| d.node == node),
-        })
-        .collect();
+    let shown = run_up.shown_probes(model);
     let svg = picture(tracking_svg(run_up, &shown, title), "tracking.svg")?;
     let written =
         vec![write(out, "tracking.csv", &tracking_table(run_up))?, write(out, "tracking.svg", &svg)?];
@@ -105,14 +102,35 @@ pub fn run_track(args: &TrackArgs) -> Result<(), Error> {
     Ok(())
 }
 
+/// The fields of one CSV line: split at commas outside double quotes, the quotes removed (`""` inside
+/// quotes is one quote), so that a quoted name may hold a comma (an FMI structured name, `a[1,2]`).
+fn fields(line: &str) -> Vec<String> {
+    let mut fields = vec![String::new()];
+    let mut quoted = false;
+    let mut chars = line.chars().peekable();
+    while let Some(c) = chars.next() {
+        match c {
+            '"' if quoted && chars.peek() == Some(&'"') => {
+                chars.next();
+                fields.last_mut().expect("a field").push('"');
+            }
+            '"' => quoted = !quoted,
+            ',' if !quoted => fields.push(String::new()),
+            c => fields.last_mut().expect("a field").push(c),
+        }
+    }
+    fields
+}
+
 /// The recorded run in a CSV with a header, in either naming: rubsim's response.csv (`time_s`,
 /// `lpr_angle_rad`, `D1_x_m`, `rub_lpr_L15_x_m`) or the FMU's outputs as fmpy writes them (`"time"`,
 /// `"lpr_angle"`, `"D1_x"`, `"rub_lpr_x"`). Every column pair `<node>_x[_m]`, `<node>_y[_m]` whose
 /// node is a disk, a node label or a rub node is read.
 fn read_history(text: &str, model: &Model) -> Result<RecordedRun, String> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
     let (_, header) = lines.next().ok_or("the file is empty")?;
-    let names: Vec<String> = header.split(',').map(|n| n.trim().trim_matches('"').to_string()).collect();
+    let names: Vec<String> = fields(header).into_iter().map(|n| n.trim().to_string()).collect();
     let column = |candidates: &[&str]| candidates.iter().find_map(|c| names.iter().position(|n| n == c));
     let time = column(&["time_s", "time"]).ok_or("no time column (time_s or time)")?;
     let mut angle_columns = vec![(
@@ -149,13 +167,23 @@ fn read_history(text: &str, model: &Model) -> Result<RecordedRun, String> {
     let mut angles: Vec<Vec<f64>> = vec![Vec::new(); angle_columns.len()];
     let mut motion: Vec<(Vec<f64>, Vec<f64>)> = vec![(Vec::new(), Vec::new()); node_columns.len()];
     for (number, line) in lines {
-        let fields: Vec<&str> = line.split(',').collect();
+        let fields = fields(line);
+        if fields.len() != names.len() {
+            return Err(format!(
+                "line {}: {} fields, the header has {}",
+                number + 1,
+                fields.len(),
+                names.len()
+            ));
+        }
         let value = |k: usize| -> Result<f64, String> {
-            let field =
-                fields.get(k).ok_or_else(|| format!("line {}: fewer fields than the header", number + 1))?;
-            field.trim().parse::<f64>().map_err(|_| {
-                format!("line {}, column {}: `{}` is not a number", number + 1, names[k], field.trim())
-            })
+            let field = fields[k].trim();
+            match field.parse::<f64>() {
+                Ok(v) if v.is_finite() => Ok(v),
+                _ => {
+                    Err(format!("line {}, column {}: `{field}` is not a finite number", number + 1, names[k]))
+                }
+            }
         };
         time_s.push(value(time)?);
         for (series, (_, k)) in angles.iter_mut().zip(&angle_columns) {
@@ -166,8 +194,6 @@ fn read_history(text: &str, model: &Model) -> Result<RecordedRun, String> {
             y.push(value(*ky)?);
         }
     }
-    assert_eq!(angles.len(), angle_columns.len(), "one series per angle column");
-    assert_eq!(motion.len(), node_columns.len(), "one series per node");
     Ok(RecordedRun {
         time_s,
         angles_rad: angle_columns.iter().map(|(r, _)| *r).zip(angles).collect(),
@@ -177,4 +203,40 @@ fn read_history(text: &str, model: &Model) -> Result<RecordedRun, String> {
             .map(|((watch, _, _), (x_m, y_m))| RecordedNode { watch, x_m, y_m })
             .collect(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rubsim::config::RotorConfig;
+
+    #[test]
+    fn fields_keep_quoted_commas_and_quotes() {
+        assert_eq!(fields(r#""time","a[1,2]",3"#), ["time", "a[1,2]", "3"]);
+        assert_eq!(fields(r#""say ""hi""",,x"#), [r#"say "hi""#, "", "x"]);
+    }
+
+    #[test]
+    fn a_history_is_read_in_either_naming_and_refused_naming_line_and_column() {
+        let model = Model::new(&RotorConfig::default_rotor()).unwrap();
+        let fmu = "\u{feff}\"time\",\"lpr_angle\",\"hpr_angle\",\"D1_x\",\"D1_y\",\"B1_force_x\",\"B1_force_y\",\"rub_contact\"\r\n\
+                   0,0,0,1e-6,2e-6,0,0,False\r\n1e-3,0.5,-0.6,3e-6,4e-6,1,1,True\r\n";
+        let run = read_history(fmu, &model).unwrap();
+        assert_eq!(run.time_s, [0.0, 1e-3]);
+        assert_eq!(run.angles_rad[1].1, [0.0, -0.6]);
+        assert_eq!(run.nodes.len(), 1, "the forces are no motion");
+        let d1 = &run.nodes[0];
+        assert_eq!((d1.watch.label.as_str(), d1.x_m[1], d1.y_m[1]), ("D1", 3e-6, 4e-6));
+        let simulate =
+            "time_s,lpr_angle_rad,hpr_angle_rad,rub_lpr_L15_x_m,rub_lpr_L15_y_m\n0,0,0,5e-6,6e-6\n";
+        let run = read_history(simulate, &model).unwrap();
+        assert_eq!(run.nodes[0].watch.label, "rub_lpr_L15");
+        let short = "time,lpr_angle,hpr_angle,D1_x,D1_y\n0,0,0,0\n";
+        assert_eq!(read_history(short, &model).unwrap_err(), "line 2: 4 fields, the header has 5");
+        let infinite = "time,lpr_angle,hpr_angle,D1_x,D1_y\n0,0,0,inf,0\n";
+        assert_eq!(
+            read_history(infinite, &model).unwrap_err(),
+            "line 2, column D1_x: `inf` is not a finite number"
+        );
+    }
 }
