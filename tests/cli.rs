@@ -281,12 +281,17 @@ fn simulate_writes_the_time_history_and_picture() {
     {
         assert!(header.contains(&column), "{column} in {header:?}");
     }
-    // 0.1 s at 512 steps per revolution, every 8th step kept.
-    let rows = table.lines().count() - 1;
-    let steps = (0.1f64 / (60.0 / 5600.0 / 512.0)).ceil() as usize;
-    assert_eq!(rows, steps / 8);
+    // 0.1 s at 512 steps per revolution, every 8th step kept from 0.05 s on: the first half of a run
+    // from rest at a constant speed is its transient, left out by default.
+    let rows = csv_rows(&table);
+    let dt = 60.0 / 5600.0 / 512.0;
+    let (steps, first) = ((0.1f64 / dt).ceil() as usize, (0.05f64 / dt).ceil() as usize);
+    assert_eq!(rows.len(), steps / 8 - (first - 1) / 8);
+    assert!(number(&rows[0], "time_s") >= 0.05, "{:?}", rows[0]);
     let poincare = std::fs::read_to_string(out.join("poincare.csv")).unwrap();
-    assert_eq!(poincare.lines().count() - 1, (0.1 * 5600.0 / 60.0) as usize, "one sample per revolution");
+    let revolution = 60.0 / 5600.0;
+    let samples = (0.1f64 / revolution).floor() - (0.05f64 / revolution).ceil() + 1.0;
+    assert_eq!(poincare.lines().count() - 1, samples as usize, "one sample per revolution");
     assert!(std::fs::read_to_string(out.join("response.svg")).unwrap().contains("Poincaré map"));
     let _ = std::fs::remove_dir_all(&out);
 }
@@ -740,7 +745,7 @@ fn messages_name_the_option_at_fault() {
 
     // A negative speed is a speed: the LPR spins about −z.
     let out = scratch_dir("negative-speed");
-    succeed_into(&out, &["simulate", "--speed-rpm", "-5000", "--duration-s", "0.05"]);
+    succeed_into(&out, &["simulate", "--speed-rpm", "-5000", "--duration-s", "0.05", "--record-from-s", "0"]);
     let poincare = std::fs::read_to_string(out.join("poincare.csv")).unwrap();
     assert_eq!(poincare.lines().count() - 1, 4, "one sample per revolution turning backwards");
     let (stdout, _) = succeed_into(&out, &["modes", "--speed-rpm", "-5000", "--count", "2"]);

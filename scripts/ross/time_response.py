@@ -455,7 +455,7 @@ def same_case_check(binary: str, rotor_file: Path, speed_rpm: float, dt_s: float
     """
     with tempfile.TemporaryDirectory(prefix="rubsim-ross-time-") as out:
         command = [binary, "simulate", "--config", str(rotor_file), "--speed-rpm", repr(speed_rpm), "--dt",
-                   repr(dt_s), "--duration-s", repr(ross.steps * dt_s), "--out", out]
+                   repr(dt_s), "--duration-s", repr(ross.steps * dt_s), "--record-from-s", "0", "--out", out]
         done = subprocess.run(command, capture_output=True, text=True)
         if done.returncode != 0:
             return f"  (rubsim simulate failed, no check: {done.stderr.strip()[:300]})"

@@ -382,6 +382,46 @@ pub fn simulate(
     Ok(history)
 }
 
+/// The relative lateral motion of a rub section over a recorded run: its inner node's less its outer
+/// node's (the casing's 0), m, and its clearance ΔR, m.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RelativeOrbit {
+    pub name: String,
+    pub x_m: Vec<f64>,
+    pub y_m: Vec<f64>,
+    pub clearance_m: f64,
+}
+
+/// The relative orbit of every rub section of `model` whose nodes `history` recorded (`watches` are
+/// the recording's, in order).
+pub fn rub_relative_orbits(model: &Model, watches: &[Watch], history: &TimeHistory) -> Vec<RelativeOrbit> {
+    assert_eq!(watches.len(), history.nodes.len(), "one history per watched node");
+    let recorded = |node: usize| watches.iter().position(|w| w.node == node).map(|k| &history.nodes[k]);
+    model
+        .rubs
+        .iter()
+        .filter_map(|rub| {
+            let inner = recorded(rub.inner_node)?;
+            let outer = match rub.outer_node {
+                Some(node) => Some(recorded(node)?),
+                None => None,
+            };
+            let less = |a: &[f64], b: Option<&Vec<f64>>| -> Vec<f64> {
+                match b {
+                    Some(b) => a.iter().zip(b).map(|(a, b)| a - b).collect(),
+                    None => a.to_vec(),
+                }
+            };
+            Some(RelativeOrbit {
+                name: rub.name.clone(),
+                x_m: less(&inner.x_m, outer.map(|o| &o.x_m)),
+                y_m: less(&inner.y_m, outer.map(|o| &o.y_m)),
+                clearance_m: rub.law.contact.clearance_m(),
+            })
+        })
+        .collect()
+}
+
 impl TimeHistory {
     /// Every recorded channel as (name with unit, values), in CSV column order.
     pub fn channels(&self) -> Vec<(String, Vec<f64>)> {

@@ -41,6 +41,48 @@ pub fn amplitude_spectrum(samples: &[f64], sample_rate_hz: f64) -> Spectrum {
     }
 }
 
+/// The full (directional) spectrum of an orbit, x + iy sampled uniformly (means removed): frequencies
+/// from −Nyquist to +Nyquist, increasing, a circle of radius r turning at f about +z (counter-clockwise
+/// seen from +z) showing as r at +f, one turning the other way as r at −f. Forward and backward whirl
+/// part by sign, which the spectrum of x alone cannot tell. Hann-windowed, the coherent gain divided
+/// out, as [`amplitude_spectrum`].
+///
+/// ```
+/// use rubsim::analysis::spectrum::full_spectrum;
+/// let (rate, f) = (1000.0, 50.0);
+/// let phase = |k: usize| 2.0 * std::f64::consts::PI * f * k as f64 / rate;
+/// // A circle of 3 forward and one of 1 backward: an ellipse.
+/// let x: Vec<f64> = (0..1000).map(|k| 3.0 * phase(k).cos() + phase(k).cos()).collect();
+/// let y: Vec<f64> = (0..1000).map(|k| 3.0 * phase(k).sin() - phase(k).sin()).collect();
+/// let spectrum = full_spectrum(&x, &y, rate);
+/// let at = |hz: f64| spectrum.amplitude[spectrum.frequency_hz.iter().position(|&v| (v - hz).abs() < 1e-9).unwrap()];
+/// assert!((at(50.0) - 3.0).abs() < 1e-9 && (at(-50.0) - 1.0).abs() < 1e-9);
+/// ```
+pub fn full_spectrum(x: &[f64], y: &[f64], sample_rate_hz: f64) -> Spectrum {
+    let n = x.len().min(y.len());
+    if n < 2 {
+        return Spectrum::default();
+    }
+    let mean = |v: &[f64]| v[..n].iter().sum::<f64>() / n as f64;
+    let (mx, my) = (mean(x), mean(y));
+    let window: Vec<f64> = (0..n).map(|k| 0.5 - 0.5 * (2.0 * PI * k as f64 / n as f64).cos()).collect();
+    let gain: f64 = window.iter().sum();
+    let mut buffer: Vec<Complex<f64>> =
+        (0..n).map(|k| Complex::new((x[k] - mx) * window[k], (y[k] - my) * window[k])).collect();
+    FftPlanner::new().plan_fft_forward(n).process(&mut buffer);
+    // Bin k is frequency k·rate/n for k < n/2 and (k − n)·rate/n above: reordered from the most
+    // negative.
+    let negative = n / 2;
+    let order = (n - negative..n).chain(0..n - negative);
+    let (frequency_hz, amplitude) = order
+        .map(|k| {
+            let signed = if k >= n - negative { k as f64 - n as f64 } else { k as f64 };
+            (signed * sample_rate_hz / n as f64, buffer[k].norm() / gain)
+        })
+        .unzip();
+    Spectrum { frequency_hz, amplitude }
+}
+
 impl Spectrum {
     /// Local maxima above `relative` × the largest amplitude, as (frequency Hz, amplitude), largest first.
     pub fn peaks(&self, relative: f64) -> Vec<(f64, f64)> {

@@ -173,6 +173,8 @@ pub struct SweepResult {
     /// The rub sections, in the order of each point's `sections`.
     pub sections: Vec<SweepSection>,
     pub observed_disk: String,
+    /// Ω_H / Ω_L, `None` for a single rotor (the orders of the HPR's lines in a spectrum).
+    pub speed_ratio: Option<f64>,
     /// Ascending in speed within each direction; up first.
     pub points: Vec<SweepPoint>,
 }
@@ -323,6 +325,11 @@ pub fn sweep(
             .map(|rub| SweepSection { name: rub.name.clone(), clearance_m: rub.law.contact.clearance_m() })
             .collect(),
         observed_disk: disk.name.clone(),
+        speed_ratio: model
+            .rotors
+            .iter()
+            .any(|r| r.id == crate::config::RotorId::Hpr)
+            .then_some(model.speed_ratio),
         points,
     })
 }

@@ -75,6 +75,38 @@ impl Trace {
     }
 }
 
+/// How a legend entry is drawn.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Mark {
+    Line { color: RGBColor, dashed: bool, width: u32 },
+    Dot(RGBColor),
+}
+
+/// A legend in an area of its own beside a chart (where it covers no curve): `entries` in a framed
+/// box at its top left, in `font_size` points.
+pub(crate) fn legend_beside(
+    area: &DrawingArea<SVGBackend<'_>, Shift>,
+    entries: &[(String, Mark)],
+    font_size: u32,
+) -> Result<(), String> {
+    let mut chart = ChartBuilder::on(area)
+        .margin(15)
+        .margin_top(40)
+        .build_cartesian_2d(0.0..1.0, 0.0..1.0)
+        .map_err(error)?;
+    for (label, mark) in entries.iter().cloned() {
+        // A dashed line's mark is a short stroke (as the other legends draw it), a dot's a square.
+        let (from, to, color, width) = match mark {
+            Mark::Line { color, dashed, width } => (0, if dashed { 8 } else { 20 }, color, width),
+            Mark::Dot(color) => (6, 14, color, 8),
+        };
+        chart.draw_series(std::iter::empty::<Circle<(f64, f64), u32>>()).map_err(error)?.label(label).legend(
+            move |(x, y)| PathElement::new(vec![(x + from, y), (x + to, y)], color.stroke_width(width)),
+        );
+    }
+    draw_legend(&mut chart, SeriesLabelPosition::UpperLeft, font_size)
+}
+
 /// The series labels of `chart` in a framed box at `position`, in `font_size` points.
 pub(crate) fn draw_legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
     chart: &mut ChartContext<'a, DB, CT>,
@@ -222,8 +254,12 @@ pub(crate) fn phase_runs(curve: &[(f64, HarmonicOrbit)], floor_fraction: f64) ->
     runs.into_iter().filter(|r| r.len() > 1).collect()
 }
 
-/// The Campbell diagram of one case: branches coloured by dominant rotor, solid for forward and dashed
-/// for backward whirl, the excitation lines, and the critical speeds marked.
+/// The width of the legend column beside a Campbell diagram, px.
+const LEGEND_WIDTH: u32 = 300;
+
+/// The Campbell diagram of one case: each branch coloured by its dominant rotor, solid for forward and
+/// dashed for backward whirl (as its label, at the highest speed), the excitation lines, and the
+/// critical speeds marked; the legend beside the plot, where it covers no curve.
 pub fn campbell_svg(case: &CampbellCase, title: &str) -> Result<String, String> {
     let diagram = &case.diagram;
     let speeds = &diagram.speeds_rpm;
@@ -231,10 +267,12 @@ pub fn campbell_svg(case: &CampbellCase, title: &str) -> Result<String, String> 
     let y_max = diagram.max_frequency_hz;
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (1000, 700)).into_drawing_area();
+        let root = SVGBackend::with_string(&mut svg, (1000 + LEGEND_WIDTH, 700)).into_drawing_area();
         root.fill(&WHITE).map_err(error)?;
-        let mut chart = ChartBuilder::on(&root)
-            .caption(title, (FONT, 22))
+        let root = root.titled(title, (FONT, 22)).map_err(error)?;
+        let (plot, beside) = root.split_horizontally(1000);
+        let mut legend: Vec<(String, Mark)> = Vec::new();
+        let mut chart = ChartBuilder::on(&plot)
             .margin(15)
             .x_label_area_size(50)
             .y_label_area_size(65)
@@ -254,12 +292,15 @@ pub fn campbell_svg(case: &CampbellCase, title: &str) -> Result<String, String> 
             .draw()
             .map_err(error)?;
 
-        // Each branch is drawn as runs of segments with the same look (dominant rotor, whirl).
+        // Each branch in one look, that of its label (dominant rotor and whirl at the highest speed):
+        // a mode that is planar at rest, or whose dominant rotor changes as it veers, keeps the colour
+        // and dash its name gives (campbell.csv has the whirl and energy share at every speed). Runs
+        // break where the branch leaves the plotted frequencies.
         let mut runs: Vec<(Trace, Vec<(f64, f64)>)> = Vec::new();
         for branch in &diagram.branches {
+            let trace = Trace::of(branch.reference_point());
             let mut current: Option<(Trace, Vec<(f64, f64)>)> = None;
             for i in 0..speeds.len() - 1 {
-                let trace = Trace::of(&branch.points[i + 1]);
                 let a = (speeds[i], branch.points[i].frequency_hz);
                 let b = (speeds[i + 1], branch.points[i + 1].frequency_hz);
                 let segment = clip(a, b, y_max);
@@ -283,17 +324,17 @@ pub fn campbell_svg(case: &CampbellCase, title: &str) -> Result<String, String> 
         for trace in traces {
             let style = trace.color().stroke_width(2);
             for (index, (_, points)) in runs.iter().filter(|(t, _)| *t == trace).enumerate() {
-                let drawn = if trace.dashed() {
+                if trace.dashed() {
                     chart.draw_series(DashedLineSeries::new(points.iter().copied(), 6, 4, style))
                 } else {
                     chart.draw_series(LineSeries::new(points.iter().copied(), style))
                 }
                 .map_err(error)?;
                 if index == 0 {
-                    let end = if trace.dashed() { 8 } else { 20 };
-                    drawn.label(trace.legend()).legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + end, y)], trace.color().stroke_width(2))
-                    });
+                    legend.push((
+                        trace.legend(),
+                        Mark::Line { color: trace.color(), dashed: trace.dashed(), width: 2 },
+                    ));
                 }
             }
         }
@@ -307,18 +348,12 @@ pub fn campbell_svg(case: &CampbellCase, title: &str) -> Result<String, String> 
                 RotorId::Lpr => "LPR unbalance, f = Ω_L/2π".to_string(),
                 RotorId::Hpr => format!("HPR unbalance, f = {:.3}·Ω_L/2π", diagram.speed_ratio.abs()),
             };
-            let series = match rotor {
+            match rotor {
                 RotorId::Lpr => chart.draw_series(LineSeries::new(points, style)),
                 RotorId::Hpr => chart.draw_series(DashedLineSeries::new(points, 10, 5, style)),
             }
             .map_err(error)?;
-            let dashed = rotor == RotorId::Hpr;
-            series.label(label).legend(move |(x, y)| {
-                PathElement::new(
-                    vec![(x, y), (if dashed { x + 10 } else { x + 20 }, y)],
-                    BLACK.stroke_width(1),
-                )
-            });
+            legend.push((label, Mark::Line { color: BLACK, dashed: rotor == RotorId::Hpr, width: 1 }));
         }
 
         let critical: Vec<_> = case.crossings.iter().filter(|c| c.is_critical()).collect();
@@ -326,9 +361,8 @@ pub fn campbell_svg(case: &CampbellCase, title: &str) -> Result<String, String> 
             .draw_series(
                 critical.iter().map(|c| Circle::new((c.lpr_speed_rpm, c.frequency_hz), 5, BLACK.filled())),
             )
-            .map_err(error)?
-            .label("critical speed")
-            .legend(|(x, y)| Circle::new((x + 10, y), 4, BLACK.filled()));
+            .map_err(error)?;
+        legend.push(("critical speed".into(), Mark::Dot(BLACK)));
         chart
             .draw_series(critical.iter().map(|c| {
                 Text::new(
@@ -339,7 +373,7 @@ pub fn campbell_svg(case: &CampbellCase, title: &str) -> Result<String, String> 
             }))
             .map_err(error)?;
 
-        draw_legend(&mut chart, SeriesLabelPosition::UpperLeft, 14)?;
+        legend_beside(&beside, &legend, 14)?;
         root.present().map_err(error)?;
     }
     Ok(svg)

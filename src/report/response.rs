@@ -1,10 +1,11 @@
 //! Tables and the picture of a time history: waveform, orbit, spectrum, Poincaré maps, rub force.
 
 use super::csv::{precise, rpm, significant};
-use super::plot::{FONT, HPR_COLOR, LPR_COLOR, error, range_of};
-use crate::analysis::response::TimeHistory;
-use crate::analysis::spectrum::amplitude_spectrum;
+use super::plot::{FONT, HPR_COLOR, LPR_COLOR, PLANAR_COLOR, error, range_of};
+use crate::analysis::response::{RelativeOrbit, TimeHistory};
+use crate::analysis::spectrum::full_spectrum;
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use std::fmt::Write;
 
@@ -61,7 +62,12 @@ pub fn poincare_table(history: &TimeHistory) -> String {
 
 /// Six panels for the watched node `label`: waveform, orbit, spectrum of x, lateral Poincaré map,
 /// torsional Poincaré map (θz against θ̇z) and the rub's normal force.
-pub fn response_svg(history: &TimeHistory, label: &str, title: &str) -> Result<String, String> {
+pub fn response_svg(
+    history: &TimeHistory,
+    label: &str,
+    rub_orbits: &[RelativeOrbit],
+    title: &str,
+) -> Result<String, String> {
     let index = history
         .nodes
         .iter()
@@ -88,57 +94,34 @@ pub fn response_svg(history: &TimeHistory, label: &str, title: &str) -> Result<S
             &[(t.as_slice(), x.as_slice(), LPR_COLOR)],
         )?;
 
-        scatter_or_line(&panels[1], &format!("{label}: orbit"), "x (µm)", "y (µm)", &x, &y, true, true)?;
+        orbit_panel(&panels[1], label, &x, &y, rub_orbits)?;
 
         let dt = (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64;
-        let spectrum = amplitude_spectrum(&x, 1.0 / dt);
-        let speeds = (
-            history.lpr_speed_rpm.last().copied().unwrap_or(0.0),
-            history.hpr_speed_rpm.last().copied().unwrap_or(0.0),
-        );
-        let f_max = (4.0 * speeds.0.abs().max(speeds.1.abs()) / 60.0)
-            .max(50.0)
-            .min(spectrum.frequency_hz.last().copied().unwrap_or(1.0));
-        let keep: Vec<usize> =
-            (1..spectrum.frequency_hz.len()).filter(|&k| spectrum.frequency_hz[k] <= f_max).collect();
-        let f: Vec<f64> = keep.iter().map(|&k| spectrum.frequency_hz[k]).collect();
-        let a: Vec<f64> = keep.iter().map(|&k| spectrum.amplitude[k]).collect();
-        let caption = format!(
-            "{label}: spectrum of x (f_L = {:.1} Hz, f_H = {:.1} Hz)",
-            speeds.0.abs() / 60.0,
-            speeds.1.abs() / 60.0
-        );
-        line_panel(
-            &panels[2],
-            &caption,
-            "frequency (Hz)",
-            "amplitude (µm)",
-            &[(f.as_slice(), a.as_slice(), LPR_COLOR)],
-        )?;
+        let speeds_rpm =
+            [&history.lpr_speed_rpm, &history.hpr_speed_rpm].map(|s| s.last().copied().unwrap_or(0.0));
+        full_spectrum_panel(&panels[2], label, &x, &y, dt, speeds_rpm)?;
 
         let px: Vec<f64> = history.poincare.iter().map(|p| p.nodes[index][0] * 1e6).collect();
         let py: Vec<f64> = history.poincare.iter().map(|p| p.nodes[index][1] * 1e6).collect();
-        scatter_or_line(
+        scatter(
             &panels[3],
             &format!("{label}: Poincaré map, lateral ({} points)", px.len()),
             "x (µm)",
             "y (µm)",
             &px,
             &py,
-            false,
             true,
         )?;
 
         let pt: Vec<f64> = history.poincare.iter().map(|p| p.nodes[index][2] * 1e6).collect();
         let pw: Vec<f64> = history.poincare.iter().map(|p| p.nodes[index][5] * 1e3).collect();
-        scatter_or_line(
+        scatter(
             &panels[4],
             &format!("{label}: Poincaré map, torsion"),
             "θz (µrad)",
             "θ̇z (mrad/s)",
             &pt,
             &pw,
-            false,
             false,
         )?;
 
@@ -180,22 +163,7 @@ pub(super) fn line_panel(
     let ys: Vec<f64> = lines.iter().flat_map(|l| l.1.iter().copied()).collect();
     let (x0, x1) = range_of(&xs, false);
     let (y0, y1) = range_of(&ys, true);
-    let mut chart = ChartBuilder::on(area)
-        .caption(caption, (FONT, 15))
-        .margin(8)
-        .x_label_area_size(35)
-        .y_label_area_size(55)
-        .build_cartesian_2d(x0..x1, y0..y1)
-        .map_err(error)?;
-    chart
-        .configure_mesh()
-        .x_desc(x_desc)
-        .y_desc(y_desc)
-        .label_style((FONT, 12))
-        .axis_desc_style((FONT, 13))
-        .light_line_style(RGBColor(240, 240, 240))
-        .draw()
-        .map_err(error)?;
+    let mut chart = panel_chart(area, Some(caption), (x0, x1), (y0, y1), (x_desc, y_desc))?;
     for (x, y, color) in lines {
         chart
             .draw_series(LineSeries::new(x.iter().copied().zip(y.iter().copied()), color.stroke_width(1)))
@@ -204,49 +172,177 @@ pub(super) fn line_panel(
     Ok(())
 }
 
-/// Points (or a line) of (x, y); `square` gives both axes the same range, as an orbit needs.
-#[allow(clippy::too_many_arguments)]
-fn scatter_or_line(
+/// The full spectrum of the node's x + iy (µm) over ±4 × the faster rotor's frequency (at least
+/// ±50 Hz): forward whirl about +z at positive frequencies, about −z at negative ones; the rotors' 1×
+/// lines marked at their signed frequencies (the HPR's where it turns).
+fn full_spectrum_panel(
+    area: &Area<'_>,
+    label: &str,
+    x: &[f64],
+    y: &[f64],
+    dt: f64,
+    speeds_rpm: [f64; 2],
+) -> Result<(), String> {
+    let spectrum = full_spectrum(x, y, 1.0 / dt);
+    let nyquist = spectrum.frequency_hz.last().copied().unwrap_or(1.0);
+    let f_max = (4.0 * speeds_rpm[0].abs().max(speeds_rpm[1].abs()) / 60.0).max(50.0).min(nyquist);
+    let kept: Vec<(f64, f64)> = spectrum
+        .frequency_hz
+        .iter()
+        .zip(&spectrum.amplitude)
+        .filter(|(f, _)| f.abs() <= f_max)
+        .map(|(&f, &a)| (f, a))
+        .collect();
+    let top = kept.iter().map(|p| p.1).fold(0.0, f64::max).max(1e-9) * 1.1;
+    let lines: Vec<(&str, f64)> = std::iter::once(("1×L", speeds_rpm[0] / 60.0))
+        .chain((speeds_rpm[1] != 0.0).then_some(("1×H", speeds_rpm[1] / 60.0)))
+        .collect();
+    let marks: Vec<String> = lines.iter().map(|(name, f)| format!("{name} {f:+.1} Hz")).collect();
+    let caption = format!(
+        "{label}: full spectrum of x + iy (f > 0 whirls about +z, f < 0 about −z; {})",
+        marks.join(", ")
+    );
+    let mut chart =
+        panel_chart(area, Some(&caption), (-f_max, f_max), (0.0, top), ("frequency (Hz)", "amplitude (µm)"))?;
+    for (name, f) in lines {
+        chart
+            .draw_series(DashedLineSeries::new([(f, 0.0), (f, top)], 4, 4, PLANAR_COLOR.stroke_width(1)))
+            .map_err(error)?;
+        chart
+            .draw_series([Text::new(
+                format!(" {name}"),
+                (f, top * 0.97),
+                (FONT, 11).into_font().color(&PLANAR_COLOR),
+            )])
+            .map_err(error)?;
+    }
+    chart.draw_series(LineSeries::new(kept, LPR_COLOR.stroke_width(1))).map_err(error)?;
+    Ok(())
+}
+
+type PanelChart<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// A panel's chart over `x` × `y` with its axes described by `desc` (x, y), and an optional caption.
+fn panel_chart<'a, 'b>(
+    area: &'a Area<'b>,
+    caption: Option<&str>,
+    x: (f64, f64),
+    y: (f64, f64),
+    desc: (&str, &str),
+) -> Result<PanelChart<'a, 'b>, String> {
+    let mut builder = ChartBuilder::on(area);
+    if let Some(caption) = caption {
+        builder.caption(caption, (FONT, 15));
+    }
+    let mut chart = builder
+        .margin(8)
+        .x_label_area_size(35)
+        .y_label_area_size(55)
+        .build_cartesian_2d(x.0..x.1, y.0..y.1)
+        .map_err(error)?;
+    chart
+        .configure_mesh()
+        .x_desc(desc.0)
+        .y_desc(desc.1)
+        .label_style((FONT, 12))
+        .axis_desc_style((FONT, 13))
+        .light_line_style(RGBColor(240, 240, 240))
+        .draw()
+        .map_err(error)?;
+    Ok(chart)
+}
+
+/// The part of `area`, below `caption`, whose plotting area is square (for a chart with plotters'
+/// margin 8 and label areas 35 below and 55 left): one µm is as long in x as in y.
+fn square_area<'a>(area: &Area<'a>, caption: &str) -> Result<Area<'a>, String> {
+    let below = area.titled(caption, (FONT, 15)).map_err(error)?;
+    let (width, height) = below.dim_in_pixel();
+    let (plot_w, plot_h) = (width as i32 - 16 - 55, height as i32 - 16 - 35);
+    let side = plot_w.min(plot_h).max(1);
+    let (dx, dy) = ((plot_w - side) / 2, (plot_h - side) / 2);
+    Ok(below.margin(dy, dy, dx, dx))
+}
+
+/// The watched node's orbit and each rub section's relative orbit with its clearance circle, drawn
+/// 1:1 and centred on the origin (µm).
+fn orbit_panel(
+    area: &Area<'_>,
+    label: &str,
+    x: &[f64],
+    y: &[f64],
+    rubs: &[RelativeOrbit],
+) -> Result<(), String> {
+    let um = |v: &[f64]| v.iter().map(|a| a * 1e6).collect::<Vec<f64>>();
+    let relative: Vec<(String, Vec<f64>, Vec<f64>, f64)> =
+        rubs.iter().map(|r| (r.name.clone(), um(&r.x_m), um(&r.y_m), r.clearance_m * 1e6)).collect();
+    let extent = x
+        .iter()
+        .chain(y)
+        .chain(relative.iter().flat_map(|(_, rx, ry, _)| rx.iter().chain(ry)))
+        .map(|v| v.abs())
+        .chain(relative.iter().map(|r| r.3))
+        .filter(|v| v.is_finite())
+        .fold(0.0, f64::max)
+        .max(1e-6)
+        * 1.08;
+    // The key in the caption: a legend box would cover the orbits of so small a panel.
+    let caption = if relative.is_empty() {
+        format!("{label}: orbit (1:1)")
+    } else {
+        let names: Vec<String> = relative
+            .iter()
+            .zip(["red", "purple", "green"].iter().cycle())
+            .map(|(r, color)| format!("{} ({color})", r.0))
+            .collect();
+        format!("{label} (blue); relative at {}; clearance dashed (1:1)", names.join(", "))
+    };
+    let square = square_area(area, &caption)?;
+    let mut chart = panel_chart(&square, None, (-extent, extent), (-extent, extent), ("x (µm)", "y (µm)"))?;
+    chart
+        .draw_series(LineSeries::new(x.iter().copied().zip(y.iter().copied()), LPR_COLOR.stroke_width(1)))
+        .map_err(error)?;
+    let colors = [HPR_COLOR, RGBColor(148, 103, 189), RGBColor(44, 160, 44)];
+    for ((_, rx, ry, clearance), &color) in relative.iter().zip(colors.iter().cycle()) {
+        chart
+            .draw_series(LineSeries::new(rx.iter().copied().zip(ry.iter().copied()), color.stroke_width(1)))
+            .map_err(error)?;
+        let circle: Vec<(f64, f64)> = (0..=360)
+            .map(|k| {
+                let a = (k as f64).to_radians();
+                (clearance * a.cos(), clearance * a.sin())
+            })
+            .collect();
+        chart.draw_series(DashedLineSeries::new(circle, 6, 4, BLACK.stroke_width(1))).map_err(error)?;
+    }
+    Ok(())
+}
+
+/// Points of (x, y); `square` draws them 1:1 over the same range on both axes (a lateral Poincaré map).
+fn scatter(
     area: &Area<'_>,
     caption: &str,
     x_desc: &str,
     y_desc: &str,
     x: &[f64],
     y: &[f64],
-    line: bool,
     square: bool,
 ) -> Result<(), String> {
     let (mut x0, mut x1) = range_of(x, true);
     let (mut y0, mut y1) = range_of(y, true);
-    if square {
+    let square_area = if square {
         let half = (x1 - x0).max(y1 - y0) / 2.0;
         let (cx, cy) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
         (x0, x1, y0, y1) = (cx - half, cx + half, cy - half, cy + half);
-    }
-    let mut chart = ChartBuilder::on(area)
-        .caption(caption, (FONT, 15))
-        .margin(8)
-        .x_label_area_size(35)
-        .y_label_area_size(55)
-        .build_cartesian_2d(x0..x1, y0..y1)
-        .map_err(error)?;
-    chart
-        .configure_mesh()
-        .x_desc(x_desc)
-        .y_desc(y_desc)
-        .label_style((FONT, 12))
-        .axis_desc_style((FONT, 13))
-        .light_line_style(RGBColor(240, 240, 240))
-        .draw()
-        .map_err(error)?;
-    if line {
-        chart
-            .draw_series(LineSeries::new(x.iter().copied().zip(y.iter().copied()), LPR_COLOR.stroke_width(1)))
-            .map_err(error)?;
+        Some(square_area(area, caption)?)
     } else {
-        chart
-            .draw_series(x.iter().zip(y).map(|(&a, &b)| Circle::new((a, b), 2, LPR_COLOR.filled())))
-            .map_err(error)?;
-    }
+        None
+    };
+    let mut chart = match &square_area {
+        Some(square) => panel_chart(square, None, (x0, x1), (y0, y1), (x_desc, y_desc))?,
+        None => panel_chart(area, Some(caption), (x0, x1), (y0, y1), (x_desc, y_desc))?,
+    };
+    chart
+        .draw_series(x.iter().zip(y).map(|(&a, &b)| Circle::new((a, b), 2, LPR_COLOR.filled())))
+        .map_err(error)?;
     Ok(())
 }

@@ -155,9 +155,16 @@ fn speed_range(result: &SweepResult) -> (f64, f64) {
 }
 
 /// Bifurcation diagram: Poincaré samples of the observed disk's x (top) and twist (bottom) against
-/// speed, blue up and red down.
+/// speed, the up sweep's (blue) a little left of each speed and the down sweep's (red) a little right,
+/// so that both show where they agree.
 pub fn bifurcation_svg(result: &SweepResult, title: &str) -> Result<String, String> {
     let (s0, s1) = speed_range(result);
+    // A fifth of the smallest spacing between the swept speeds (of the range for a single speed).
+    let mut speeds: Vec<f64> = result.points.iter().map(|p| p.lpr_speed_rpm).collect();
+    speeds.sort_by(f64::total_cmp);
+    speeds.dedup();
+    let spacing = speeds.windows(2).map(|w| w[1] - w[0]).fold(s1 - s0, f64::min);
+    let offset = 0.2 * spacing;
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (1100, 900)).into_drawing_area();
@@ -190,11 +197,17 @@ pub fn bifurcation_svg(result: &SweepResult, title: &str) -> Result<String, Stri
                 .map_err(error)?;
             for direction in [Direction::Up, Direction::Down] {
                 let color = direction_color(direction);
+                let shift = match direction {
+                    Direction::Up => -offset,
+                    Direction::Down => offset,
+                };
                 let dots: Vec<(f64, f64)> = result
                     .points
                     .iter()
                     .filter(|p| p.direction == direction)
-                    .flat_map(|p| p.poincare.iter().map(move |s| (p.lpr_speed_rpm, s[coordinate] * scale)))
+                    .flat_map(|p| {
+                        p.poincare.iter().map(move |s| (p.lpr_speed_rpm + shift, s[coordinate] * scale))
+                    })
                     .collect();
                 if dots.is_empty() {
                     continue;
@@ -202,7 +215,10 @@ pub fn bifurcation_svg(result: &SweepResult, title: &str) -> Result<String, Stri
                 chart
                     .draw_series(dots.iter().map(|&d| Circle::new(d, 1, color.filled())))
                     .map_err(error)?
-                    .label(format!("sweep {direction}"))
+                    .label(match direction {
+                        Direction::Up => "sweep up (left of each speed)",
+                        Direction::Down => "sweep down (right of each speed)",
+                    })
                     .legend(move |(x, y)| Circle::new((x + 10, y), 3, color.filled()));
             }
             draw_legend(&mut chart, SeriesLabelPosition::UpperLeft, 13)?;
@@ -261,10 +277,11 @@ pub fn rub_map_svg(result: &SweepResult, section: usize, title: &str) -> Result<
             let mut chart = ChartBuilder::on(panel)
                 .caption(
                     format!(
-                        "sweep {direction}  (motion: {} top row, rub section second row)",
+                        "sweep {direction} — motion of {} (top row) and of the rub section (second row): Pn \
+                         period-n, QP quasi-periodic, C chaotic, A aperiodic (too few samples to tell)",
                         result.observed_disk
                     ),
-                    (FONT, 16),
+                    (FONT, 14),
                 )
                 .margin(12)
                 .x_label_area_size(42)
@@ -397,6 +414,18 @@ pub fn waterfall_svg(result: &SweepResult, max_order: f64, title: &str) -> Resul
             .max_light_lines(3)
             .draw()
             .map_err(error)?;
+        // The order lines on the floor: each at f = order × Ω_L/2π over the speeds, labelled at the far
+        // end, neighbours at staggered heights.
+        for (k, (label, order)) in order_lines(result.speed_ratio, max_order).into_iter().enumerate() {
+            let ends = [(order * s0 / 60.0, 0.0, s0), (order * s1 / 60.0, 0.0, s1)];
+            chart
+                .draw_series(DashedLineSeries::new(ends, 5, 4, ORDER_COLOR.stroke_width(1)))
+                .map_err(error)?;
+            let at = (ends[0].0, a_max * 0.04 * (k % 3) as f64, s0);
+            chart
+                .draw_series([Text::new(label, at, (FONT, 12).into_font().color(&ORDER_COLOR))])
+                .map_err(error)?;
+        }
         for p in &points {
             let line: Vec<(f64, f64, f64)> = p
                 .spectrum
@@ -412,6 +441,33 @@ pub fn waterfall_svg(result: &SweepResult, max_order: f64, title: &str) -> Resul
         root.present().map_err(error)?;
     }
     Ok(svg)
+}
+
+const ORDER_COLOR: RGBColor = RGBColor(110, 110, 110);
+
+/// The orders a waterfall marks, up to `max_order` of the LPR frequency: the LPR's harmonics 1×L,
+/// 2×L, …, the HPR's 1×H and 2×H at |λ| and 2|λ| (λ = Ω_H/Ω_L), and their combination tones H − L and
+/// H + L, the frequencies rub between counter-rotating shafts brings out.
+pub fn order_lines(speed_ratio: Option<f64>, max_order: f64) -> Vec<(String, f64)> {
+    let mut lines: Vec<(String, f64)> =
+        (1..=max_order.floor() as usize).map(|k| (format!("{k}×L"), k as f64)).collect();
+    if let Some(ratio) = speed_ratio.map(f64::abs).filter(|r| *r > 0.0) {
+        lines.push(("1×H".into(), ratio));
+        lines.push(("2×H".into(), 2.0 * ratio));
+        if (ratio - 1.0).abs() > 1e-9 {
+            lines.push((if ratio > 1.0 { "H−L" } else { "L−H" }.into(), (ratio - 1.0).abs()));
+        }
+        lines.push(("H+L".into(), ratio + 1.0));
+    }
+    // Orders that coincide with one listed before keep the first label.
+    let mut kept: Vec<(String, f64)> = Vec::new();
+    for (label, order) in lines {
+        if order <= max_order + 1e-9 && !kept.iter().any(|(_, o)| (o - order).abs() < 1e-9) {
+            kept.push((label, order));
+        }
+    }
+    kept.sort_by(|a, b| a.1.total_cmp(&b.1));
+    kept
 }
 
 /// r_max at the first rub section against speed (up sweeps) for every case of a study, with the
@@ -433,7 +489,7 @@ pub fn study_svg(results: &[(String, SweepResult)]) -> Result<String, String> {
         root.fill(&WHITE).map_err(error)?;
         let mut chart = ChartBuilder::on(&root)
             .caption(
-                "Parameter study: largest relative radial displacement at the rub section (up sweeps)",
+                "Parameter study: largest relative radial displacement at the rub section (up solid, down dashed)",
                 (FONT, 18),
             )
             .margin(15)
@@ -457,18 +513,30 @@ pub fn study_svg(results: &[(String, SweepResult)]) -> Result<String, String> {
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], BLACK.stroke_width(2)));
         for (k, (title, result)) in results.iter().enumerate() {
             let color = palette[k % palette.len()];
-            let line: Vec<(f64, f64)> = result
-                .points
-                .iter()
-                .filter(|p| p.direction == Direction::Up)
-                .map(|p| (p.lpr_speed_rpm, p.sections[0].r_max_m * 1e6))
-                .collect();
+            let line = |direction: Direction| -> Vec<(f64, f64)> {
+                result
+                    .points
+                    .iter()
+                    .filter(|p| p.direction == direction)
+                    .map(|p| (p.lpr_speed_rpm, p.sections[0].r_max_m * 1e6))
+                    .collect()
+            };
+            let (up, down) = (line(Direction::Up), line(Direction::Down));
             chart
-                .draw_series(LineSeries::new(line.clone(), color.stroke_width(2)))
+                .draw_series(LineSeries::new(up.clone(), color.stroke_width(2)))
                 .map_err(error)?
                 .label(title.clone())
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2)));
-            chart.draw_series(line.iter().map(|&d| Circle::new(d, 3, color.filled()))).map_err(error)?;
+            chart.draw_series(up.iter().map(|&d| Circle::new(d, 3, color.filled()))).map_err(error)?;
+            // The down sweep (a continuation's way back), where its rub types part from the up sweep's.
+            if down.len() > 1 {
+                chart
+                    .draw_series(DashedLineSeries::new(down.clone(), 6, 4, color.stroke_width(2)))
+                    .map_err(error)?;
+                chart
+                    .draw_series(down.iter().map(|&d| Circle::new(d, 3, color.stroke_width(1))))
+                    .map_err(error)?;
+            }
         }
         chart
             .configure_series_labels()
@@ -480,4 +548,21 @@ pub fn study_svg(results: &[(String, SweepResult)]) -> Result<String, String> {
         root.present().map_err(error)?;
     }
     Ok(svg)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::order_lines;
+
+    #[test]
+    fn the_waterfall_marks_each_rotors_orders_and_their_combination_tones() {
+        let orders = |ratio, max| -> Vec<(String, f64)> { order_lines(ratio, max) };
+        let labels = |lines: Vec<(String, f64)>| lines.into_iter().map(|(l, _)| l).collect::<Vec<_>>();
+        assert_eq!(labels(orders(Some(-1.2), 4.0)), ["H−L", "1×L", "1×H", "2×L", "H+L", "2×H", "3×L", "4×L"]);
+        let counter = orders(Some(-1.2), 4.0);
+        assert!((counter[0].1 - 0.2).abs() < 1e-12 && (counter[4].1 - 2.2).abs() < 1e-12);
+        // A single rotor has its harmonics alone; at |λ| = 1 the HPR's lines are the LPR's.
+        assert_eq!(labels(orders(None, 2.5)), ["1×L", "2×L"]);
+        assert_eq!(labels(orders(Some(1.0), 3.0)), ["1×L", "2×L", "3×L"]);
+    }
 }

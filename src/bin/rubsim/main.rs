@@ -296,9 +296,10 @@ struct SimulateArgs {
     /// Time step, s (instead of --steps-per-rev; held to the same bounds at the highest speed).
     #[arg(long, allow_hyphen_values = true)]
     dt: Option<f64>,
-    /// Start recording at this time, s (the transient before it is discarded).
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
-    record_from_s: f64,
+    /// Start recording at this time, s (the transient before it is discarded). Default: half the run at
+    /// a constant speed (the first half, from rest, is the transient), 0 through a run-up.
+    #[arg(long, allow_hyphen_values = true)]
+    record_from_s: Option<f64>,
     /// Record every n-th step in response.csv, at least 1 (Poincaré samples are always exact).
     #[arg(long, default_value_t = 8, allow_negative_numbers = true)]
     record_every: usize,

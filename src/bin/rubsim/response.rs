@@ -3,7 +3,9 @@
 use super::output::{picture, prepare, write};
 use super::progress::Progress;
 use super::{SimulateArgs, checks, load, track};
-use rubsim::analysis::response::{Recording, SpeedProfile, default_watches, simulate, watches_by_name};
+use rubsim::analysis::response::{
+    Recording, SpeedProfile, default_watches, rub_relative_orbits, simulate, watches_by_name,
+};
 use rubsim::analysis::run_up::RecordedRun;
 use rubsim::model::Model;
 use rubsim::report::response::{poincare_table, response_svg, time_history_table};
@@ -55,7 +57,9 @@ pub fn run_simulate(args: &SimulateArgs) -> Result<(), Error> {
         }
     };
     checks::at_least("--record-every", args.record_every, 1, "1 records every step")?;
-    checks::non_negative("--record-from-s", args.record_from_s)?;
+    if let Some(from) = args.record_from_s {
+        checks::non_negative("--record-from-s", from)?;
+    }
     let tracking = track::settings(&args.tracking)?;
     if let Some(duration) = args.duration_s {
         checks::positive("--duration-s", duration)?;
@@ -77,10 +81,12 @@ pub fn run_simulate(args: &SimulateArgs) -> Result<(), Error> {
     let profile =
         SpeedProfile::piecewise_linear(points).map_err(|e| Error::Usage(format!("--run-up: {e}")))?;
     let duration = args.duration_s.unwrap_or_else(|| lpr_points.last().map_or(1.0, |p| p.0).max(1.0));
-    if args.record_from_s >= duration {
+    // A run from rest at a constant speed is recorded after its transient, a run-up whole.
+    let record_from_s =
+        args.record_from_s.unwrap_or(if args.run_up.is_some() { 0.0 } else { 0.5 * duration });
+    if record_from_s >= duration {
         return Err(Error::Usage(format!(
-            "--record-from-s {}: not before the end of the run ({duration} s), nothing would be recorded",
-            args.record_from_s
+            "--record-from-s {record_from_s}: not before the end of the run ({duration} s), nothing would be recorded"
         )));
     }
     let revolution_s = TAU / profile.max_lpr_speed_rad_s();
@@ -111,7 +117,7 @@ pub fn run_simulate(args: &SimulateArgs) -> Result<(), Error> {
         args.budget.max_steps,
         "shorten --duration-s, lower the speed or --steps-per-rev, or lengthen --dt",
     )?;
-    let recorded_steps = ((duration - args.record_from_s) / dt).floor();
+    let recorded_steps = ((duration - record_from_s) / dt).floor();
     if (args.record_every as f64) > recorded_steps {
         checks::warn(&format!(
             "--record-every {}: more than the {recorded_steps} steps recorded, response.csv gets no rows",
@@ -135,7 +141,7 @@ pub fn run_simulate(args: &SimulateArgs) -> Result<(), Error> {
         let known: Vec<&str> = watches.iter().map(|w| w.label.as_str()).collect();
         return Err(Error::Usage(format!("--node {node}: not a watched node ({})", known.join(", "))));
     }
-    let recording = Recording { watches, from_s: args.record_from_s, every: args.record_every };
+    let recording = Recording { watches, from_s: record_from_s, every: args.record_every };
     prepare(&args.common.out)?;
 
     let mut newmark = Newmark::new(&model, NewmarkSettings::from(&rotor.integrator))?;
@@ -159,7 +165,19 @@ pub fn run_simulate(args: &SimulateArgs) -> Result<(), Error> {
     let mut written = vec![
         write(out, "response.csv", &time_history_table(&history))?,
         write(out, "poincare.csv", &poincare_table(&history))?,
-        write(out, "response.svg", &picture(response_svg(&history, &node, &title), "response.svg")?)?,
+        write(
+            out,
+            "response.svg",
+            &picture(
+                response_svg(
+                    &history,
+                    &node,
+                    &rub_relative_orbits(&model, &recording.watches, &history),
+                    &title,
+                ),
+                "response.svg",
+            )?,
+        )?,
     ];
     let stats = history.stats;
     let wall = progress.elapsed_s();
