@@ -397,7 +397,8 @@ fn simulate_on_the_reduced_model_reads_interior_nodes_back_through_the_basis() {
     let column = |set: Option<&str>, name: &str| -> Vec<f64> {
         let out = scratch_dir(&format!("reduced-{}", set.is_some()));
         let mut command = rubsim();
-        command.args(["simulate", "--speed-rpm", "5600", "--duration-s", "0.04", "--watch", "L10,D4"]);
+        command.args(["simulate", "--speed-rpm", "5600", "--duration-s", "0.04", "--record-from-s", "0"]);
+        command.args(["--watch", "L10,D4"]);
         command.args(["--node", "L10"]);
         if let Some(set) = set {
             command.args(["--set", set]);
@@ -640,6 +641,7 @@ fn refused_into(out: &Path, args: &[&str]) -> String {
 fn nonsense_options_are_refused_naming_the_option_and_the_reason() {
     for (args, message) in [
         (vec!["sweep", "--points", "0"], "--points 0: must be at least 1"),
+        (vec!["sweep", "--max-order", "17"], "--max-order 17: the spectra are sampled 32 times a revolution"),
         (
             vec!["sweep", "--points", "1", "--min-rpm", "5000", "--max-rpm", "6000"],
             "--points 1 runs one speed",

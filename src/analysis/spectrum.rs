@@ -22,18 +22,28 @@ pub struct Spectrum {
     pub amplitude: Vec<f64>,
 }
 
+/// The FFT of `samples` with their mean removed and a Hann window applied, and the window's coherent
+/// gain Σw.
+fn windowed_fft(mut samples: Vec<Complex<f64>>) -> (Vec<Complex<f64>>, f64) {
+    let n = samples.len();
+    let mean = samples.iter().sum::<Complex<f64>>() / n as f64;
+    let mut gain = 0.0;
+    for (k, sample) in samples.iter_mut().enumerate() {
+        let weight = 0.5 - 0.5 * (2.0 * PI * k as f64 / n as f64).cos();
+        gain += weight;
+        *sample = (*sample - mean) * weight;
+    }
+    FftPlanner::new().plan_fft_forward(n).process(&mut samples);
+    (samples, gain)
+}
+
 /// The amplitude spectrum of uniformly sampled data (mean removed), from 0 to the Nyquist frequency.
 pub fn amplitude_spectrum(samples: &[f64], sample_rate_hz: f64) -> Spectrum {
     let n = samples.len();
     if n < 2 {
         return Spectrum::default();
     }
-    let mean = samples.iter().sum::<f64>() / n as f64;
-    let window: Vec<f64> = (0..n).map(|k| 0.5 - 0.5 * (2.0 * PI * k as f64 / n as f64).cos()).collect();
-    let gain: f64 = window.iter().sum();
-    let mut buffer: Vec<Complex<f64>> =
-        samples.iter().zip(&window).map(|(x, w)| Complex::new((x - mean) * w, 0.0)).collect();
-    FftPlanner::new().plan_fft_forward(n).process(&mut buffer);
+    let (buffer, gain) = windowed_fft(samples.iter().map(|&x| Complex::new(x, 0.0)).collect());
     let bins = n / 2 + 1;
     Spectrum {
         frequency_hz: (0..bins).map(|k| k as f64 * sample_rate_hz / n as f64).collect(),
@@ -63,13 +73,7 @@ pub fn full_spectrum(x: &[f64], y: &[f64], sample_rate_hz: f64) -> Spectrum {
     if n < 2 {
         return Spectrum::default();
     }
-    let mean = |v: &[f64]| v[..n].iter().sum::<f64>() / n as f64;
-    let (mx, my) = (mean(x), mean(y));
-    let window: Vec<f64> = (0..n).map(|k| 0.5 - 0.5 * (2.0 * PI * k as f64 / n as f64).cos()).collect();
-    let gain: f64 = window.iter().sum();
-    let mut buffer: Vec<Complex<f64>> =
-        (0..n).map(|k| Complex::new((x[k] - mx) * window[k], (y[k] - my) * window[k])).collect();
-    FftPlanner::new().plan_fft_forward(n).process(&mut buffer);
+    let (buffer, gain) = windowed_fft((0..n).map(|k| Complex::new(x[k], y[k])).collect());
     // Bin k is frequency k·rate/n for k < n/2 and (k − n)·rate/n above: reordered from the most
     // negative.
     let negative = n / 2;

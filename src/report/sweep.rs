@@ -414,14 +414,22 @@ pub fn waterfall_svg(result: &SweepResult, max_order: f64, title: &str) -> Resul
             .max_light_lines(3)
             .draw()
             .map_err(error)?;
-        // The order lines on the floor: each at f = order × Ω_L/2π over the speeds, labelled at the far
-        // end, neighbours at staggered heights.
+        // The order lines on the floor: each at f = order × Ω_L/2π over the swept speeds (up to the
+        // plotted f_max), labelled at the lowest speed (the back of the floor), neighbours at staggered
+        // heights.
+        let swept = points.iter().map(|p| p.lpr_speed_rpm);
+        let (low, high) =
+            swept.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| (lo.min(s), hi.max(s)));
         for (k, (label, order)) in order_lines(result.speed_ratio, max_order).into_iter().enumerate() {
-            let ends = [(order * s0 / 60.0, 0.0, s0), (order * s1 / 60.0, 0.0, s1)];
+            if !low.is_finite() {
+                break;
+            }
+            let top = high.min(f_max * 60.0 / order);
+            let ends = [(order * low / 60.0, 0.0, low), (order * top / 60.0, 0.0, top)];
             chart
                 .draw_series(DashedLineSeries::new(ends, 5, 4, ORDER_COLOR.stroke_width(1)))
                 .map_err(error)?;
-            let at = (ends[0].0, a_max * 0.04 * (k % 3) as f64, s0);
+            let at = (ends[0].0, a_max * 0.04 * (k % 3) as f64, low);
             chart
                 .draw_series([Text::new(label, at, (FONT, 12).into_font().color(&ORDER_COLOR))])
                 .map_err(error)?;
@@ -529,7 +537,7 @@ pub fn study_svg(results: &[(String, SweepResult)]) -> Result<String, String> {
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2)));
             chart.draw_series(up.iter().map(|&d| Circle::new(d, 3, color.filled()))).map_err(error)?;
             // The down sweep (a continuation's way back), where its rub types part from the up sweep's.
-            if down.len() > 1 {
+            if !down.is_empty() {
                 chart
                     .draw_series(DashedLineSeries::new(down.clone(), 6, 4, color.stroke_width(2)))
                     .map_err(error)?;

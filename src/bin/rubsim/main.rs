@@ -383,7 +383,8 @@ struct SweepOptions {
     /// Default: the LPR's rear-most disk (D4 on the default rotor).
     #[arg(long)]
     node: Option<String>,
-    /// Highest order of the LPR frequency in the waterfall.
+    /// Highest order of the LPR frequency in the waterfall (at most 16: the spectra are sampled 32
+    /// times a revolution).
     #[arg(long, default_value_t = 4.0, allow_hyphen_values = true)]
     max_order: f64,
     /// Worker threads (0: all cores).

@@ -30,6 +30,16 @@ fn settings(options: &SweepOptions, cases: usize) -> Result<SweepSettings, Error
     let spr = options.steps_per_rev;
     checks::steps_per_revolution("--steps-per-rev", spr, spr as f64)?;
     checks::positive("--max-order", options.max_order)?;
+    // The sweep samples its spectra 32 times a revolution: orders up to the Nyquist order, 16.
+    let nyquist_order =
+        0.5 * SweepSettings::new(0.0, 0.0, 1, SweepStart::Rest).spectrum_samples_per_revolution as f64;
+    if options.max_order > nyquist_order {
+        return Err(Error::Usage(format!(
+            "--max-order {}: the spectra are sampled {} times a revolution, so orders go up to {nyquist_order}",
+            options.max_order,
+            2.0 * nyquist_order
+        )));
+    }
     let legs = match options.start {
         Start::Continuation => 2.0,
         Start::Rest => 1.0,
@@ -323,12 +333,18 @@ pub fn run_study(args: &StudyArgs) -> Result<(), Error> {
 /// The file in each case's folder that holds its sweep's result, for --gather.
 const CASE_RESULT: &str = "sweep_result.postcard";
 
-/// What a case leaves for --gather (serde, postcard): its sweep's result, and what it was run with.
+/// What a case leaves for --gather (serde, postcard): the record's layout version, what the case
+/// was run with, and its sweep's result.
 #[derive(serde::Serialize, serde::Deserialize)]
 struct CaseRecord {
+    format: u32,
     run_with: String,
     result: SweepResult,
 }
+
+/// The layout of [`CaseRecord`] and the sweep result in it: raised when either changes, so that an
+/// older file is refused by its number instead of misread.
+const CASE_RECORD_FORMAT: u32 = 1;
 
 /// What makes a case's result: its rotor file (with the study's parameters and --set) and the sweep
 /// settings but for the number of threads, which changes nothing in the result.
@@ -347,7 +363,8 @@ fn write_case(
 ) -> Result<Vec<PathBuf>, Error> {
     let dir = out.join(&case.folder);
     let mut written = write_sweep(&dir, result, max_order, &case.title)?;
-    let record = CaseRecord { run_with: run_with(case, settings), result: result.clone() };
+    let record =
+        CaseRecord { format: CASE_RECORD_FORMAT, run_with: run_with(case, settings), result: result.clone() };
     let bytes = postcard::to_stdvec(&record).expect("a sweep result serializes");
     let path = dir.join(CASE_RESULT);
     std::fs::write(&path, bytes)
@@ -363,6 +380,13 @@ fn read_case(out: &Path, case: &StudyRotor, settings: &SweepSettings) -> Result<
     let refuse = |reason: String| Error::Usage(format!("--gather: {}: {reason}", path.display()));
     let bytes = std::fs::read(&path)
         .map_err(|e| refuse(format!("{e}: run the study's case {} with --case first", case.folder)))?;
+    // The version first, read alone (postcard reads a prefix), so that another layout is named as such.
+    let format: u32 = postcard::from_bytes(&bytes).map_err(|e| refuse(format!("not a case result ({e})")))?;
+    if format != CASE_RECORD_FORMAT {
+        return Err(refuse(format!(
+            "a case result of layout {format}, this rubsim reads {CASE_RECORD_FORMAT}: run the case again with --case"
+        )));
+    }
     let record: CaseRecord = postcard::from_bytes(&bytes)
         .map_err(|e| refuse(format!("not a case result of this rubsim ({e})")))?;
     if record.run_with != run_with(case, settings) {
