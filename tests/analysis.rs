@@ -126,3 +126,25 @@ fn linear_response_strobes_to_five_poincare_points() {
         (history.lpr_speed_rpm[0] - 5000.0).abs() < 1e-9 && (history.hpr_speed_rpm[0] + 6000.0).abs() < 1e-9
     );
 }
+
+/// A mode-shape picture's landmarks: every disk and support of the default rotor, on its rotor, at its
+/// node's axial position (the rotor file's: D1 at 0.15 m, B1 at 0 and B4 at 1 m of the LPR).
+#[test]
+fn landmarks_are_the_disks_and_supports_where_the_rotor_file_puts_them() {
+    use rubsim::analysis::mode_shapes::{LandmarkKind, landmarks};
+    use rubsim::config::RotorId;
+    let model = Model::new(&RotorConfig::default_rotor()).unwrap();
+    let marks = landmarks(&model);
+    let count = |kind| marks.iter().filter(|m| m.kind == kind).count();
+    assert_eq!((count(LandmarkKind::Disk), count(LandmarkKind::Support)), (4, 4));
+    let find = |name: &str| marks.iter().find(|m| m.name == name).unwrap();
+    assert_eq!(
+        (find("D1").rotor, find("B1").rotor, find("B2").rotor),
+        (RotorId::Lpr, RotorId::Lpr, RotorId::Hpr)
+    );
+    assert!(
+        (find("D1").z_m - 0.15).abs() < 1e-12
+            && find("B1").z_m.abs() < 1e-12
+            && (find("B4").z_m - 1.0).abs() < 1e-12
+    );
+}

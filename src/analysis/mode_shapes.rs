@@ -65,6 +65,39 @@ impl ModeShape {
     }
 }
 
+/// A disk or a support along a rotor, for a mode-shape picture to mark.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Landmark {
+    pub name: String,
+    pub rotor: RotorId,
+    pub z_m: f64,
+    pub kind: LandmarkKind,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LandmarkKind {
+    Disk,
+    /// A bearing, pedestal, inter-shaft bearing, casing ring or squeeze-film damper, at its first
+    /// (shaft) node.
+    Support,
+}
+
+/// The disks and supports of `model`, where they sit along their rotors.
+pub fn landmarks(model: &Model) -> Vec<Landmark> {
+    let at = |node: usize| (model.nodes[node].rotor, model.nodes[node].z_m);
+    let disks = model.disks.iter().map(|d| (d.name.clone(), d.node, LandmarkKind::Disk));
+    let supports = model.supports.iter().map(|s| (s.name.clone(), s.nodes.0, LandmarkKind::Support));
+    let dampers = model.dampers.iter().map(|d| (d.name.clone(), d.nodes.0, LandmarkKind::Support));
+    disks
+        .chain(supports)
+        .chain(dampers)
+        .map(|(name, node, kind)| {
+            let (rotor, z_m) = at(node);
+            Landmark { name, rotor, z_m, kind }
+        })
+        .collect()
+}
+
 /// The first `count` modes of a modal result, node by node.
 pub fn mode_shapes(model: &Model, result: &ModalResult, count: usize) -> Vec<ModeShape> {
     result.modes.iter().take(count).enumerate().map(|(i, mode)| describe(model, i + 1, mode)).collect()

@@ -4,7 +4,7 @@
 use crate::analysis::campbell::BranchPoint;
 use crate::analysis::critical::excitation_frequency_hz;
 use crate::analysis::harmonic_orbit::HarmonicOrbit;
-use crate::analysis::mode_shapes::ModeShape;
+use crate::analysis::mode_shapes::{Landmark, LandmarkKind, ModeShape};
 use crate::analysis::stability::Onset;
 use crate::analysis::study::CampbellCase;
 use crate::config::RotorId;
@@ -384,7 +384,8 @@ pub fn campbell_svg(case: &CampbellCase, title: &str) -> Result<String, String> 
 const STABILITY_MAP_TOP: f64 = 1.5;
 
 /// The stability map of one case: every branch's log decrement against speed (coloured and dashed
-/// as in the Campbell diagram), the zero line, and the onset of instability marked.
+/// as in the Campbell diagram, one look a branch), the zero line, and the onset of instability marked;
+/// the legend beside the plot.
 pub fn stability_svg(case: &CampbellCase, onset: Option<&Onset>, title: &str) -> Result<String, String> {
     let diagram = &case.diagram;
     let speeds = &diagram.speeds_rpm;
@@ -400,10 +401,12 @@ pub fn stability_svg(case: &CampbellCase, onset: Option<&Onset>, title: &str) ->
     let (y_min, y_max) = range_of(&[lowest, highest], true);
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (1000, 650)).into_drawing_area();
+        let root = SVGBackend::with_string(&mut svg, (1000 + LEGEND_WIDTH, 650)).into_drawing_area();
         root.fill(&WHITE).map_err(error)?;
-        let mut chart = ChartBuilder::on(&root)
-            .caption(title, (FONT, 20))
+        let root = root.titled(title, (FONT, 20)).map_err(error)?;
+        let (plot, beside) = root.split_horizontally(1000);
+        let mut legend: Vec<(String, Mark)> = Vec::new();
+        let mut chart = ChartBuilder::on(&plot)
             .margin(15)
             .x_label_area_size(50)
             .y_label_area_size(65)
@@ -424,16 +427,16 @@ pub fn stability_svg(case: &CampbellCase, onset: Option<&Onset>, title: &str) ->
             .map_err(error)?;
         let mut labelled: Vec<Trace> = Vec::new();
         for branch in &diagram.branches {
+            let trace = Trace::of(branch.reference_point());
             for k in 0..speeds.len().saturating_sub(1) {
                 let (a, b) = (&branch.points[k], &branch.points[k + 1]);
                 if !(shown(a) && shown(b)) || a.log_decrement > y_max && b.log_decrement > y_max {
                     continue;
                 }
-                let trace = Trace::of(b);
                 let points =
                     [(speeds[k], a.log_decrement.min(y_max)), (speeds[k + 1], b.log_decrement.min(y_max))];
                 let style = trace.color().stroke_width(2);
-                let series = if trace.dashed() {
+                if trace.dashed() {
                     chart.draw_series(DashedLineSeries::new(points, 6, 4, style))
                 } else {
                     chart.draw_series(LineSeries::new(points, style))
@@ -441,10 +444,10 @@ pub fn stability_svg(case: &CampbellCase, onset: Option<&Onset>, title: &str) ->
                 .map_err(error)?;
                 if !labelled.contains(&trace) {
                     labelled.push(trace);
-                    let end = if trace.dashed() { 8 } else { 20 };
-                    series.label(trace.legend()).legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + end, y)], trace.color().stroke_width(2))
-                    });
+                    legend.push((
+                        trace.legend(),
+                        Mark::Line { color: trace.color(), dashed: trace.dashed(), width: 2 },
+                    ));
                 }
             }
         }
@@ -452,18 +455,21 @@ pub fn stability_svg(case: &CampbellCase, onset: Option<&Onset>, title: &str) ->
             let x = onset.lpr_speed_rpm;
             chart
                 .draw_series(DashedLineSeries::new([(x, y_min), (x, y_max)], 4, 4, BLACK.stroke_width(1)))
-                .map_err(error)?
-                .label(format!("onset of instability, {x:.0} rpm ({:.1} Hz)", onset.mode.frequency_hz))
-                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 8, y)], BLACK.stroke_width(1)));
+                .map_err(error)?;
+            legend.push((
+                format!("onset of instability, {x:.0} rpm ({:.1} Hz)", onset.mode.frequency_hz),
+                Mark::Line { color: BLACK, dashed: true, width: 1 },
+            ));
         }
-        draw_legend(&mut chart, SeriesLabelPosition::UpperRight, 13)?;
+        legend_beside(&beside, &legend, 13)?;
         root.present().map_err(error)?;
     }
     Ok(svg)
 }
 
-/// Mode shapes in a grid of panels: the deflected line of each rotor along z (torsion for torsional modes).
-pub fn mode_shapes_svg(shapes: &[ModeShape], title: &str) -> Result<String, String> {
+/// Mode shapes in a grid of panels: the deflected line of each rotor along z (torsion for torsional
+/// modes), its supports marked by triangles below it and its disks by bars on it.
+pub fn mode_shapes_svg(shapes: &[ModeShape], landmarks: &[Landmark], title: &str) -> Result<String, String> {
     let columns = 2usize;
     let rows = shapes.len().div_ceil(columns).max(1);
     let mut svg = String::new();
@@ -476,7 +482,7 @@ pub fn mode_shapes_svg(shapes: &[ModeShape], title: &str) -> Result<String, Stri
         let z_min = z_all.iter().copied().fold(f64::INFINITY, f64::min);
         let z_max = z_all.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         for (shape, panel) in shapes.iter().zip(panels.iter()) {
-            draw_mode_panel(panel, shape, z_min, z_max)?;
+            draw_mode_panel(panel, shape, landmarks, z_min, z_max)?;
         }
         root.present().map_err(error)?;
     }
@@ -486,6 +492,7 @@ pub fn mode_shapes_svg(shapes: &[ModeShape], title: &str) -> Result<String, Stri
 fn draw_mode_panel(
     panel: &DrawingArea<SVGBackend<'_>, Shift>,
     shape: &ModeShape,
+    landmarks: &[Landmark],
     z_min: f64,
     z_max: f64,
 ) -> Result<(), String> {
@@ -525,6 +532,45 @@ fn draw_mode_panel(
             .label(rotor.name())
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
         chart.draw_series(points.iter().map(|&p| Circle::new(p, 2, color.filled()))).map_err(error)?;
+        // The rotor's supports as triangles below its line and its disks as bars on it, at their z.
+        let deflection_at = |z: f64| {
+            points.iter().min_by(|a, b| (a.0 - z).abs().total_cmp(&(b.0 - z).abs())).map_or(0.0, |p| p.1)
+        };
+        for mark in landmarks.iter().filter(|m| m.rotor == rotor) {
+            match mark.kind {
+                LandmarkKind::Support => {
+                    chart
+                        .draw_series([TriangleMarker::new((mark.z_m, -1.05), 6, color.filled())])
+                        .map_err(error)?;
+                }
+                LandmarkKind::Disk => {
+                    let y = deflection_at(mark.z_m);
+                    chart
+                        .draw_series([Rectangle::new(
+                            [
+                                (mark.z_m - 0.004 * (z_max - z_min), y - 0.12),
+                                (mark.z_m + 0.004 * (z_max - z_min), y + 0.12),
+                            ],
+                            color.mix(0.6).filled(),
+                        )])
+                        .map_err(error)?;
+                }
+            }
+        }
+    }
+    if landmarks.iter().any(|m| m.kind == LandmarkKind::Support) {
+        chart
+            .draw_series(std::iter::empty::<Circle<(f64, f64), u32>>())
+            .map_err(error)?
+            .label("support")
+            .legend(|(x, y)| TriangleMarker::new((x + 10, y), 5, PLANAR_COLOR.filled()));
+    }
+    if landmarks.iter().any(|m| m.kind == LandmarkKind::Disk) {
+        chart
+            .draw_series(std::iter::empty::<Circle<(f64, f64), u32>>())
+            .map_err(error)?
+            .label("disk")
+            .legend(|(x, y)| Rectangle::new([(x + 8, y - 6), (x + 12, y + 6)], PLANAR_COLOR.filled()));
     }
     draw_legend(&mut chart, SeriesLabelPosition::LowerRight, 12)?;
     Ok(())

@@ -4,7 +4,7 @@ use super::output::{picture, prepare, write};
 use super::progress::Progress;
 use super::{CampbellArgs, ConfigArgs, ModalGrid, ModesArgs, StabilityArgs, System, checks, load};
 use rubsim::analysis::campbell::CampbellSettings;
-use rubsim::analysis::mode_shapes::mode_shapes;
+use rubsim::analysis::mode_shapes::{landmarks, mode_shapes};
 use rubsim::analysis::stability::stability_map;
 use rubsim::analysis::study::{CampbellCase, campbell_study_with_progress, springs_text};
 use rubsim::config::{RotorConfig, RotorId};
@@ -196,7 +196,11 @@ pub fn run_modes(args: &ModesArgs) -> Result<(), Error> {
     let svg_name = format!("{stem}.svg");
     let mut written = vec![
         write(&args.common.out, &format!("{stem}.csv"), &csv::mode_shapes_table(&shapes))?,
-        write(&args.common.out, &svg_name, &picture(plot::mode_shapes_svg(&shapes, &title), &svg_name)?)?,
+        write(
+            &args.common.out,
+            &svg_name,
+            &picture(plot::mode_shapes_svg(&shapes, &landmarks(&model), &title), &svg_name)?,
+        )?,
     ];
     if args.damped {
         let name = format!("{stem}_overdamped.csv");
