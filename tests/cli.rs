@@ -208,6 +208,11 @@ fn modes_writes_shapes() {
     assert!(
         std::fs::read_to_string(out.join("modes_3000rpm.svg")).unwrap().contains("Mode shapes at 3000 rpm")
     );
+    // The lateral modes' whirl in 3-D: every one with a panel, the torsional first mode without.
+    let orbits = std::fs::read_to_string(out.join("modes_3000rpm_orbits.svg")).unwrap();
+    let lateral = table.lines().skip(1).filter(|l| l.contains(",lateral,")).count() / 30;
+    assert!(lateral >= 2 && orbits.matches("Hz, ").count() == lateral, "{lateral} lateral modes");
+    assert!(!orbits.contains("torsional"));
     let _ = std::fs::remove_dir_all(&out);
 }
 

@@ -4,12 +4,13 @@
 use crate::analysis::campbell::BranchPoint;
 use crate::analysis::critical::excitation_frequency_hz;
 use crate::analysis::harmonic_orbit::HarmonicOrbit;
-use crate::analysis::mode_shapes::{Landmark, LandmarkKind, ModeShape};
+use crate::analysis::mode_shapes::{Landmark, LandmarkKind, ModeShape, NodeDeflection};
 use crate::analysis::stability::Onset;
 use crate::analysis::study::CampbellCase;
 use crate::config::RotorId;
 use crate::model::NodeKind;
 use crate::solve::modal::{ModeKind, Whirl};
+use faer::c64;
 use plotters::coord::Shift;
 use plotters::coord::combinators::LogCoord;
 use plotters::coord::types::RangedCoordf64;
@@ -483,6 +484,68 @@ pub fn mode_shapes_svg(shapes: &[ModeShape], landmarks: &[Landmark], title: &str
         let z_max = z_all.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         for (shape, panel) in shapes.iter().zip(panels.iter()) {
             draw_mode_panel(panel, shape, landmarks, z_min, z_max)?;
+        }
+        root.present().map_err(error)?;
+    }
+    Ok(svg)
+}
+
+/// The modes' whirl in 3-D, one panel a mode: at every shaft node the orbit it traces over a period
+/// (x = Re(X e^{iθ}), y = Re(Y e^{iθ}), θ over a turn) set along z, and the deflected line at θ = 0,
+/// each rotor in its colour (torsional modes, which do not whirl, are left out).
+pub fn mode_orbits_svg(shapes: &[ModeShape], title: &str) -> Result<String, String> {
+    let lateral: Vec<&ModeShape> = shapes.iter().filter(|s| s.kind == ModeKind::Lateral).collect();
+    let columns = 2usize;
+    let rows = lateral.len().div_ceil(columns).max(1);
+    let z_all: Vec<f64> = lateral.iter().flat_map(|s| s.nodes.iter().map(|n| n.z_m)).collect();
+    let (z_min, z_max) = range_of(&z_all, false);
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (1100, 60 + 380 * rows as u32)).into_drawing_area();
+        root.fill(&WHITE).map_err(error)?;
+        let root = root.titled(title, (FONT, 22)).map_err(error)?;
+        for (shape, panel) in lateral.iter().zip(root.split_evenly((rows, columns)).iter()) {
+            let shaft: Vec<_> = shape.nodes.iter().filter(|n| n.kind == NodeKind::Shaft).collect();
+            // The shape scaled so that its largest orbit has semi-major axis 1.
+            let largest = shaft.iter().map(|n| n.orbit_major).fold(0.0, f64::max);
+            let scale = if largest > 0.0 { 1.0 / largest } else { 1.0 };
+            let mut chart = ChartBuilder::on(panel)
+                .caption(format!("{} (z along the rotor, m; x, y)", shape.title()), (FONT, 15))
+                .margin(8)
+                .build_cartesian_3d(z_min..z_max, -1.1..1.1, -1.1..1.1)
+                .map_err(error)?;
+            chart.with_projection(|mut p| {
+                p.pitch = 0.35;
+                p.yaw = 0.6;
+                p.scale = 0.8;
+                p.into_matrix()
+            });
+            chart
+                .configure_axes()
+                .label_style((FONT, 10))
+                .light_grid_style(RGBColor(235, 235, 235))
+                .max_light_lines(2)
+                .draw()
+                .map_err(error)?;
+            for (rotor, color) in [(RotorId::Lpr, LPR_COLOR), (RotorId::Hpr, HPR_COLOR)] {
+                let nodes: Vec<_> = shaft.iter().filter(|n| n.rotor == rotor).collect();
+                if nodes.is_empty() {
+                    continue;
+                }
+                let at = |n: &NodeDeflection, theta: f64| {
+                    let turn = c64::new(theta.cos(), theta.sin());
+                    (n.z_m, (n.x * turn).re * scale, (n.y * turn).re * scale)
+                };
+                for node in &nodes {
+                    let orbit: Vec<(f64, f64, f64)> =
+                        (0..=48).map(|k| at(node, k as f64 * std::f64::consts::TAU / 48.0)).collect();
+                    chart
+                        .draw_series(LineSeries::new(orbit, color.mix(0.7).stroke_width(1)))
+                        .map_err(error)?;
+                }
+                let line: Vec<(f64, f64, f64)> = nodes.iter().map(|n| at(n, 0.0)).collect();
+                chart.draw_series(LineSeries::new(line, color.stroke_width(2))).map_err(error)?;
+            }
         }
         root.present().map_err(error)?;
     }

@@ -54,7 +54,8 @@ enum Command {
     /// Mode shapes at one LPR speed: frequencies, damping ratio and log decrement, whirl, and each
     /// node's orbit and deflection.
     ///
-    /// Writes modes_<speed>rpm.csv and modes_<speed>rpm.svg, and with --damped
+    /// Writes modes_<speed>rpm.csv, modes_<speed>rpm.svg (the deflected lines, supports and disks
+    /// marked) and modes_<speed>rpm_orbits.svg (each lateral mode's whirl in 3-D), and with --damped
     /// modes_<speed>rpm_overdamped.csv (the roots that decay without vibrating, which are no modes).
     Modes(ModesArgs),
     /// Steady unbalance response against speed: each rotor's unbalances at its own speed (1×LPR and

@@ -202,6 +202,14 @@ pub fn run_modes(args: &ModesArgs) -> Result<(), Error> {
             &picture(plot::mode_shapes_svg(&shapes, &landmarks(&model), &title), &svg_name)?,
         )?,
     ];
+    let orbits_name = format!("{stem}_orbits.svg");
+    let orbits_title =
+        format!("Mode orbits at {} rpm LPR ({system}): each node's whirl along z", args.speed_rpm);
+    written.push(write(
+        &args.common.out,
+        &orbits_name,
+        &picture(plot::mode_orbits_svg(&shapes, &orbits_title), &orbits_name)?,
+    )?);
     if args.damped {
         let name = format!("{stem}_overdamped.csv");
         written.push(write(&args.common.out, &name, &csv::overdamped_roots_table(&result))?);
