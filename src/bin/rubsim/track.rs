@@ -12,7 +12,7 @@ use rubsim::model::Model;
 use rubsim::report::run_up::{tracking_svg, tracking_table};
 use std::path::{Path, PathBuf};
 
-/// Points at least this many half-power bandwidths from every peak of their line are "away from
+/// Points at least this many half-power bandwidths from every peak (of either line) are "away from
 /// the critical speeds" in the printed summary.
 pub const AWAY_BANDWIDTHS: f64 = 3.0;
 
