@@ -64,6 +64,11 @@ impl Trace {
         matches!(self, Trace::Whirl(_, Whirl::Backward) | Trace::Torsion(_))
     }
 
+    /// The legend entry of a branch drawn in this look.
+    fn legend_entry(self) -> (String, Mark) {
+        (self.legend(), Mark::Line { color: self.color(), dashed: self.dashed(), width: 2 })
+    }
+
     fn legend(self) -> String {
         match self {
             Trace::Torsion(rotor) => format!("{rotor} torsion"),
@@ -255,7 +260,20 @@ pub(crate) fn phase_runs(curve: &[(f64, HarmonicOrbit)], floor_fraction: f64) ->
     runs.into_iter().filter(|r| r.len() > 1).collect()
 }
 
-/// The width of the legend column beside a Campbell diagram, px.
+type Area<'b> = DrawingArea<SVGBackend<'b>, Shift>;
+
+/// `root` filled white and titled, split into a 1000 px wide plot and the legend column beside it.
+fn with_legend_column<'b>(
+    root: &Area<'b>,
+    title: &str,
+    font_size: u32,
+) -> Result<(Area<'b>, Area<'b>), String> {
+    root.fill(&WHITE).map_err(error)?;
+    let titled = root.titled(title, (FONT, font_size)).map_err(error)?;
+    Ok(titled.split_horizontally(1000))
+}
+
+/// The width of the legend column beside a Campbell diagram or a stability map, px.
 const LEGEND_WIDTH: u32 = 300;
 
 /// The Campbell diagram of one case: each branch coloured by its dominant rotor, solid for forward and
@@ -269,9 +287,7 @@ pub fn campbell_svg(case: &CampbellCase, title: &str) -> Result<String, String> 
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (1000 + LEGEND_WIDTH, 700)).into_drawing_area();
-        root.fill(&WHITE).map_err(error)?;
-        let root = root.titled(title, (FONT, 22)).map_err(error)?;
-        let (plot, beside) = root.split_horizontally(1000);
+        let (plot, beside) = with_legend_column(&root, title, 22)?;
         let mut legend: Vec<(String, Mark)> = Vec::new();
         let mut chart = ChartBuilder::on(&plot)
             .margin(15)
@@ -332,10 +348,7 @@ pub fn campbell_svg(case: &CampbellCase, title: &str) -> Result<String, String> 
                 }
                 .map_err(error)?;
                 if index == 0 {
-                    legend.push((
-                        trace.legend(),
-                        Mark::Line { color: trace.color(), dashed: trace.dashed(), width: 2 },
-                    ));
+                    legend.push(trace.legend_entry());
                 }
             }
         }
@@ -403,9 +416,7 @@ pub fn stability_svg(case: &CampbellCase, onset: Option<&Onset>, title: &str) ->
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (1000 + LEGEND_WIDTH, 650)).into_drawing_area();
-        root.fill(&WHITE).map_err(error)?;
-        let root = root.titled(title, (FONT, 20)).map_err(error)?;
-        let (plot, beside) = root.split_horizontally(1000);
+        let (plot, beside) = with_legend_column(&root, title, 20)?;
         let mut legend: Vec<(String, Mark)> = Vec::new();
         let mut chart = ChartBuilder::on(&plot)
             .margin(15)
@@ -445,10 +456,7 @@ pub fn stability_svg(case: &CampbellCase, onset: Option<&Onset>, title: &str) ->
                 .map_err(error)?;
                 if !labelled.contains(&trace) {
                     labelled.push(trace);
-                    legend.push((
-                        trace.legend(),
-                        Mark::Line { color: trace.color(), dashed: trace.dashed(), width: 2 },
-                    ));
+                    legend.push(trace.legend_entry());
                 }
             }
         }
