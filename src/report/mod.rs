@@ -1,5 +1,6 @@
 //! Reports: CSV tables and SVG pictures of the analyses' results.
 pub mod csv;
+pub mod modal;
 pub mod plot;
 pub mod response;
 pub mod run_up;

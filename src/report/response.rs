@@ -1,10 +1,11 @@
 //! Tables and the picture of a time history: waveform, orbit, spectrum, Poincaré maps, rub force.
 
 use super::csv::{precise, rpm, significant};
-use super::plot::{FONT, HPR_COLOR, LPR_COLOR, PLANAR_COLOR, error, range_of};
+use super::plot::{
+    Area, HPR_COLOR, LPR_COLOR, PLANAR_COLOR, error, font, mesh, picture, px, range_of, titled,
+};
 use crate::analysis::response::{RelativeOrbit, TimeHistory};
 use crate::analysis::spectrum::full_spectrum;
-use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use std::fmt::Write;
@@ -79,11 +80,8 @@ pub fn response_svg(
     if t.len() < 4 {
         return Err("too few recorded samples for a picture".into());
     }
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (1300, 1150)).into_drawing_area();
-        root.fill(&WHITE).map_err(error)?;
-        let root = root.titled(title, (FONT, 22)).map_err(error)?;
+    picture((1300, 1150), |root| {
+        let root = titled(root, title, 22)?;
         let panels = root.split_evenly((3, 2));
 
         line_panel(
@@ -144,12 +142,9 @@ pub fn response_svg(
                 &forces,
             )?;
         }
-        root.present().map_err(error)?;
-    }
-    Ok(svg)
+        Ok(())
+    })
 }
-
-type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
 
 /// Lines of (x, y, colour) in one panel.
 pub(super) fn line_panel(
@@ -166,7 +161,7 @@ pub(super) fn line_panel(
     let mut chart = panel_chart(area, Some(caption), (x0, x1), (y0, y1), (x_desc, y_desc))?;
     for (x, y, color) in lines {
         chart
-            .draw_series(LineSeries::new(x.iter().copied().zip(y.iter().copied()), color.stroke_width(1)))
+            .draw_series(LineSeries::new(x.iter().copied().zip(y.iter().copied()), color.stroke_width(px(1))))
             .map_err(error)?;
     }
     Ok(())
@@ -206,17 +201,18 @@ fn full_spectrum_panel(
         panel_chart(area, Some(&caption), (-f_max, f_max), (0.0, top), ("frequency (Hz)", "amplitude (µm)"))?;
     for (name, f) in lines {
         chart
-            .draw_series(DashedLineSeries::new([(f, 0.0), (f, top)], 4, 4, PLANAR_COLOR.stroke_width(1)))
+            .draw_series(DashedLineSeries::new(
+                [(f, 0.0), (f, top)],
+                px(4),
+                px(4),
+                PLANAR_COLOR.stroke_width(px(1)),
+            ))
             .map_err(error)?;
         chart
-            .draw_series([Text::new(
-                format!(" {name}"),
-                (f, top * 0.97),
-                (FONT, 11).into_font().color(&PLANAR_COLOR),
-            )])
+            .draw_series([Text::new(format!(" {name}"), (f, top * 0.97), font(11).color(&PLANAR_COLOR))])
             .map_err(error)?;
     }
-    chart.draw_series(LineSeries::new(kept, LPR_COLOR.stroke_width(1))).map_err(error)?;
+    chart.draw_series(LineSeries::new(kept, LPR_COLOR.stroke_width(px(1)))).map_err(error)?;
     Ok(())
 }
 
@@ -230,34 +226,27 @@ fn panel_chart<'a, 'b>(
     y: (f64, f64),
     desc: (&str, &str),
 ) -> Result<PanelChart<'a, 'b>, String> {
-    let mut builder = ChartBuilder::on(area);
-    if let Some(caption) = caption {
-        builder.caption(caption, (FONT, 15));
-    }
-    let mut chart = builder
-        .margin(8)
-        .x_label_area_size(35)
-        .y_label_area_size(55)
+    let below = match caption {
+        Some(caption) => titled(area, caption, 15)?,
+        None => area.clone(),
+    };
+    let mut chart = ChartBuilder::on(&below)
+        .margin(px(8))
+        .x_label_area_size(px(35))
+        .y_label_area_size(px(55))
         .build_cartesian_2d(x.0..x.1, y.0..y.1)
         .map_err(error)?;
-    chart
-        .configure_mesh()
-        .x_desc(desc.0)
-        .y_desc(desc.1)
-        .label_style((FONT, 12))
-        .axis_desc_style((FONT, 13))
-        .light_line_style(RGBColor(240, 240, 240))
-        .draw()
-        .map_err(error)?;
+    mesh(&mut chart, 12, 13).x_desc(desc.0).y_desc(desc.1).draw().map_err(error)?;
     Ok(chart)
 }
 
-/// The part of `area`, below `caption`, whose plotting area is square (for a chart with plotters'
-/// margin 8 and label areas 35 below and 55 left): one µm is as long in x as in y.
+/// The part of `area`, below `caption`, whose plotting area is square (for a chart with
+/// [`panel_chart`]'s margin 8 and label areas 35 below and 55 left): one µm is as long in x as in y.
 fn square_area<'a>(area: &Area<'a>, caption: &str) -> Result<Area<'a>, String> {
-    let below = area.titled(caption, (FONT, 15)).map_err(error)?;
+    let below = titled(area, caption, 15)?;
     let (width, height) = below.dim_in_pixel();
-    let (plot_w, plot_h) = (width as i32 - 16 - 55, height as i32 - 16 - 35);
+    let (margins, left, bottom) = (2 * px(8) as i32, px(55) as i32, px(35) as i32);
+    let (plot_w, plot_h) = (width as i32 - margins - left, height as i32 - margins - bottom);
     let side = plot_w.min(plot_h).max(1);
     let (dx, dy) = ((plot_w - side) / 2, (plot_h - side) / 2);
     Ok(below.margin(dy, dy, dx, dx))
@@ -299,12 +288,15 @@ fn orbit_panel(
     let square = square_area(area, &caption)?;
     let mut chart = panel_chart(&square, None, (-extent, extent), (-extent, extent), ("x (µm)", "y (µm)"))?;
     chart
-        .draw_series(LineSeries::new(x.iter().copied().zip(y.iter().copied()), LPR_COLOR.stroke_width(1)))
+        .draw_series(LineSeries::new(x.iter().copied().zip(y.iter().copied()), LPR_COLOR.stroke_width(px(1))))
         .map_err(error)?;
     let colors = [HPR_COLOR, RGBColor(148, 103, 189), RGBColor(44, 160, 44)];
     for ((_, rx, ry, clearance), &color) in relative.iter().zip(colors.iter().cycle()) {
         chart
-            .draw_series(LineSeries::new(rx.iter().copied().zip(ry.iter().copied()), color.stroke_width(1)))
+            .draw_series(LineSeries::new(
+                rx.iter().copied().zip(ry.iter().copied()),
+                color.stroke_width(px(1)),
+            ))
             .map_err(error)?;
         let circle: Vec<(f64, f64)> = (0..=360)
             .map(|k| {
@@ -312,7 +304,9 @@ fn orbit_panel(
                 (clearance * a.cos(), clearance * a.sin())
             })
             .collect();
-        chart.draw_series(DashedLineSeries::new(circle, 6, 4, BLACK.stroke_width(1))).map_err(error)?;
+        chart
+            .draw_series(DashedLineSeries::new(circle, px(6), px(4), BLACK.stroke_width(px(1))))
+            .map_err(error)?;
     }
     Ok(())
 }
@@ -342,7 +336,7 @@ fn scatter(
         None => panel_chart(area, Some(caption), (x0, x1), (y0, y1), (x_desc, y_desc))?,
     };
     chart
-        .draw_series(x.iter().zip(y).map(|(&a, &b)| Circle::new((a, b), 2, LPR_COLOR.filled())))
+        .draw_series(x.iter().zip(y).map(|(&a, &b)| Circle::new((a, b), px(2), LPR_COLOR.filled())))
         .map_err(error)?;
     Ok(())
 }

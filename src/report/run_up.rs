@@ -1,7 +1,9 @@
 //! Run-up tracking's table and picture: the tracked 1× lines beside the linear unbalance response.
 
 use super::csv::{precise, rpm, significant as g};
-use super::plot::{BodeSize, FONT, PALETTE, bode_axes, draw_legend, error, phase_runs};
+use super::plot::{
+    BodeSize, PALETTE, bode_axes, draw_legend, error, offset, phase_runs, picture, px, titled,
+};
 use super::unbalance::orbit_columns;
 use crate::analysis::harmonic_orbit::HarmonicOrbit;
 use crate::analysis::run_up::RunUp;
@@ -57,11 +59,8 @@ pub fn tracking_svg(run_up: &RunUp, shown: &[usize], title: &str) -> Result<Stri
     let (x_min, x_max) = if x_max > x_min { (x_min, x_max) } else { (x_min - 1.0, x_max + 1.0) };
     let linear_speeds = &run_up.linear.speeds_rpm;
     let columns = tracking.rotors.len().max(1);
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (620 * columns as u32, 860)).into_drawing_area();
-        root.fill(&WHITE).map_err(error)?;
-        let root = root.titled(title, (FONT, 20)).map_err(error)?;
+    picture((620 * columns as u32, 860), |root| {
+        let root = titled(root, title, 20)?;
         for (l, (rotor, panel)) in tracking.rotors.iter().zip(root.split_evenly((1, columns))).enumerate() {
             let linear = run_up.linear_line(*rotor);
             let tracked = |p: usize| -> Vec<HarmonicOrbit> {
@@ -97,13 +96,14 @@ pub fn tracking_svg(run_up: &RunUp, shown: &[usize], title: &str) -> Result<Stri
                 .collect();
             let top = amplitudes.iter().copied().fold(f64::MIN_POSITIVE, f64::max) * 2.0;
             let bottom = (top * 1e-4).max(amplitudes.iter().copied().fold(f64::INFINITY, f64::min));
-            let (upper, lower) = panel.split_vertically(520);
             let caption = format!("1×{rotor}: tracked (solid), linear unbalance response (dashed)");
+            let (upper, lower) = panel.split_vertically(px(520));
+            let upper = titled(&upper, &caption, 15)?;
             let (mut amplitude, mut phase) =
-                bode_axes(&upper, &lower, (x_min, x_max), (bottom, top), Some(&caption), BodeSize::Panel)?;
+                bode_axes(&upper, &lower, (x_min, x_max), (bottom, top), BodeSize::Panel)?;
             for &(c, p) in &drawn {
                 let color = PALETTE[c % PALETTE.len()];
-                let style = color.stroke_width(2);
+                let style = color.stroke_width(px(2));
                 let curves: Vec<(bool, Vec<(f64, HarmonicOrbit)>)> =
                     std::iter::once((false, speeds.iter().copied().zip(tracked(p)).collect()))
                         .chain(linear.map(|line| {
@@ -116,21 +116,34 @@ pub fn tracking_svg(run_up: &RunUp, shown: &[usize], title: &str) -> Result<Stri
                     let points: Vec<(f64, f64)> =
                         curve.iter().map(|&(s, o)| (s, (o.semi_major() * 1e6).max(bottom))).collect();
                     let series = if dashed {
-                        amplitude.draw_series(DashedLineSeries::new(points, 6, 4, color.stroke_width(1)))
+                        amplitude.draw_series(DashedLineSeries::new(
+                            points,
+                            px(6),
+                            px(4),
+                            color.stroke_width(px(1)),
+                        ))
                     } else {
                         amplitude.draw_series(LineSeries::new(points, style))
                     }
                     .map_err(error)?;
                     if !dashed {
                         series.label(run_up.probes[p].label.clone()).legend(move |(x, y)| {
-                            Rectangle::new([(x, y - 4), (x + 20, y + 4)], color.filled())
+                            Rectangle::new(
+                                [(x, y - offset(4)), (x + offset(20), y + offset(4))],
+                                color.filled(),
+                            )
                         });
                     }
                     // The tracked lag where the amplitude stands above the fit's noise.
                     for run in phase_runs(&curve, if dashed { 0.0 } else { 1e-3 }) {
                         if dashed {
                             phase
-                                .draw_series(DashedLineSeries::new(run, 6, 4, color.stroke_width(1)))
+                                .draw_series(DashedLineSeries::new(
+                                    run,
+                                    px(6),
+                                    px(4),
+                                    color.stroke_width(px(1)),
+                                ))
                                 .map_err(error)?;
                         } else {
                             phase.draw_series(LineSeries::new(run, style)).map_err(error)?;
@@ -140,7 +153,6 @@ pub fn tracking_svg(run_up: &RunUp, shown: &[usize], title: &str) -> Result<Stri
             }
             draw_legend(&mut amplitude, SeriesLabelPosition::UpperLeft, 12)?;
         }
-        root.present().map_err(error)?;
-    }
-    Ok(svg)
+        Ok(())
+    })
 }

@@ -3,7 +3,7 @@
 //! deflected lines and the bending moment along the shafts.
 
 use super::csv::significant as g;
-use super::plot::{FONT, HPR_COLOR, LPR_COLOR, draw_legend, error, range_of};
+use super::plot::{HPR_COLOR, LPR_COLOR, draw_legend, error, mesh, offset, picture, px, range_of, titled};
 use crate::analysis::static_deflection::StaticDeflection;
 use crate::config::RotorId;
 use crate::model::{Model, NodeKind};
@@ -115,20 +115,12 @@ fn panel<'a, 'b>(
     y_desc: &str,
 ) -> Result<Panel<'a, 'b>, String> {
     let mut chart = ChartBuilder::on(area)
-        .margin(15)
-        .x_label_area_size(if x_desc.is_empty() { 35 } else { 45 })
-        .y_label_area_size(75)
+        .margin(px(15))
+        .x_label_area_size(px(if x_desc.is_empty() { 35 } else { 45 }))
+        .y_label_area_size(px(75))
         .build_cartesian_2d(x_min..x_max, y_min..y_max)
         .map_err(error)?;
-    chart
-        .configure_mesh()
-        .x_desc(x_desc)
-        .y_desc(y_desc)
-        .label_style((FONT, 14))
-        .axis_desc_style((FONT, 16))
-        .light_line_style(RGBColor(235, 235, 235))
-        .draw()
-        .map_err(error)?;
+    mesh(&mut chart, 14, 16).x_desc(x_desc).y_desc(y_desc).draw().map_err(error)?;
     Ok(chart)
 }
 
@@ -166,35 +158,34 @@ pub fn static_svg(
     let moments: Vec<f64> =
         sag.elements.iter().flat_map(|e| [moment(e.moment_n_m[0]), moment(e.moment_n_m[1])]).collect();
     let (m_min, m_max) = range_of(&moments, true);
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (1000, 800)).into_drawing_area();
-        root.fill(&WHITE).map_err(error)?;
-        let root = root.titled(title, (FONT, 20)).map_err(error)?;
-        let (upper, lower) = root.split_vertically(400);
+    picture((1000, 800), |root| {
+        let root = titled(root, title, 20)?;
+        let (upper, lower) = root.split_vertically(px(400));
         let mut chart = panel(&upper, (z_min, z_max), (s_min, s_max), "", "deflection along gravity (µm)")?;
         for info in &model.rotors {
             let color = rotor_color(info.id);
             let points: Vec<(f64, f64)> = shaft_nodes(info.id).map(|k| (z[k], sags[k])).collect();
             chart
-                .draw_series(LineSeries::new(points, color.stroke_width(2)))
+                .draw_series(LineSeries::new(points, color.stroke_width(px(2))))
                 .map_err(error)?
                 .label(format!("{}", info.id))
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + offset(20), y)], color.stroke_width(px(2)))
+                });
         }
         let bearings: Vec<(f64, f64)> =
             model.supports.iter().map(|s| (z[s.nodes.0], sags[s.nodes.0])).collect();
         chart
-            .draw_series(bearings.iter().map(|&p| TriangleMarker::new(p, 7, BLACK.filled())))
+            .draw_series(bearings.iter().map(|&p| TriangleMarker::new(p, px(7), BLACK.filled())))
             .map_err(error)?
             .label("support")
-            .legend(|(x, y)| TriangleMarker::new((x + 10, y), 6, BLACK.filled()));
+            .legend(|(x, y)| TriangleMarker::new((x + offset(10), y), px(6), BLACK.filled()));
         let disks: Vec<(f64, f64)> = model.disks.iter().map(|d| (z[d.node], sags[d.node])).collect();
         chart
-            .draw_series(disks.iter().map(|&p| Circle::new(p, 5, BLACK.stroke_width(2))))
+            .draw_series(disks.iter().map(|&p| Circle::new(p, px(5), BLACK.stroke_width(px(2)))))
             .map_err(error)?
             .label("disk")
-            .legend(|(x, y)| Circle::new((x + 10, y), 4, BLACK.stroke_width(2)));
+            .legend(|(x, y)| Circle::new((x + offset(10), y), px(4), BLACK.stroke_width(px(2))));
         draw_legend(&mut chart, SeriesLabelPosition::UpperRight, 13)?;
 
         let mut chart = panel(&lower, (z_min, z_max), (m_min, m_max), "z (m)", "bending moment (N·m)")?;
@@ -208,9 +199,8 @@ pub fn static_svg(
                     [(z[e.nodes[0]], moment(e.moment_n_m[0])), (z[e.nodes[1]], moment(e.moment_n_m[1]))]
                 })
                 .collect();
-            chart.draw_series(LineSeries::new(points, color.stroke_width(2))).map_err(error)?;
+            chart.draw_series(LineSeries::new(points, color.stroke_width(px(2)))).map_err(error)?;
         }
-        root.present().map_err(error)?;
-    }
-    Ok(svg)
+        Ok(())
+    })
 }

@@ -1,7 +1,10 @@
 //! Tables and pictures of a speed sweep: the bifurcation diagram, the rub-type map and the waterfall.
 
 use super::csv::{rpm, significant};
-use super::plot::{FONT, HPR_COLOR, LPR_COLOR, PALETTE, draw_legend, error, range_of};
+use super::plot::{
+    HPR_COLOR, LPR_COLOR, PALETTE, draw_axes_3d, draw_legend, error, font, mesh, offset, picture, px,
+    range_of, titled,
+};
 use crate::analysis::motion::Motion;
 use crate::analysis::sweep::{Direction, RubType, SweepPoint, SweepResult};
 use plotters::prelude::*;
@@ -164,12 +167,9 @@ pub fn bifurcation_svg(result: &SweepResult, title: &str) -> Result<String, Stri
     speeds.sort_by(f64::total_cmp);
     speeds.dedup();
     let spacing = speeds.windows(2).map(|w| w[1] - w[0]).fold(s1 - s0, f64::min);
-    let offset = 0.2 * spacing;
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (1100, 900)).into_drawing_area();
-        root.fill(&WHITE).map_err(error)?;
-        let root = root.titled(title, (FONT, 22)).map_err(error)?;
+    let side_rpm = 0.2 * spacing;
+    picture((1100, 900), |root| {
+        let root = titled(root, title, 22)?;
         let panels = root.split_evenly((2, 1));
         for (panel, (coordinate, scale, name)) in
             panels.iter().zip([(0usize, 1e6, "x (µm)"), (2usize, 1e6, "θz (µrad)")])
@@ -178,28 +178,24 @@ pub fn bifurcation_svg(result: &SweepResult, title: &str) -> Result<String, Stri
                 result.points.iter().flat_map(|p| p.poincare.iter().map(|s| s[coordinate] * scale)).collect();
             let (v0, v1) = range_of(&values, true);
             let caption = format!("{}: Poincaré samples of {name}", result.observed_disk);
-            let mut chart = ChartBuilder::on(panel)
-                .caption(caption, (FONT, 16))
-                .margin(10)
-                .x_label_area_size(40)
-                .y_label_area_size(65)
+            let below = titled(panel, &caption, 16)?;
+            let mut chart = ChartBuilder::on(&below)
+                .margin(px(10))
+                .x_label_area_size(px(40))
+                .y_label_area_size(px(65))
                 .build_cartesian_2d(s0..s1, v0..v1)
                 .map_err(error)?;
-            chart
-                .configure_mesh()
+            mesh(&mut chart, 13, 14)
                 .x_desc("LPR speed (rpm)")
                 .y_desc(name)
                 .x_label_formatter(&|v| format!("{v:.0}"))
-                .label_style((FONT, 13))
-                .axis_desc_style((FONT, 14))
-                .light_line_style(RGBColor(240, 240, 240))
                 .draw()
                 .map_err(error)?;
             for direction in [Direction::Up, Direction::Down] {
                 let color = direction_color(direction);
                 let shift = match direction {
-                    Direction::Up => -offset,
-                    Direction::Down => offset,
+                    Direction::Up => -side_rpm,
+                    Direction::Down => side_rpm,
                 };
                 let dots: Vec<(f64, f64)> = result
                     .points
@@ -213,19 +209,18 @@ pub fn bifurcation_svg(result: &SweepResult, title: &str) -> Result<String, Stri
                     continue;
                 }
                 chart
-                    .draw_series(dots.iter().map(|&d| Circle::new(d, 1, color.filled())))
+                    .draw_series(dots.iter().map(|&d| Circle::new(d, px(1), color.filled())))
                     .map_err(error)?
                     .label(match direction {
                         Direction::Up => "sweep up (left of each speed)",
                         Direction::Down => "sweep down (right of each speed)",
                     })
-                    .legend(move |(x, y)| Circle::new((x + 10, y), 3, color.filled()));
+                    .legend(move |(x, y)| Circle::new((x + offset(10), y), px(3), color.filled()));
             }
             draw_legend(&mut chart, SeriesLabelPosition::UpperLeft, 13)?;
         }
-        root.present().map_err(error)?;
-    }
-    Ok(svg)
+        Ok(())
+    })
 }
 
 fn short_motion(motion: Motion) -> String {
@@ -265,37 +260,27 @@ pub fn rub_map_svg(result: &SweepResult, section: usize, title: &str) -> Result<
         .into_iter()
         .filter(|d| result.points.iter().any(|p| p.direction == *d))
         .collect();
-    let mut svg = String::new();
-    {
-        let root =
-            SVGBackend::with_string(&mut svg, (1100, 60 + 420 * directions.len() as u32)).into_drawing_area();
-        root.fill(&WHITE).map_err(error)?;
-        let root = root.titled(title, (FONT, 20)).map_err(error)?;
+    picture((1100, 60 + 420 * directions.len() as u32), |root| {
+        let root = titled(root, title, 20)?;
         let panels = root.split_evenly((directions.len(), 1));
         for (panel, &direction) in panels.iter().zip(&directions) {
             let points: Vec<_> = result.points.iter().filter(|p| p.direction == direction).collect();
-            let mut chart = ChartBuilder::on(panel)
-                .caption(
-                    format!(
-                        "sweep {direction} — motion of {} (top row) and of the rub section (second row): Pn \
-                         period-n, QP quasi-periodic, C chaotic, A aperiodic (too few samples to tell)",
-                        result.observed_disk
-                    ),
-                    (FONT, 14),
-                )
-                .margin(12)
-                .x_label_area_size(42)
-                .y_label_area_size(70)
+            let caption = format!(
+                "sweep {direction} — motion of {} (top row) and of the rub section (second row): Pn period-n, \
+                 QP quasi-periodic, C chaotic, A aperiodic (too few samples to tell)",
+                result.observed_disk
+            );
+            let below = titled(panel, &caption, 14)?;
+            let mut chart = ChartBuilder::on(&below)
+                .margin(px(12))
+                .x_label_area_size(px(42))
+                .y_label_area_size(px(70))
                 .build_cartesian_2d(s0..s1, v0..v1)
                 .map_err(error)?;
-            chart
-                .configure_mesh()
+            mesh(&mut chart, 13, 14)
                 .x_desc("LPR speed (rpm)")
                 .y_desc("r at the rub section (µm)")
                 .x_label_formatter(&|v| format!("{v:.0}"))
-                .label_style((FONT, 13))
-                .axis_desc_style((FONT, 14))
-                .light_line_style(RGBColor(240, 240, 240))
                 .draw()
                 .map_err(error)?;
             // Each point's rub type over half the distance to its neighbours.
@@ -319,15 +304,20 @@ pub fn rub_map_svg(result: &SweepResult, section: usize, title: &str) -> Result<
                     .map_err(error)?
                     .label(rub.name())
                     .legend(move |(x, y)| {
-                        Rectangle::new([(x, y - 5), (x + 18, y + 5)], rub_color(rub).filled())
+                        Rectangle::new(
+                            [(x, y - offset(5)), (x + offset(18), y + offset(5))],
+                            rub_color(rub).filled(),
+                        )
                     });
             }
             let clearance = clearance_m * um;
             chart
-                .draw_series(LineSeries::new([(s0, clearance), (s1, clearance)], BLACK.stroke_width(2)))
+                .draw_series(LineSeries::new([(s0, clearance), (s1, clearance)], BLACK.stroke_width(px(2))))
                 .map_err(error)?
                 .label("clearance ΔR")
-                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], BLACK.stroke_width(2)));
+                .legend(|(x, y)| {
+                    PathElement::new(vec![(x, y), (x + offset(18), y)], BLACK.stroke_width(px(2)))
+                });
             let color = direction_color(direction);
             for dashed in [false, true] {
                 let line: Vec<(f64, f64)> = points
@@ -338,16 +328,23 @@ pub fn rub_map_svg(result: &SweepResult, section: usize, title: &str) -> Result<
                     })
                     .collect();
                 let series = if dashed {
-                    chart.draw_series(DashedLineSeries::new(line.clone(), 6, 4, color.stroke_width(2)))
+                    chart.draw_series(DashedLineSeries::new(
+                        line.clone(),
+                        px(6),
+                        px(4),
+                        color.stroke_width(px(2)),
+                    ))
                 } else {
-                    chart.draw_series(LineSeries::new(line.clone(), color.stroke_width(2)))
+                    chart.draw_series(LineSeries::new(line.clone(), color.stroke_width(px(2))))
                 }
                 .map_err(error)?;
                 let end = if dashed { 8 } else { 18 };
                 series.label(if dashed { "r_min" } else { "r_max" }).legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + end, y)], color.stroke_width(2))
+                    PathElement::new(vec![(x, y), (x + offset(end), y)], color.stroke_width(px(2)))
                 });
-                chart.draw_series(line.iter().map(|&d| Circle::new(d, 3, color.filled()))).map_err(error)?;
+                chart
+                    .draw_series(line.iter().map(|&d| Circle::new(d, px(3), color.filled())))
+                    .map_err(error)?;
             }
             // Two rows of motion classes: the observed disk on top, the rub section below it.
             for (row, motion_of) in [
@@ -358,16 +355,15 @@ pub fn rub_map_svg(result: &SweepResult, section: usize, title: &str) -> Result<
                     Text::new(
                         short_motion(motion_of(p, section)),
                         (p.lpr_speed_rpm, v1 - row * (v1 - v0)),
-                        (FONT, 11).into_font().color(&BLACK),
+                        font(11).color(&BLACK),
                     )
                 });
                 chart.draw_series(labels).map_err(error)?;
             }
             draw_legend(&mut chart, SeriesLabelPosition::LowerRight, 12)?;
         }
-        root.present().map_err(error)?;
-    }
-    Ok(svg)
+        Ok(())
+    })
 }
 
 /// Waterfall: the amplitude spectrum of the observed disk's x at each speed (up sweep, or the only
@@ -389,13 +385,10 @@ pub fn waterfall_svg(result: &SweepResult, max_order: f64, title: &str) -> Resul
         })
         .fold(0.0, f64::max)
         .max(1e-9);
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (1100, 850)).into_drawing_area();
-        root.fill(&WHITE).map_err(error)?;
-        let mut chart = ChartBuilder::on(&root)
-            .caption(title, (FONT, 20))
-            .margin(20)
+    picture((1100, 850), |root| {
+        let below = titled(root, title, 20)?;
+        let mut chart = ChartBuilder::on(&below)
+            .margin(px(20))
             .build_cartesian_3d(0.0..f_max, 0.0..a_max, s0..s1)
             .map_err(error)?;
         chart.with_projection(|mut p| {
@@ -404,16 +397,12 @@ pub fn waterfall_svg(result: &SweepResult, max_order: f64, title: &str) -> Resul
             p.scale = 0.85;
             p.into_matrix()
         });
-        chart
-            .configure_axes()
-            .label_style((FONT, 12))
-            .x_formatter(&|v| format!("{v:.0} Hz"))
-            .y_formatter(&|v| format!("{v:.1} µm"))
-            .z_formatter(&|v| format!("{v:.0} rpm"))
-            .light_grid_style(RGBColor(235, 235, 235))
-            .max_light_lines(3)
-            .draw()
-            .map_err(error)?;
+        draw_axes_3d(
+            &mut chart,
+            12,
+            3,
+            [|v| format!("{v:.0} Hz"), |v| format!("{v:.1} µm"), |v| format!("{v:.0} rpm")],
+        )?;
         // The order lines on the floor: each at f = order × Ω_L/2π over the swept speeds (up to the
         // plotted f_max), labelled at the lowest speed (the back of the floor), neighbours at staggered
         // heights.
@@ -427,12 +416,10 @@ pub fn waterfall_svg(result: &SweepResult, max_order: f64, title: &str) -> Resul
             let top = high.min(f_max * 60.0 / order);
             let ends = [(order * low / 60.0, 0.0, low), (order * top / 60.0, 0.0, top)];
             chart
-                .draw_series(DashedLineSeries::new(ends, 5, 4, ORDER_COLOR.stroke_width(1)))
+                .draw_series(DashedLineSeries::new(ends, px(5), px(4), ORDER_COLOR.stroke_width(px(1))))
                 .map_err(error)?;
             let at = (ends[0].0, a_max * 0.04 * (k % 3) as f64, low);
-            chart
-                .draw_series([Text::new(label, at, (FONT, 12).into_font().color(&ORDER_COLOR))])
-                .map_err(error)?;
+            chart.draw_series([Text::new(label, at, font(12).color(&ORDER_COLOR))]).map_err(error)?;
         }
         for p in &points {
             let line: Vec<(f64, f64, f64)> = p
@@ -444,11 +431,10 @@ pub fn waterfall_svg(result: &SweepResult, max_order: f64, title: &str) -> Resul
                 .filter(|(f, _)| **f <= f_max)
                 .map(|(f, a)| (*f, a * 1e6, p.lpr_speed_rpm))
                 .collect();
-            chart.draw_series(LineSeries::new(line, LPR_COLOR.stroke_width(1))).map_err(error)?;
+            chart.draw_series(LineSeries::new(line, LPR_COLOR.stroke_width(px(1)))).map_err(error)?;
         }
-        root.present().map_err(error)?;
-    }
-    Ok(svg)
+        Ok(())
+    })
 }
 
 const ORDER_COLOR: RGBColor = RGBColor(110, 110, 110);
@@ -491,34 +477,27 @@ pub fn study_svg(results: &[(String, SweepResult)]) -> Result<String, String> {
     let (s0, s1) = range_of(&speeds, true);
     let (_, v1) = range_of(&values, true);
     let palette = [PALETTE[0], PALETTE[3], PALETTE[2], PALETTE[4], PALETTE[1], PALETTE[9]];
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (1100, 650)).into_drawing_area();
-        root.fill(&WHITE).map_err(error)?;
-        let mut chart = ChartBuilder::on(&root)
-            .caption(
-                "Parameter study: largest relative radial displacement at the rub section (up solid, down dashed)",
-                (FONT, 18),
-            )
-            .margin(15)
-            .x_label_area_size(45)
-            .y_label_area_size(70)
+    picture((1100, 650), |root| {
+        let title = "Parameter study: largest relative radial displacement at the rub section (up solid, down dashed)";
+        let below = titled(root, title, 18)?;
+        let mut chart = ChartBuilder::on(&below)
+            .margin(px(15))
+            .x_label_area_size(px(45))
+            .y_label_area_size(px(70))
             .build_cartesian_2d(s0..s1, 0.0..v1 * 1.05)
             .map_err(error)?;
-        chart
-            .configure_mesh()
+        mesh(&mut chart, 12, 12)
             .x_desc("LPR speed (rpm)")
             .y_desc("r_max (µm)")
             .x_label_formatter(&|v| format!("{v:.0}"))
-            .light_line_style(RGBColor(240, 240, 240))
             .draw()
             .map_err(error)?;
         let clearance = results[0].1.sections[0].clearance_m * 1e6;
         chart
-            .draw_series(LineSeries::new([(s0, clearance), (s1, clearance)], BLACK.stroke_width(2)))
+            .draw_series(LineSeries::new([(s0, clearance), (s1, clearance)], BLACK.stroke_width(px(2))))
             .map_err(error)?
             .label("clearance")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], BLACK.stroke_width(2)));
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + offset(18), y)], BLACK.stroke_width(px(2))));
         for (k, (title, result)) in results.iter().enumerate() {
             let color = palette[k % palette.len()];
             let line = |direction: Direction| -> Vec<(f64, f64)> {
@@ -531,31 +510,26 @@ pub fn study_svg(results: &[(String, SweepResult)]) -> Result<String, String> {
             };
             let (up, down) = (line(Direction::Up), line(Direction::Down));
             chart
-                .draw_series(LineSeries::new(up.clone(), color.stroke_width(2)))
+                .draw_series(LineSeries::new(up.clone(), color.stroke_width(px(2))))
                 .map_err(error)?
                 .label(title.clone())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2)));
-            chart.draw_series(up.iter().map(|&d| Circle::new(d, 3, color.filled()))).map_err(error)?;
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + offset(18), y)], color.stroke_width(px(2)))
+                });
+            chart.draw_series(up.iter().map(|&d| Circle::new(d, px(3), color.filled()))).map_err(error)?;
             // The down sweep (a continuation's way back), where its rub types part from the up sweep's.
             if !down.is_empty() {
                 chart
-                    .draw_series(DashedLineSeries::new(down.clone(), 6, 4, color.stroke_width(2)))
+                    .draw_series(DashedLineSeries::new(down.clone(), px(6), px(4), color.stroke_width(px(2))))
                     .map_err(error)?;
                 chart
-                    .draw_series(down.iter().map(|&d| Circle::new(d, 3, color.stroke_width(1))))
+                    .draw_series(down.iter().map(|&d| Circle::new(d, px(3), color.stroke_width(px(1)))))
                     .map_err(error)?;
             }
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .background_style(WHITE.mix(0.9))
-            .border_style(BLACK)
-            .draw()
-            .map_err(error)?;
-        root.present().map_err(error)?;
-    }
-    Ok(svg)
+        draw_legend(&mut chart, SeriesLabelPosition::UpperLeft, 12)?;
+        Ok(())
+    })
 }
 
 #[cfg(test)]

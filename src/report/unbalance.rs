@@ -3,7 +3,10 @@
 //! peaks with their amplification factors and margins; Bode and polar plots.
 
 use super::csv::{degrees, rpm, significant as g};
-use super::plot::{BodeSize, FONT, PALETTE, bode_axes, draw_legend, error, phase_runs, range_of};
+use super::plot::{
+    BodeSize, LEGEND_WIDTH, Mark, PALETTE, PLOT_WIDTH, bode_axes, draw_legend, error, font, legend_beside,
+    mesh, offset, phase_runs, picture, px, range_of, titled, with_legend_column,
+};
 use crate::analysis::api684::Side;
 use crate::analysis::harmonic_orbit::HarmonicOrbit;
 use crate::analysis::unbalance::{ProbeSite, ResponseLine, UnbalanceResponse};
@@ -163,7 +166,8 @@ fn shown(response: &UnbalanceResponse, model: &Model) -> Vec<usize> {
 
 /// Bode plot: each shown probe's semi-major axis (µm, logarithmic) and x-probe phase lag against the
 /// LPR speed, one colour per probe, solid for the LPR's unbalance and dashed for the HPR's; the
-/// peaks marked with their amplification factors; the operating range shaded.
+/// peaks marked with their amplification factors; the operating range shaded; the legend beside the
+/// plot, where it covers no curve.
 pub fn bode_svg(response: &UnbalanceResponse, model: &Model, title: &str) -> Result<String, String> {
     let speeds = &response.speeds_rpm;
     let (x_min, x_max) = (speeds[0], *speeds.last().expect("speeds"));
@@ -177,24 +181,21 @@ pub fn bode_svg(response: &UnbalanceResponse, model: &Model, title: &str) -> Res
         .collect();
     let top = amplitudes.iter().copied().fold(f64::MIN_POSITIVE, f64::max) * 2.0;
     let bottom = (top * 1e-4).max(amplitudes.iter().copied().fold(f64::INFINITY, f64::min));
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (1100, 900)).into_drawing_area();
-        root.fill(&WHITE).map_err(error)?;
-        let root = root.titled(title, (FONT, 22)).map_err(error)?;
-        let (upper, lower) = root.split_vertically(560);
+    picture((PLOT_WIDTH + LEGEND_WIDTH, 900), |root| {
+        let (plot, beside) = with_legend_column(root, title, 22)?;
+        let (upper, lower) = plot.split_vertically(px(560));
         let (mut amplitude, mut phase) =
-            bode_axes(&upper, &lower, (x_min, x_max), (bottom, top), None, BodeSize::Full)?;
+            bode_axes(&upper, &lower, (x_min, x_max), (bottom, top), BodeSize::Full)?;
+        let mut legend: Vec<(String, Mark)> = Vec::new();
         if let Some(range) = response.operating_range {
-            let band = RGBColor(255, 215, 0).mix(0.18).filled();
+            let band = RGBColor(255, 215, 0).mix(0.18);
             amplitude
                 .draw_series([Rectangle::new(
                     [(range.min_rpm, bottom), (range.max_continuous_rpm, top)],
-                    band,
+                    band.filled(),
                 )])
-                .map_err(error)?
-                .label("operating range")
-                .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 20, y + 5)], band));
+                .map_err(error)?;
+            legend.push(("operating range".into(), Mark::Swatch(band)));
         }
         // One legend entry per probe (its colour) and one per line (its dash).
         let mut labelled = vec![false; probes.len()];
@@ -210,22 +211,20 @@ pub fn bode_svg(response: &UnbalanceResponse, model: &Model, title: &str) -> Res
                     .zip(&line.orbits[p])
                     .map(|(&s, o)| (s, micro(o.semi_major()).max(bottom)))
                     .collect();
-                let style = color.stroke_width(2);
-                let series = if dashed {
-                    amplitude.draw_series(DashedLineSeries::new(points, 7, 4, style))
+                let style = color.stroke_width(px(2));
+                if dashed {
+                    amplitude.draw_series(DashedLineSeries::new(points, px(7), px(4), style))
                 } else {
                     amplitude.draw_series(LineSeries::new(points, style))
                 }
                 .map_err(error)?;
                 if !labelled[c] {
                     labelled[c] = true;
-                    series
-                        .label(response.probes[p].label.clone())
-                        .legend(move |(x, y)| Rectangle::new([(x, y - 4), (x + 20, y + 4)], color.filled()));
+                    legend.push((response.probes[p].label.clone(), Mark::Swatch(color.to_rgba())));
                 }
                 for rated in &line.peaks[p] {
                     let at = (rated.peak.speed_rpm, micro(rated.peak.amplitude));
-                    amplitude.draw_series([Circle::new(at, 4, color.filled())]).map_err(error)?;
+                    amplitude.draw_series([Circle::new(at, px(4), color.filled())]).map_err(error)?;
                 }
             }
             // Each resonance labelled once, at the probe that moves most.
@@ -238,7 +237,7 @@ pub fn bode_svg(response: &UnbalanceResponse, model: &Model, title: &str) -> Res
                     .draw_series([Text::new(
                         format!(" {:.0} rpm{af}", peak.speed_rpm),
                         (peak.speed_rpm, micro(peak.amplitude)),
-                        (FONT, 12).into_font().color(&color),
+                        font(12).color(&color),
                     )])
                     .map_err(error)?;
             }
@@ -246,37 +245,27 @@ pub fn bode_svg(response: &UnbalanceResponse, model: &Model, title: &str) -> Res
         for line in &response.lines {
             let dashed = line.rotor == crate::config::RotorId::Hpr;
             let label = format!("{} unbalance ({})", line.rotor, if dashed { "dashed" } else { "solid" });
-            amplitude
-                .draw_series(LineSeries::new(std::iter::empty::<(f64, f64)>(), BLACK))
-                .map_err(error)?
-                .label(label)
-                .legend(move |(x, y)| {
-                    PathElement::new(
-                        vec![(x, y), (x + if dashed { 9 } else { 20 }, y)],
-                        BLACK.stroke_width(2),
-                    )
-                });
+            legend.push((label, Mark::Line { color: BLACK, dashed, width: 2 }));
         }
-        draw_legend(&mut amplitude, SeriesLabelPosition::UpperLeft, 13)?;
+        legend_beside(&beside, &legend, 13)?;
 
         for line in &response.lines {
             let dashed = line.rotor == crate::config::RotorId::Hpr;
             for (c, &p) in probes.iter().enumerate() {
-                let style = PALETTE[c % PALETTE.len()].stroke_width(2);
+                let style = PALETTE[c % PALETTE.len()].stroke_width(px(2));
                 let curve: Vec<(f64, HarmonicOrbit)> =
                     speeds.iter().copied().zip(line.orbits[p].iter().copied()).collect();
                 for run in phase_runs(&curve, 0.0) {
                     if dashed {
-                        phase.draw_series(DashedLineSeries::new(run, 7, 4, style)).map_err(error)?;
+                        phase.draw_series(DashedLineSeries::new(run, px(7), px(4), style)).map_err(error)?;
                     } else {
                         phase.draw_series(LineSeries::new(run, style)).map_err(error)?;
                     }
                 }
             }
         }
-        root.present().map_err(error)?;
-    }
-    Ok(svg)
+        Ok(())
+    })
 }
 
 /// Polar plot of each shown probe's x reading: the amplitude at the angle of its phase lag, traced
@@ -284,11 +273,8 @@ pub fn bode_svg(response: &UnbalanceResponse, model: &Model, title: &str) -> Res
 pub fn polar_svg(response: &UnbalanceResponse, model: &Model, title: &str) -> Result<String, String> {
     let probes = shown(response, model);
     let lines = response.lines.len().max(1);
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (560 * lines as u32, 640)).into_drawing_area();
-        root.fill(&WHITE).map_err(error)?;
-        let root = root.titled(title, (FONT, 20)).map_err(error)?;
+    picture((560 * lines as u32, 640), |root| {
+        let root = titled(root, title, 20)?;
         let panels = root.split_evenly((1, lines));
         for (line, panel) in response.lines.iter().zip(&panels) {
             let point = |o: &HarmonicOrbit| {
@@ -302,30 +288,25 @@ pub fn polar_svg(response: &UnbalanceResponse, model: &Model, title: &str) -> Re
                 .flat_map(|&p| line.orbits[p].iter().map(|o| o.probe(0.0).amplitude * 1e6))
                 .collect();
             let radius = range_of(&extent, true).1.max(f64::MIN_POSITIVE);
-            let mut chart = ChartBuilder::on(panel)
-                .caption(
-                    format!("{} unbalance (x probe, µm; lag clockwise from top)", line.rotor),
-                    (FONT, 15),
-                )
-                .margin(15)
-                .x_label_area_size(30)
-                .y_label_area_size(55)
+            let caption = format!("{} unbalance (x probe, µm; lag clockwise from top)", line.rotor);
+            let below = titled(panel, &caption, 15)?;
+            let mut chart = ChartBuilder::on(&below)
+                .margin(px(15))
+                .x_label_area_size(px(30))
+                .y_label_area_size(px(55))
                 .build_cartesian_2d(-radius..radius, -radius..radius)
                 .map_err(error)?;
-            chart
-                .configure_mesh()
-                .label_style((FONT, 12))
-                .light_line_style(RGBColor(235, 235, 235))
-                .draw()
-                .map_err(error)?;
+            mesh(&mut chart, 12, 12).draw().map_err(error)?;
             for (c, &p) in probes.iter().enumerate() {
                 let color = PALETTE[c % PALETTE.len()];
                 let points: Vec<(f64, f64)> = line.orbits[p].iter().map(point).collect();
                 chart
-                    .draw_series(LineSeries::new(points, color.stroke_width(2)))
+                    .draw_series(LineSeries::new(points, color.stroke_width(px(2))))
                     .map_err(error)?
                     .label(response.probes[p].label.clone())
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+                    .legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + offset(20), y)], color.stroke_width(px(2)))
+                    });
                 for rated in &line.peaks[p] {
                     let k = response
                         .speeds_rpm
@@ -333,19 +314,18 @@ pub fn polar_svg(response: &UnbalanceResponse, model: &Model, title: &str) -> Re
                         .position(|&s| s >= rated.peak.speed_rpm)
                         .unwrap_or(response.speeds_rpm.len() - 1);
                     let at = point(&line.orbits[p][k]);
-                    chart.draw_series([Circle::new(at, 3, color.filled())]).map_err(error)?;
+                    chart.draw_series([Circle::new(at, px(3), color.filled())]).map_err(error)?;
                     chart
                         .draw_series([Text::new(
                             format!("{:.0}", rated.peak.speed_rpm),
                             at,
-                            (FONT, 12).into_font().color(&color),
+                            font(12).color(&color),
                         )])
                         .map_err(error)?;
                 }
             }
             draw_legend(&mut chart, SeriesLabelPosition::UpperRight, 12)?;
         }
-        root.present().map_err(error)?;
-    }
-    Ok(svg)
+        Ok(())
+    })
 }

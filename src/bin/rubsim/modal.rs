@@ -9,7 +9,7 @@ use rubsim::analysis::stability::stability_map;
 use rubsim::analysis::study::{CampbellCase, campbell_study_with_progress, springs_text};
 use rubsim::config::{RotorConfig, RotorId};
 use rubsim::model::Model;
-use rubsim::report::{csv, plot};
+use rubsim::report::{csv, modal};
 use rubsim::solve::modal::{ModalOptions, ModalProblem};
 use rubsim::{Error, rpm_to_rad_s};
 
@@ -57,7 +57,7 @@ pub fn run_campbell(args: &CampbellArgs) -> Result<(), Error> {
     for case in &cases {
         let name = format!("campbell_{}.svg", case.key);
         let title = format!("Campbell diagram: {} (speed ratio {})", case.name, rotor.speed_ratio());
-        written.push(write(out, &name, &picture(plot::campbell_svg(case, &title), &name)?)?);
+        written.push(write(out, &name, &picture(modal::campbell_svg(case, &title), &name)?)?);
     }
     print!("{}", csv::critical_speed_summary(&cases));
     print!("{}", csv::overdamped_campbell_summary(&cases));
@@ -110,7 +110,11 @@ pub fn run_stability(args: &StabilityArgs) -> Result<(), Error> {
     for (case, onset) in &maps {
         let name = format!("stability_{}.svg", case.key);
         let title = format!("Stability map: {} ({})", model.title, case.name);
-        written.push(write(out, &name, &picture(plot::stability_svg(case, onset.as_ref(), &title), &name)?)?);
+        written.push(write(
+            out,
+            &name,
+            &picture(modal::stability_svg(case, onset.as_ref(), &title), &name)?,
+        )?);
     }
     for (case, onset) in &maps {
         let least = case
@@ -199,7 +203,7 @@ pub fn run_modes(args: &ModesArgs) -> Result<(), Error> {
         write(
             &args.common.out,
             &svg_name,
-            &picture(plot::mode_shapes_svg(&shapes, &landmarks(&model), &title), &svg_name)?,
+            &picture(modal::mode_shapes_svg(&shapes, &landmarks(&model), &title), &svg_name)?,
         )?,
     ];
     let orbits_name = format!("{stem}_orbits.svg");
@@ -208,7 +212,7 @@ pub fn run_modes(args: &ModesArgs) -> Result<(), Error> {
     written.push(write(
         &args.common.out,
         &orbits_name,
-        &picture(plot::mode_orbits_svg(&shapes, &orbits_title), &orbits_name)?,
+        &picture(modal::mode_orbits_svg(&shapes, &orbits_title), &orbits_name)?,
     )?);
     if args.damped {
         let name = format!("{stem}_overdamped.csv");
