@@ -14,6 +14,19 @@ fn scratch_dir(name: &str) -> PathBuf {
     dir
 }
 
+/// The width and height of a PNG, from its header (IHDR, the first chunk).
+fn png_size(png: &[u8]) -> Option<(u32, u32)> {
+    let be = |at: usize| Some(u32::from_be_bytes(png.get(at..at + 4)?.try_into().ok()?));
+    let header = png.starts_with(b"\x89PNG\r\n\x1a\n") && png.get(12..16) == Some(b"IHDR");
+    header.then_some((be(16)?, be(20)?))
+}
+
+/// The displayed width and height of an SVG: its root's `width` and `height`.
+fn svg_size(svg: &str) -> Option<(u32, u32)> {
+    let attribute = |name: &str| svg.split(&format!(" {name}=\"")).nth(1)?.split('"').next()?.parse().ok();
+    Some((attribute("width")?, attribute("height")?))
+}
+
 #[test]
 fn campbell_writes_tables_and_pictures() {
     let out = scratch_dir("campbell");
@@ -36,6 +49,9 @@ fn campbell_writes_tables_and_pictures() {
         assert!(rows.iter().any(|r| r[0] == case), "{case} rows");
         let svg = std::fs::read_to_string(out.join(format!("campbell_{case}.svg"))).unwrap();
         assert!(svg.starts_with("<svg") && svg.contains("LPR speed (rpm)") && svg.contains("critical speed"));
+        // Beside it, the PNG at twice the SVG's displayed size.
+        let png = std::fs::read(out.join(format!("campbell_{case}.png"))).unwrap();
+        assert_eq!(png_size(&png), svg_size(&svg).map(|(w, h)| (2 * w, 2 * h)), "campbell_{case}.png");
     }
     let critical = std::fs::read_to_string(out.join("critical_speeds.csv")).unwrap();
     assert!(critical.lines().filter(|l| l.contains(",true,")).count() >= 6);

@@ -2,6 +2,7 @@
 pub mod csv;
 pub mod modal;
 pub mod plot;
+pub mod png;
 pub mod response;
 pub mod run_up;
 pub mod static_deflection;

@@ -1,6 +1,6 @@
 //! The modal commands: `campbell`, `modes`, `stability`, `config`.
 
-use super::output::{picture, prepare, write};
+use super::output::{prepare, write, write_picture};
 use super::progress::Progress;
 use super::{CampbellArgs, ConfigArgs, ModalGrid, ModesArgs, StabilityArgs, System, checks, load};
 use rubsim::analysis::campbell::CampbellSettings;
@@ -57,7 +57,7 @@ pub fn run_campbell(args: &CampbellArgs) -> Result<(), Error> {
     for case in &cases {
         let name = format!("campbell_{}.svg", case.key);
         let title = format!("Campbell diagram: {} (speed ratio {})", case.name, rotor.speed_ratio());
-        written.push(write(out, &name, &picture(modal::campbell_svg(case, &title), &name)?)?);
+        written.extend(write_picture(out, &name, modal::campbell_svg(case, &title))?);
     }
     print!("{}", csv::critical_speed_summary(&cases));
     print!("{}", csv::overdamped_campbell_summary(&cases));
@@ -110,11 +110,7 @@ pub fn run_stability(args: &StabilityArgs) -> Result<(), Error> {
     for (case, onset) in &maps {
         let name = format!("stability_{}.svg", case.key);
         let title = format!("Stability map: {} ({})", model.title, case.name);
-        written.push(write(
-            out,
-            &name,
-            &picture(modal::stability_svg(case, onset.as_ref(), &title), &name)?,
-        )?);
+        written.extend(write_picture(out, &name, modal::stability_svg(case, onset.as_ref(), &title))?);
     }
     for (case, onset) in &maps {
         let least = case
@@ -198,21 +194,20 @@ pub fn run_modes(args: &ModesArgs) -> Result<(), Error> {
     };
     let title = format!("Mode shapes at {} rpm LPR ({system})", args.speed_rpm);
     let svg_name = format!("{stem}.svg");
-    let mut written = vec![
-        write(&args.common.out, &format!("{stem}.csv"), &csv::mode_shapes_table(&shapes))?,
-        write(
-            &args.common.out,
-            &svg_name,
-            &picture(modal::mode_shapes_svg(&shapes, &landmarks(&model), &title), &svg_name)?,
-        )?,
-    ];
+    let mut written =
+        vec![write(&args.common.out, &format!("{stem}.csv"), &csv::mode_shapes_table(&shapes))?];
+    written.extend(write_picture(
+        &args.common.out,
+        &svg_name,
+        modal::mode_shapes_svg(&shapes, &landmarks(&model), &title),
+    )?);
     let orbits_name = format!("{stem}_orbits.svg");
     let orbits_title =
         format!("Mode orbits at {} rpm LPR ({system}): each node's whirl along z", args.speed_rpm);
-    written.push(write(
+    written.extend(write_picture(
         &args.common.out,
         &orbits_name,
-        &picture(modal::mode_orbits_svg(&shapes, &orbits_title), &orbits_name)?,
+        modal::mode_orbits_svg(&shapes, &orbits_title),
     )?);
     if args.damped {
         let name = format!("{stem}_overdamped.csv");

@@ -1,6 +1,6 @@
 //! `rubsim simulate`: one time history.
 
-use super::output::{picture, prepare, write};
+use super::output::{prepare, write, write_picture};
 use super::progress::Progress;
 use super::{SimulateArgs, checks, load, track};
 use rubsim::analysis::response::{
@@ -165,20 +165,12 @@ pub fn run_simulate(args: &SimulateArgs) -> Result<(), Error> {
     let mut written = vec![
         write(out, "response.csv", &time_history_table(&history))?,
         write(out, "poincare.csv", &poincare_table(&history))?,
-        write(
-            out,
-            "response.svg",
-            &picture(
-                response_svg(
-                    &history,
-                    &node,
-                    &rub_relative_orbits(&model, &recording.watches, &history),
-                    &title,
-                ),
-                "response.svg",
-            )?,
-        )?,
     ];
+    written.extend(write_picture(
+        out,
+        "response.svg",
+        response_svg(&history, &node, &rub_relative_orbits(&model, &recording.watches, &history), &title),
+    )?);
     let stats = history.stats;
     let wall = progress.elapsed_s();
     println!(

@@ -1,7 +1,7 @@
 //! The `static` command: the deflection under gravity and static loads, the supports' reactions,
 //! the shafts' bending moments and the clearance left at each rub section.
 
-use super::output::{picture, prepare, write};
+use super::output::{prepare, write, write_picture};
 use super::{StaticArgs, checks, load};
 use rubsim::analysis::response::watches_by_name;
 use rubsim::analysis::static_deflection::{StaticLoad, StaticSettings, static_deflection};
@@ -42,17 +42,13 @@ pub fn run_static(args: &StaticArgs) -> Result<(), Error> {
         "Static deflection under {} m/s² along ({}, {})",
         args.gravity_m_s2, direction[0], direction[1]
     );
-    let written = [
+    let mut written = vec![
         write(out, "static_nodes.csv", &report::nodes_table(&sag, &model))?,
         write(out, "static_elements.csv", &report::elements_table(&sag, &model))?,
         write(out, "static_reactions.csv", &report::reactions_table(&sag, &model))?,
         write(out, "static_rubs.csv", &report::rubs_table(&sag))?,
-        write(
-            out,
-            "static.svg",
-            &picture(report::static_svg(&sag, &model, direction, &title), "static.svg")?,
-        )?,
     ];
+    written.extend(write_picture(out, "static.svg", report::static_svg(&sag, &model, direction, &title))?);
     println!("{title}: weight {:.1} N", sag.weight_n);
     let norm = direction[0].hypot(direction[1]);
     for info in &model.rotors {

@@ -1,6 +1,6 @@
 //! `rubsim sweep` and `rubsim study`.
 
-use super::output::{picture, prepare, write};
+use super::output::{prepare, write, write_picture};
 use super::progress::Progress;
 use super::{Start, StudyArgs, SweepArgs, SweepOptions, checks, load};
 use rubsim::Error;
@@ -146,30 +146,23 @@ fn write_sweep(dir: &Path, result: &SweepResult, max_order: f64, title: &str) ->
             format!("rub_map_{}.svg", section.name)
         };
         let svg = rub_map_svg(result, index, &format!("Rub type at {} — {title}", section.name));
-        written.push(write(dir, &file, &picture(svg, &file)?)?);
+        written.extend(write_picture(dir, &file, svg)?);
     }
     written.extend([
         write(dir, "sweep_summary.csv", &summary_table(result))?,
         write(dir, "sweep_poincare.csv", &poincare_table(result))?,
         write(dir, "waterfall.csv", &waterfall_table(result, max_order))?,
-        write(
-            dir,
-            "bifurcation.svg",
-            &picture(bifurcation_svg(result, &format!("Bifurcation diagram — {title}")), "bifurcation.svg")?,
-        )?,
-        write(
-            dir,
-            "waterfall.svg",
-            &picture(
-                waterfall_svg(
-                    result,
-                    max_order,
-                    &format!("Waterfall of {} x — {title}", result.observed_disk),
-                ),
-                "waterfall.svg",
-            )?,
-        )?,
     ]);
+    written.extend(write_picture(
+        dir,
+        "bifurcation.svg",
+        bifurcation_svg(result, &format!("Bifurcation diagram — {title}")),
+    )?);
+    written.extend(write_picture(
+        dir,
+        "waterfall.svg",
+        waterfall_svg(result, max_order, &format!("Waterfall of {} x — {title}", result.observed_disk)),
+    )?);
     Ok(written)
 }
 
@@ -317,11 +310,7 @@ pub fn run_study(args: &StudyArgs) -> Result<(), Error> {
         .collect();
     let summary = study_summary_table(&rows);
     written.push(write(&args.common.out, "study_summary.csv", &summary)?);
-    written.push(write(
-        &args.common.out,
-        "study_rub_map.svg",
-        &picture(study_svg(&results), "study_rub_map.svg")?,
-    )?);
+    written.extend(write_picture(&args.common.out, "study_rub_map.svg", study_svg(&results))?);
     for (title, result) in &results {
         println!("\n{title}");
         print_points(result);

@@ -1,7 +1,7 @@
 //! Run-up tracking: the `track` command (a recorded CSV: simulate's response.csv or an FMU run's),
 //! and the tracking `simulate --run-up` writes of its own history.
 
-use super::output::{picture, prepare, write};
+use super::output::{prepare, write, write_picture};
 use super::{TrackArgs, TrackingOptions, checks, load};
 use rubsim::Error;
 use rubsim::analysis::order_tracking::TrackingSettings;
@@ -49,9 +49,8 @@ pub fn write_tracking(
 ) -> Result<Vec<PathBuf>, Error> {
     // The disks and the rub sections, as the unbalance response's pictures show them.
     let shown = run_up.shown_probes(model);
-    let svg = picture(tracking_svg(run_up, &shown, title), "tracking.svg")?;
-    let written =
-        vec![write(out, "tracking.csv", &tracking_table(run_up))?, write(out, "tracking.svg", &svg)?];
+    let mut written = vec![write(out, "tracking.csv", &tracking_table(run_up))?];
+    written.extend(write_picture(out, "tracking.svg", tracking_svg(run_up, &shown, title))?);
     let points = &run_up.tracking.points;
     if let (Some(first), Some(last)) = (points.first(), points.last()) {
         println!(

@@ -1,7 +1,7 @@
 //! The `unbalance` command: the steady unbalance response over a speed range, with the rub sections
 //! open and as linear springs.
 
-use super::output::{picture, prepare, write};
+use super::output::{prepare, write, write_picture};
 use super::progress::Progress;
 use super::{UnbalanceArgs, checks, load};
 use rubsim::Error;
@@ -80,9 +80,9 @@ pub fn run_unbalance(args: &UnbalanceArgs) -> Result<(), Error> {
         )?);
         let bode = format!("bode_{key}.svg");
         let title = format!("Unbalance response ({name})");
-        written.push(write(out, &bode, &picture(report::bode_svg(response, &model, &title), &bode)?)?);
+        written.extend(write_picture(out, &bode, report::bode_svg(response, &model, &title))?);
         let polar = format!("polar_{key}.svg");
-        written.push(write(out, &polar, &picture(report::polar_svg(response, &model, &title), &polar)?)?);
+        written.extend(write_picture(out, &polar, report::polar_svg(response, &model, &title))?);
     }
     let tables: Vec<(&str, &UnbalanceResponse)> = results.iter().map(|(k, _, r)| (*k, r)).collect();
     written.push(write(out, "unbalance_peaks.csv", &report::peaks_table(&tables))?);

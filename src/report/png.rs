@@ -1,0 +1,88 @@
+//! Pictures as PNG, for documents that take no SVG: each rendered from its SVG text by resvg, its
+//! text in the system's fonts.
+
+use resvg::usvg::fontdb::Database;
+use resvg::{tiny_skia, usvg};
+use std::sync::{Arc, LazyLock};
+
+/// PNG pixels per displayed pixel of a picture: twice the SVG's 96 dpi, sharp on a printed page.
+pub const PNG_SCALE: f32 = 2.0;
+
+/// The families tried, in this order, for the pictures' `sans-serif` text (fontdb's own choice,
+/// Arial, is missing from most Linux systems).
+const SANS_SERIF: [&str; 5] = ["DejaVu Sans", "Liberation Sans", "Arial", "Helvetica", "Noto Sans"];
+
+/// The system's fonts, loaded once, with the first of [`SANS_SERIF`] found as `sans-serif`.
+static FONTS: LazyLock<Arc<Database>> = LazyLock::new(|| {
+    let mut fonts = Database::new();
+    fonts.load_system_fonts();
+    let present =
+        |family: &str| fonts.faces().any(|face| face.families.iter().any(|(name, _)| name == family));
+    if let Some(family) = SANS_SERIF.into_iter().find(|family| present(family)) {
+        fonts.set_sans_serif_family(family);
+    }
+    Arc::new(fonts)
+});
+
+static FONT_RESOLVER: LazyLock<usvg::FontdbResolver> =
+    LazyLock::new(|| usvg::FontdbResolver::new(|| FONTS.clone()));
+
+/// The picture `svg` as a PNG of `scale` pixels per displayed pixel (its width and height), on white.
+///
+/// Refused, with the reason, when the system has no font for its text (a picture without its labels
+/// would mislead) or when the SVG does not parse.
+pub fn png_of_svg(svg: &str, scale: f32) -> Result<Vec<u8>, String> {
+    if FONTS.is_empty() {
+        return Err("no font on this system to draw the picture's text (install one, e.g. Debian's \
+                    fonts-dejavu-core)"
+            .into());
+    }
+    if !(scale.is_finite() && scale > 0.0) {
+        return Err(format!("a PNG scale of {scale} pixels per pixel"));
+    }
+    let resolvers = usvg::Resolvers { font: &*FONT_RESOLVER, ..usvg::Resolvers::default() };
+    let tree = usvg::Tree::from_str(svg, &usvg::Options::default(), &resolvers)
+        .map_err(|e| format!("the SVG does not parse: {e}"))?;
+    let size = tree.size();
+    let (width, height) = ((size.width() * scale).ceil() as u32, (size.height() * scale).ceil() as u32);
+    let mut pixmap = tiny_skia::Pixmap::new(width, height)
+        .ok_or_else(|| format!("a PNG of {width} × {height} pixels cannot be allocated"))?;
+    pixmap.fill(tiny_skia::Color::WHITE);
+    resvg::render(&tree, tiny_skia::Transform::from_scale(scale, scale), &mut pixmap.as_mut());
+    pixmap.encode_png().map_err(|e| format!("PNG encoding failed: {e}"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The PNG's size is the SVG's displayed size times the scale, whatever its viewBox, and its
+    /// shapes and text are drawn where the SVG puts them.
+    #[test]
+    fn a_png_is_the_svg_at_its_displayed_size_times_the_scale() {
+        // A 100 × 50 picture over a 400 × 200 viewBox (a supersampled canvas): a black bar in its
+        // left half and a word in its right half.
+        let svg = r##"<svg width="100" height="50" viewBox="0 0 400 200" xmlns="http://www.w3.org/2000/svg">
+            <rect x="0" y="0" width="200" height="200" fill="#000000"/>
+            <text x="220" y="120" font-family="sans-serif" font-size="80">Hz</text></svg>"##;
+        let png = png_of_svg(svg, 2.0).unwrap();
+        let image = tiny_skia::Pixmap::decode_png(&png).unwrap();
+        assert_eq!((image.width(), image.height()), (200, 100));
+        let dark = |x0: u32, x1: u32| {
+            (0..image.height())
+                .flat_map(|y| (x0..x1).map(move |x| (x, y)))
+                .filter(|&(x, y)| image.pixel(x, y).is_some_and(|p| p.red() < 128))
+                .count()
+        };
+        assert_eq!(dark(0, 100), 100 * 100, "the bar fills the left half");
+        let text = dark(100, 200);
+        assert!(text > 100 && text < 100 * 100 / 2, "the word's glyphs: {text} dark pixels");
+    }
+
+    #[test]
+    fn a_bad_svg_or_scale_is_refused_with_the_reason() {
+        assert!(png_of_svg("<svg", 2.0).unwrap_err().contains("does not parse"));
+        let svg = r#"<svg width="10" height="10" xmlns="http://www.w3.org/2000/svg"/>"#;
+        assert!(png_of_svg(svg, f32::NAN).unwrap_err().contains("scale"));
+    }
+}
