@@ -3,7 +3,7 @@
 
 use super::plot::{
     Area, HPR_COLOR, LEGEND_WIDTH, LPR_COLOR, Mark, PLANAR_COLOR, PLOT_WIDTH, TORSION_COLOR, draw_axes_3d,
-    draw_legend, error, font, legend_beside, mesh, offset, picture, px, range_of, titled, with_legend_column,
+    error, font, legend_beside, mesh, picture, px, range_of, titled, with_legend_column,
 };
 use crate::analysis::campbell::BranchPoint;
 use crate::analysis::critical::excitation_frequency_hz;
@@ -276,9 +276,18 @@ pub fn stability_svg(case: &CampbellCase, onset: Option<&Onset>, title: &str) ->
 pub fn mode_shapes_svg(shapes: &[ModeShape], landmarks: &[Landmark], title: &str) -> Result<String, String> {
     let columns = 2usize;
     let rows = shapes.len().div_ceil(columns).max(1);
-    picture((1100, 60 + 260 * rows as u32), |root| {
-        let root = titled(root, title, 22)?;
-        let panels = root.split_evenly((rows, columns));
+    picture((PLOT_WIDTH + LEGEND_WIDTH, 60 + 260 * rows as u32), |root| {
+        let (plot, beside) = with_legend_column(root, title, 22)?;
+        // One legend for every panel, beside them.
+        let mut legend = rotor_entries(&shapes.iter().collect::<Vec<_>>(), 2);
+        if landmarks.iter().any(|m| m.kind == LandmarkKind::Support) {
+            legend.push(("support".into(), Mark::Triangle(PLANAR_COLOR)));
+        }
+        if landmarks.iter().any(|m| m.kind == LandmarkKind::Disk) {
+            legend.push(("disk".into(), Mark::Bar(PLANAR_COLOR)));
+        }
+        legend_beside(&beside, &legend, 13)?;
+        let panels = plot.split_evenly((rows, columns));
         let z_all: Vec<f64> = shapes.iter().flat_map(|s| s.nodes.iter().map(|n| n.z_m)).collect();
         let z_min = z_all.iter().copied().fold(f64::INFINITY, f64::min);
         let z_max = z_all.iter().copied().fold(f64::NEG_INFINITY, f64::max);
@@ -298,9 +307,19 @@ pub fn mode_orbits_svg(shapes: &[ModeShape], title: &str) -> Result<String, Stri
     let rows = lateral.len().div_ceil(columns).max(1);
     let z_all: Vec<f64> = lateral.iter().flat_map(|s| s.nodes.iter().map(|n| n.z_m)).collect();
     let (z_min, z_max) = range_of(&z_all, false);
-    picture((1100, 60 + 380 * rows as u32), |root| {
-        let root = titled(root, title, 22)?;
-        for (shape, panel) in lateral.iter().zip(root.split_evenly((rows, columns)).iter()) {
+    picture((PLOT_WIDTH + LEGEND_WIDTH, 60 + 380 * rows as u32), |root| {
+        let (plot, beside) = with_legend_column(root, title, 22)?;
+        let mut legend = rotor_entries(&lateral, 2);
+        legend.push((
+            "a node's orbit over a period".into(),
+            Mark::Line { color: PLANAR_COLOR, dashed: false, width: 1 },
+        ));
+        legend.push((
+            "the deflected line at θ = 0".into(),
+            Mark::Line { color: PLANAR_COLOR, dashed: false, width: 2 },
+        ));
+        legend_beside(&beside, &legend, 13)?;
+        for (shape, panel) in lateral.iter().zip(plot.split_evenly((rows, columns)).iter()) {
             let shaft: Vec<_> = shape.nodes.iter().filter(|n| n.kind == NodeKind::Shaft).collect();
             // The shape scaled so that its largest orbit has semi-major axis 1.
             let largest = shaft.iter().map(|n| n.orbit_major).fold(0.0, f64::max);
@@ -370,13 +389,7 @@ fn draw_mode_panel(
         if points.is_empty() {
             continue;
         }
-        chart
-            .draw_series(LineSeries::new(points.clone(), color.stroke_width(px(2))))
-            .map_err(error)?
-            .label(rotor.name())
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + offset(20), y)], color.stroke_width(px(2)))
-            });
+        chart.draw_series(LineSeries::new(points.clone(), color.stroke_width(px(2)))).map_err(error)?;
         chart.draw_series(points.iter().map(|&p| Circle::new(p, px(2), color.filled()))).map_err(error)?;
         // The rotor's supports as triangles below its line and its disks as bars on it, at their z.
         let deflection_at = |z: f64| {
@@ -404,25 +417,14 @@ fn draw_mode_panel(
             }
         }
     }
-    if landmarks.iter().any(|m| m.kind == LandmarkKind::Support) {
-        chart
-            .draw_series(std::iter::empty::<Circle<(f64, f64), u32>>())
-            .map_err(error)?
-            .label("support")
-            .legend(|(x, y)| TriangleMarker::new((x + offset(10), y), px(5), PLANAR_COLOR.filled()));
-    }
-    if landmarks.iter().any(|m| m.kind == LandmarkKind::Disk) {
-        chart
-            .draw_series(std::iter::empty::<Circle<(f64, f64), u32>>())
-            .map_err(error)?
-            .label("disk")
-            .legend(|(x, y)| {
-                Rectangle::new(
-                    [(x + offset(8), y - offset(6)), (x + offset(12), y + offset(6))],
-                    PLANAR_COLOR.filled(),
-                )
-            });
-    }
-    draw_legend(&mut chart, SeriesLabelPosition::LowerRight, 12)?;
     Ok(())
+}
+
+/// The rotors drawn in `shapes`, in their colours: the legend entries of the mode pictures.
+fn rotor_entries(shapes: &[&ModeShape], width: u32) -> Vec<(String, Mark)> {
+    [(RotorId::Lpr, LPR_COLOR), (RotorId::Hpr, HPR_COLOR)]
+        .into_iter()
+        .filter(|(rotor, _)| shapes.iter().any(|s| s.nodes.iter().any(|n| n.rotor == *rotor)))
+        .map(|(rotor, color)| (rotor.name().to_string(), Mark::Line { color, dashed: false, width }))
+        .collect()
 }

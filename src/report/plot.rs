@@ -140,6 +140,10 @@ pub(crate) enum Mark {
     Dot(RGBColor),
     /// A filled bar: a colour that stands for a probe or a band, whatever the dash.
     Swatch(RGBAColor),
+    /// A filled triangle (a support).
+    Triangle(RGBColor),
+    /// A short upright bar (a disk on a shaft's line).
+    Bar(RGBColor),
 }
 
 /// A legend in an area of its own beside a chart (where it covers no curve): `entries` in a framed
@@ -157,22 +161,34 @@ pub(crate) fn legend_beside(
     for (label, mark) in entries.iter().cloned() {
         let entry =
             chart.draw_series(std::iter::empty::<Circle<(f64, f64), u32>>()).map_err(error)?.label(label);
-        // A dashed line's mark is a short stroke (as the other legends draw it), a dot's a square.
-        let (from, to, color, width) = match mark {
-            Mark::Line { color, dashed, width } => (0, if dashed { 8 } else { 20 }, color, width),
-            Mark::Dot(color) => (6, 14, color, 8),
-            Mark::Swatch(color) => {
+        match mark {
+            Mark::Line { color, dashed, width } => {
+                // A dashed line's mark is a short stroke, as the other legends draw it.
+                let length = if dashed { 8 } else { 20 };
                 entry.legend(move |(x, y)| {
-                    Rectangle::new([(x, y - offset(5)), (x + offset(20), y + offset(5))], color.filled())
-                });
-                continue;
+                    PathElement::new(vec![(x, y), (x + offset(length), y)], color.stroke_width(px(width)))
+                })
             }
+            Mark::Dot(color) => entry.legend(move |at| legend_rectangle(at, [6, 14, 4], color.to_rgba())),
+            Mark::Swatch(color) => entry.legend(move |at| legend_rectangle(at, [0, 20, 5], color)),
+            Mark::Triangle(color) => {
+                entry.legend(move |(x, y)| TriangleMarker::new((x + offset(10), y), px(5), color.filled()))
+            }
+            Mark::Bar(color) => entry.legend(move |at| legend_rectangle(at, [8, 12, 6], color.to_rgba())),
         };
-        entry.legend(move |(x, y)| {
-            PathElement::new(vec![(x + offset(from), y), (x + offset(to), y)], color.stroke_width(px(width)))
-        });
     }
     draw_legend(&mut chart, SeriesLabelPosition::UpperLeft, font_size)
+}
+
+/// A legend mark: a filled rectangle from `x0` to `x1` right of the entry's anchor, `half_height`
+/// above and below it (displayed px).
+fn legend_rectangle(
+    (x, y): (i32, i32),
+    [x0, x1, half_height]: [i32; 3],
+    color: RGBAColor,
+) -> Rectangle<(i32, i32)> {
+    let (top, bottom) = (y - offset(half_height), y + offset(half_height));
+    Rectangle::new([(x + offset(x0), top), (x + offset(x1), bottom)], color.filled())
 }
 
 /// The series labels of `chart` in a framed box at `position`, in `font_size` points.
