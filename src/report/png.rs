@@ -24,9 +24,6 @@ static FONTS: LazyLock<Arc<Database>> = LazyLock::new(|| {
     Arc::new(fonts)
 });
 
-static FONT_RESOLVER: LazyLock<usvg::FontdbResolver> =
-    LazyLock::new(|| usvg::FontdbResolver::new(|| FONTS.clone()));
-
 /// The picture `svg` as a PNG of `scale` pixels per displayed pixel (its width and height), on white.
 ///
 /// Refused, with the reason, when the system has no font for its text (a picture without its labels
@@ -40,9 +37,8 @@ pub fn png_of_svg(svg: &str, scale: f32) -> Result<Vec<u8>, String> {
     if !(scale.is_finite() && scale > 0.0) {
         return Err(format!("a PNG scale of {scale} pixels per pixel"));
     }
-    let resolvers = usvg::Resolvers { font: &*FONT_RESOLVER, ..usvg::Resolvers::default() };
-    let tree = usvg::Tree::from_str(svg, &usvg::Options::default(), &resolvers)
-        .map_err(|e| format!("the SVG does not parse: {e}"))?;
+    let options = usvg::Options { fontdb: FONTS.clone(), ..usvg::Options::default() };
+    let tree = usvg::Tree::from_str(svg, &options).map_err(|e| format!("the SVG does not parse: {e}"))?;
     let size = tree.size();
     let (width, height) = ((size.width() * scale).ceil() as u32, (size.height() * scale).ceil() as u32);
     let mut pixmap = tiny_skia::Pixmap::new(width, height)
