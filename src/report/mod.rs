@@ -1,4 +1,4 @@
-//! Reports: CSV tables and SVG pictures of the analyses' results.
+//! Reports: CSV tables and pictures (SVG, and PNG from it) of the analyses' results.
 pub mod csv;
 pub mod modal;
 pub mod plot;

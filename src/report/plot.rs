@@ -34,7 +34,8 @@ pub(crate) const PALETTE: [RGBColor; 10] = [
 /// canvas, so a line that rises slowly would draw as a staircase of displayed pixels. The pictures are
 /// drawn on a canvas this many times their displayed size and shown at that size (the SVG's width and
 /// height over its viewBox), where a step is a quarter of a pixel. Every length in a picture (margins,
-/// label areas, fonts, strokes, marks, dashes) is written in displayed pixels through [`px`].
+/// label areas, fonts, strokes, marks, dashes) is written in displayed pixels through [`px`],
+/// [`offset`] and [`font`].
 pub(crate) const SUPERSAMPLE: u32 = 4;
 
 /// `displayed` pixels on the canvas.
@@ -108,7 +109,7 @@ where
 
 /// Draws the axes of a 3-D chart with its lengths in displayed pixels: tick labels in `label_font`,
 /// formatted by `formats` (x, y, z), at most `light_lines` light grid lines between labels. (The axis
-/// lines themselves are one canvas pixel wide: plotters has no setting for them.)
+/// lines and tick marks themselves are one canvas pixel wide: plotters has no setting for them.)
 pub(crate) fn draw_axes_3d<DB: DrawingBackend>(
     chart: &mut ChartContext<'_, DB, Cartesian3d<RangedCoordf64, RangedCoordf64, RangedCoordf64>>,
     label_font: u32,
@@ -137,6 +138,7 @@ pub(crate) enum Mark {
         dashed: bool,
         width: u32,
     },
+    /// A filled circle (a marked point).
     Dot(RGBColor),
     /// A filled bar: a colour that stands for a probe or a band, whatever the dash.
     Swatch(RGBAColor),
@@ -147,7 +149,7 @@ pub(crate) enum Mark {
 }
 
 /// A legend in an area of its own beside a chart (where it covers no curve): `entries` in a framed
-/// box at its top left, in `font_size` points.
+/// box at its top left, its text `font_size` displayed px high.
 pub(crate) fn legend_beside(
     area: &Area<'_>,
     entries: &[(String, Mark)],
@@ -169,7 +171,9 @@ pub(crate) fn legend_beside(
                     PathElement::new(vec![(x, y), (x + offset(length), y)], color.stroke_width(px(width)))
                 })
             }
-            Mark::Dot(color) => entry.legend(move |at| legend_rectangle(at, [6, 14, 4], color.to_rgba())),
+            Mark::Dot(color) => {
+                entry.legend(move |(x, y)| Circle::new((x + offset(10), y), px(4), color.filled()))
+            }
             Mark::Swatch(color) => entry.legend(move |at| legend_rectangle(at, [0, 20, 5], color)),
             Mark::Triangle(color) => {
                 entry.legend(move |(x, y)| TriangleMarker::new((x + offset(10), y), px(5), color.filled()))
@@ -191,7 +195,8 @@ fn legend_rectangle(
     Rectangle::new([(x + offset(x0), top), (x + offset(x1), bottom)], color.filled())
 }
 
-/// The series labels of `chart` in a framed box at `position`, in `font_size` points.
+/// The series labels of `chart` in a framed box at `position`, its text `font_size` displayed px
+/// high. (plotters insets a corner's box by 5 canvas pixels, a quarter of what it means.)
 pub(crate) fn draw_legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
     chart: &mut ChartContext<'a, DB, CT>,
     position: SeriesLabelPosition,

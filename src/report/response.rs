@@ -99,15 +99,15 @@ pub fn response_svg(
             [&history.lpr_speed_rpm, &history.hpr_speed_rpm].map(|s| s.last().copied().unwrap_or(0.0));
         full_spectrum_panel(&panels[2], label, &x, &y, dt, speeds_rpm)?;
 
-        let px: Vec<f64> = history.poincare.iter().map(|p| p.nodes[index][0] * 1e6).collect();
-        let py: Vec<f64> = history.poincare.iter().map(|p| p.nodes[index][1] * 1e6).collect();
+        let lateral_x: Vec<f64> = history.poincare.iter().map(|p| p.nodes[index][0] * 1e6).collect();
+        let lateral_y: Vec<f64> = history.poincare.iter().map(|p| p.nodes[index][1] * 1e6).collect();
         scatter(
             &panels[3],
-            &format!("{label}: Poincaré map, lateral ({} points)", px.len()),
+            &format!("{label}: Poincaré map, lateral ({} points)", lateral_x.len()),
             "x (µm)",
             "y (µm)",
-            &px,
-            &py,
+            &lateral_x,
+            &lateral_y,
             true,
         )?;
 
@@ -218,6 +218,11 @@ fn full_spectrum_panel(
 
 type PanelChart<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
+/// A panel chart's margin and its label areas below and left, displayed px.
+const PANEL_MARGIN: u32 = 8;
+const PANEL_X_LABELS: u32 = 35;
+const PANEL_Y_LABELS: u32 = 55;
+
 /// A panel's chart over `x` × `y` with its axes described by `desc` (x, y), and an optional caption.
 fn panel_chart<'a, 'b>(
     area: &'a Area<'b>,
@@ -231,9 +236,9 @@ fn panel_chart<'a, 'b>(
         None => area.clone(),
     };
     let mut chart = ChartBuilder::on(&below)
-        .margin(px(8))
-        .x_label_area_size(px(35))
-        .y_label_area_size(px(55))
+        .margin(px(PANEL_MARGIN))
+        .x_label_area_size(px(PANEL_X_LABELS))
+        .y_label_area_size(px(PANEL_Y_LABELS))
         .build_cartesian_2d(x.0..x.1, y.0..y.1)
         .map_err(error)?;
     mesh(&mut chart, 12, 13).x_desc(desc.0).y_desc(desc.1).draw().map_err(error)?;
@@ -241,11 +246,12 @@ fn panel_chart<'a, 'b>(
 }
 
 /// The part of `area`, below `caption`, whose plotting area is square (for a chart with
-/// [`panel_chart`]'s margin 8 and label areas 35 below and 55 left): one µm is as long in x as in y.
+/// [`panel_chart`]'s margin and label areas): one µm is as long in x as in y.
 fn square_area<'a>(area: &Area<'a>, caption: &str) -> Result<Area<'a>, String> {
     let below = titled(area, caption, 15)?;
     let (width, height) = below.dim_in_pixel();
-    let (margins, left, bottom) = (2 * px(8) as i32, px(55) as i32, px(35) as i32);
+    let (margins, left, bottom) =
+        (2 * px(PANEL_MARGIN) as i32, px(PANEL_Y_LABELS) as i32, px(PANEL_X_LABELS) as i32);
     let (plot_w, plot_h) = (width as i32 - margins - left, height as i32 - margins - bottom);
     let side = plot_w.min(plot_h).max(1);
     let (dx, dy) = ((plot_w - side) / 2, (plot_h - side) / 2);

@@ -1,7 +1,7 @@
 //! Where the results go: the --out directory, checked before any computation, and the files in it.
 
 use rubsim::Error;
-use rubsim::report::png::{PNG_SCALE, png_of_svg};
+use rubsim::report::png::{PNG_SCALE, PngError, png_of_svg};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -19,8 +19,13 @@ pub fn prepare(out: &Path) -> Result<(), Error> {
     Ok(())
 }
 
-/// Writes `contents` to `dir/name` (creating `dir`); returns the path.
+/// Writes the text `contents` to `dir/name` (creating `dir`); returns the path.
 pub fn write(dir: &Path, name: &str, contents: &str) -> Result<PathBuf, Error> {
+    write_bytes(dir, name, contents.as_bytes())
+}
+
+/// Writes `contents` to `dir/name` (creating `dir`); returns the path.
+fn write_bytes(dir: &Path, name: &str, contents: &[u8]) -> Result<PathBuf, Error> {
     let fail = |path: &Path, e: std::io::Error| Error::Output {
         path: path.display().to_string(),
         reason: e.to_string(),
@@ -33,25 +38,21 @@ pub fn write(dir: &Path, name: &str, contents: &str) -> Result<PathBuf, Error> {
 
 /// Writes a drawn picture to `dir/name` (SVG) and beside it as PNG, for documents that take no SVG;
 /// returns the paths. A drawing that failed is an error naming the file. A PNG that cannot be
-/// rendered (a system without fonts) is left out with a warning, once: the SVG holds the picture.
+/// rendered is left out with a warning (once for a system without fonts), and an older PNG of that
+/// name removed: the SVG holds the picture.
 pub fn write_picture(dir: &Path, name: &str, drawn: Result<String, String>) -> Result<Vec<PathBuf>, Error> {
     let svg = drawn.map_err(|reason| Error::Output { path: dir.join(name).display().to_string(), reason })?;
     let mut written = vec![write(dir, name, &svg)?];
-    let png_name = Path::new(name).with_extension("png");
+    let png_name = Path::new(name).with_extension("png").display().to_string();
     match png_of_svg(&svg, PNG_SCALE) {
-        Ok(png) => {
-            let path = dir.join(&png_name);
-            std::fs::write(&path, png)
-                .map_err(|e| Error::Output { path: path.display().to_string(), reason: e.to_string() })?;
-            written.push(path);
-        }
-        Err(reason) => {
-            static WARNED: AtomicBool = AtomicBool::new(false);
-            if !WARNED.swap(true, Ordering::Relaxed) {
-                eprintln!(
-                    "warning: pictures written as SVG only, {} and the others left out: {reason}",
-                    png_name.display()
-                );
+        Ok(png) => written.push(write_bytes(dir, &png_name, &png)?),
+        Err(error) => {
+            let stale = dir.join(&png_name);
+            let _ = std::fs::remove_file(&stale); // none there is as good
+            static WARNED_NO_FONTS: AtomicBool = AtomicBool::new(false);
+            if error != PngError::NoFonts || !WARNED_NO_FONTS.swap(true, Ordering::Relaxed) {
+                let which = if error == PngError::NoFonts { "the pictures' PNGs" } else { "this PNG" };
+                eprintln!("warning: {} and {which} left out: {error}", stale.display());
             }
         }
     }
