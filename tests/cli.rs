@@ -662,6 +662,8 @@ fn refused_into(out: &Path, args: &[&str]) -> String {
 fn nonsense_options_are_refused_naming_the_option_and_the_reason() {
     for (args, message) in [
         (vec!["sweep", "--points", "0"], "--points 0: must be at least 1"),
+        (vec!["campbell", "--points", "10001"], "--points 10001: at most 10000 speeds"),
+        (vec!["unbalance", "--points", "1000000"], "--points 1000000: at most 10000 speeds"),
         (vec!["sweep", "--max-order", "17"], "--max-order 17: the spectra are sampled 32 times a revolution"),
         (
             vec!["sweep", "--points", "1", "--min-rpm", "5000", "--max-rpm", "6000"],

@@ -111,10 +111,14 @@ pub fn steps_per_revolution(option: &str, value: impl std::fmt::Display, steps: 
     Ok(())
 }
 
+/// The most speeds a grid takes: ten for every pixel of a picture's width, and a Campbell diagram of
+/// that many eigensolutions already takes minutes.
+pub const MAX_GRID_POINTS: usize = 10_000;
+
 /// The speed grid of a Campbell diagram or a sweep: `min_option`/`max_option` in rpm, `points` of
 /// them. Speeds must be at least `lowest` (0 for a Campbell diagram, above 0 for a sweep, which
-/// needs the LPR turning), and `points` ≥ `min_points`; several points need min < max, a single
-/// one min = max.
+/// needs the LPR turning), and `min_points` ≤ `points` ≤ [`MAX_GRID_POINTS`]; several points need
+/// min < max, a single one min = max.
 pub fn speed_grid(
     (min_option, min): (&str, f64),
     (max_option, max): (&str, f64),
@@ -131,6 +135,13 @@ pub fn speed_grid(
         return Err(refuse(min_option, min, "must not be negative"));
     }
     at_least("--points", points, min_points, "speeds in the grid")?;
+    if points > MAX_GRID_POINTS {
+        return Err(refuse(
+            "--points",
+            points,
+            &format!("at most {MAX_GRID_POINTS} speeds in the grid (ten to a pixel of the pictures)"),
+        ));
+    }
     if points == 1 && min != max {
         return Err(Error::Usage(format!(
             "--points 1 runs one speed, but {min_option} {min} and {max_option} {max} differ: give the \

@@ -58,12 +58,18 @@ pub fn run_unbalance(args: &UnbalanceArgs) -> Result<(), Error> {
     }
     let progress = Progress::new("unbalance", cases.len() * args.points, "speeds");
     let mut results: Vec<(&str, String, UnbalanceResponse)> = Vec::new();
+    let count = cases.len();
+    let mut done = 0; // the speeds of the cases before
     for (c, (key, name, springs)) in cases.into_iter().enumerate() {
         let system = HarmonicSystem::new(&model, springs)?;
-        let done = c * args.points;
+        // A case's count grows by the speeds added across its resonances; each case still to come
+        // is counted as this one.
+        let speeds = std::cell::Cell::new(args.points);
         let response = unbalance_response(&system, &settings, &probes, &|k, total| {
-            progress.update(done + k, done + total)
+            speeds.set(total);
+            progress.update(done + k, done + total * (count - c))
         })?;
+        done += speeds.get();
         results.push((key, name, response));
     }
     progress.finish();
