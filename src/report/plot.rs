@@ -133,11 +133,8 @@ pub(crate) fn draw_axes_3d<DB: DrawingBackend>(
 /// How a legend entry is drawn.
 #[derive(Debug, Clone, Copy)]
 pub(crate) enum Mark {
-    Line {
-        color: RGBColor,
-        dashed: bool,
-        width: u32,
-    },
+    /// A stroke `width` displayed px wide: long for a solid line, short for a dashed one.
+    Line { color: RGBColor, dashed: bool, width: u32 },
     /// A filled circle (a marked point).
     Dot(RGBColor),
     /// A filled bar: a colour that stands for a probe or a band, whatever the dash.
@@ -196,7 +193,7 @@ fn legend_rectangle(
 }
 
 /// The series labels of `chart` in a framed box at `position`, its text `font_size` displayed px
-/// high. (plotters insets a corner's box by 5 canvas pixels, a quarter of what it means.)
+/// high. (plotters insets a corner's box by 5 canvas pixels: 1.25 displayed px, not 5.)
 pub(crate) fn draw_legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
     chart: &mut ChartContext<'a, DB, CT>,
     position: SeriesLabelPosition,

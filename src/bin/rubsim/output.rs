@@ -50,9 +50,10 @@ pub fn write_picture(dir: &Path, name: &str, drawn: Result<String, String>) -> R
             let stale = dir.join(&png_name);
             let _ = std::fs::remove_file(&stale); // none there is as good
             static WARNED_NO_FONTS: AtomicBool = AtomicBool::new(false);
-            if error != PngError::NoFonts || !WARNED_NO_FONTS.swap(true, Ordering::Relaxed) {
-                let which = if error == PngError::NoFonts { "the pictures' PNGs" } else { "this PNG" };
-                eprintln!("warning: {} and {which} left out: {error}", stale.display());
+            if error != PngError::NoFonts {
+                eprintln!("warning: {} left out: {error}", stale.display());
+            } else if !WARNED_NO_FONTS.swap(true, Ordering::Relaxed) {
+                eprintln!("warning: the pictures' PNGs left out, {} the first: {error}", stale.display());
             }
         }
     }
