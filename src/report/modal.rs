@@ -2,8 +2,8 @@
 //! modes' whirl in 3-D.
 
 use super::plot::{
-    Area, HPR_COLOR, LEGEND_WIDTH, LPR_COLOR, Mark, PLANAR_COLOR, PLOT_WIDTH, TORSION_COLOR, draw_axes_3d,
-    error, font, legend_beside, mesh, picture, px, range_of, titled, with_legend_column,
+    Area, HPR_COLOR, LPR_COLOR, Mark, PLANAR_COLOR, TORSION_COLOR, View3d, draw_axes_3d, error, font, mesh,
+    picture_with_legend, px, range_of, titled,
 };
 use crate::analysis::campbell::BranchPoint;
 use crate::analysis::critical::excitation_frequency_hz;
@@ -86,10 +86,9 @@ pub fn campbell_svg(case: &CampbellCase, title: &str) -> Result<String, String> 
     let speeds = &diagram.speeds_rpm;
     let (x_min, x_max) = (speeds[0], *speeds.last().expect("speeds"));
     let y_max = diagram.max_frequency_hz;
-    picture((PLOT_WIDTH + LEGEND_WIDTH, 700), |root| {
-        let (plot, beside) = with_legend_column(root, title, 22)?;
+    picture_with_legend(700, title, 22, 14, |plot| {
         let mut legend: Vec<(String, Mark)> = Vec::new();
-        let mut chart = ChartBuilder::on(&plot)
+        let mut chart = ChartBuilder::on(plot)
             .margin(px(15))
             .x_label_area_size(px(50))
             .y_label_area_size(px(65))
@@ -185,8 +184,7 @@ pub fn campbell_svg(case: &CampbellCase, title: &str) -> Result<String, String> 
             }))
             .map_err(error)?;
 
-        legend_beside(&beside, &legend, 14)?;
-        Ok(())
+        Ok(legend)
     })
 }
 
@@ -210,10 +208,9 @@ pub fn stability_svg(case: &CampbellCase, onset: Option<&Onset>, title: &str) ->
     let lowest = values.iter().copied().fold(0.0, f64::min);
     let highest = values.iter().copied().fold(0.0, f64::max).min(STABILITY_MAP_TOP);
     let (y_min, y_max) = range_of(&[lowest, highest], true);
-    picture((PLOT_WIDTH + LEGEND_WIDTH, 650), |root| {
-        let (plot, beside) = with_legend_column(root, title, 20)?;
+    picture_with_legend(650, title, 20, 13, |plot| {
         let mut legend: Vec<(String, Mark)> = Vec::new();
-        let mut chart = ChartBuilder::on(&plot)
+        let mut chart = ChartBuilder::on(plot)
             .margin(px(15))
             .x_label_area_size(px(50))
             .y_label_area_size(px(65))
@@ -266,8 +263,7 @@ pub fn stability_svg(case: &CampbellCase, onset: Option<&Onset>, title: &str) ->
                 Mark::Line { color: BLACK, dashed: true, width: 1 },
             ));
         }
-        legend_beside(&beside, &legend, 13)?;
-        Ok(())
+        Ok(legend)
     })
 }
 
@@ -276,9 +272,8 @@ pub fn stability_svg(case: &CampbellCase, onset: Option<&Onset>, title: &str) ->
 pub fn mode_shapes_svg(shapes: &[ModeShape], landmarks: &[Landmark], title: &str) -> Result<String, String> {
     let columns = 2usize;
     let rows = shapes.len().div_ceil(columns).max(1);
-    picture((PLOT_WIDTH + LEGEND_WIDTH, 60 + 260 * rows as u32), |root| {
-        let (plot, beside) = with_legend_column(root, title, 22)?;
-        // One legend for every panel, beside them.
+    // One legend for every panel, beside them.
+    picture_with_legend(60 + 260 * rows as u32, title, 22, 13, |plot| {
         let mut legend = rotor_entries(&shapes.iter().collect::<Vec<_>>(), 2);
         if landmarks.iter().any(|m| m.kind == LandmarkKind::Support) {
             legend.push(("support".into(), Mark::Triangle(PLANAR_COLOR)));
@@ -286,7 +281,6 @@ pub fn mode_shapes_svg(shapes: &[ModeShape], landmarks: &[Landmark], title: &str
         if landmarks.iter().any(|m| m.kind == LandmarkKind::Disk) {
             legend.push(("disk".into(), Mark::Bar(PLANAR_COLOR)));
         }
-        legend_beside(&beside, &legend, 13)?;
         let panels = plot.split_evenly((rows, columns));
         let z_all: Vec<f64> = shapes.iter().flat_map(|s| s.nodes.iter().map(|n| n.z_m)).collect();
         let z_min = z_all.iter().copied().fold(f64::INFINITY, f64::min);
@@ -294,7 +288,7 @@ pub fn mode_shapes_svg(shapes: &[ModeShape], landmarks: &[Landmark], title: &str
         for (shape, panel) in shapes.iter().zip(panels.iter()) {
             draw_mode_panel(panel, shape, landmarks, z_min, z_max)?;
         }
-        Ok(())
+        Ok(legend)
     })
 }
 
@@ -307,8 +301,7 @@ pub fn mode_orbits_svg(shapes: &[ModeShape], title: &str) -> Result<String, Stri
     let rows = lateral.len().div_ceil(columns).max(1);
     let z_all: Vec<f64> = lateral.iter().flat_map(|s| s.nodes.iter().map(|n| n.z_m)).collect();
     let (z_min, z_max) = range_of(&z_all, false);
-    picture((PLOT_WIDTH + LEGEND_WIDTH, 60 + 380 * rows as u32), |root| {
-        let (plot, beside) = with_legend_column(root, title, 22)?;
+    picture_with_legend(60 + 380 * rows as u32, title, 22, 13, |plot| {
         let mut legend = rotor_entries(&lateral, 2);
         legend.push((
             "a node's orbit over a period".into(),
@@ -318,7 +311,6 @@ pub fn mode_orbits_svg(shapes: &[ModeShape], title: &str) -> Result<String, Stri
             "the deflected line at θ = 0".into(),
             Mark::Line { color: PLANAR_COLOR, dashed: false, width: 2 },
         ));
-        legend_beside(&beside, &legend, 13)?;
         for (shape, panel) in lateral.iter().zip(plot.split_evenly((rows, columns)).iter()) {
             let shaft: Vec<_> = shape.nodes.iter().filter(|n| n.kind == NodeKind::Shaft).collect();
             // The shape scaled so that its largest orbit has semi-major axis 1.
@@ -329,13 +321,8 @@ pub fn mode_orbits_svg(shapes: &[ModeShape], title: &str) -> Result<String, Stri
                 .margin(px(8))
                 .build_cartesian_3d(z_min..z_max, -1.1..1.1, -1.1..1.1)
                 .map_err(error)?;
-            chart.with_projection(|mut p| {
-                p.pitch = 0.35;
-                p.yaw = 0.6;
-                p.scale = 0.8;
-                p.into_matrix()
-            });
-            draw_axes_3d(&mut chart, 10, 2, [|v| format!("{v:.2}"); 3])?;
+            let view = View3d { pitch: 0.35, yaw: 0.6, scale: 0.8 };
+            draw_axes_3d(&mut chart, view, 10, 2, [|v| format!("{v:.2}"); 3])?;
             for (rotor, color) in [(RotorId::Lpr, LPR_COLOR), (RotorId::Hpr, HPR_COLOR)] {
                 let nodes: Vec<_> = shaft.iter().filter(|n| n.rotor == rotor).collect();
                 if nodes.is_empty() {
@@ -356,7 +343,7 @@ pub fn mode_orbits_svg(shapes: &[ModeShape], title: &str) -> Result<String, Stri
                 chart.draw_series(LineSeries::new(line, color.stroke_width(px(2)))).map_err(error)?;
             }
         }
-        Ok(())
+        Ok(legend)
     })
 }
 

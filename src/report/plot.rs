@@ -107,15 +107,31 @@ where
     mesh
 }
 
-/// Draws the axes of a 3-D chart with its lengths in displayed pixels: tick labels in `label_font`,
-/// formatted by `formats` (x, y, z), at most `light_lines` light grid lines between labels. (The axis
-/// lines and tick marks themselves are one canvas pixel wide: plotters has no setting for them.)
+/// How a 3-D chart is seen: plotters' projection angles (rad) and its scale.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct View3d {
+    pub pitch: f64,
+    pub yaw: f64,
+    pub scale: f64,
+}
+
+/// Sets the view of a 3-D chart and draws its axes with their lengths in displayed pixels: tick
+/// labels in `label_font`, formatted by `formats` (x, y, z), at most `light_lines` light grid lines
+/// between labels. (The axis lines and tick marks themselves are one canvas pixel wide: plotters has
+/// no setting for them.)
 pub(crate) fn draw_axes_3d<DB: DrawingBackend>(
     chart: &mut ChartContext<'_, DB, Cartesian3d<RangedCoordf64, RangedCoordf64, RangedCoordf64>>,
+    view: View3d,
     label_font: u32,
     light_lines: usize,
     formats: [fn(&f64) -> String; 3],
 ) -> Result<(), String> {
+    chart.with_projection(|mut p| {
+        p.pitch = view.pitch;
+        p.yaw = view.yaw;
+        p.scale = view.scale;
+        p.into_matrix()
+    });
     chart
         .configure_axes()
         .label_style(font(label_font))
@@ -147,11 +163,7 @@ pub(crate) enum Mark {
 
 /// A legend in an area of its own beside a chart (where it covers no curve): `entries` in a framed
 /// box at its top left, its text `font_size` displayed px high.
-pub(crate) fn legend_beside(
-    area: &Area<'_>,
-    entries: &[(String, Mark)],
-    font_size: u32,
-) -> Result<(), String> {
+fn legend_beside(area: &Area<'_>, entries: &[(String, Mark)], font_size: u32) -> Result<(), String> {
     let mut chart = ChartBuilder::on(area)
         .margin(px(15))
         .margin_top(px(40))
@@ -312,20 +324,28 @@ pub(crate) fn phase_runs(curve: &[(f64, HarmonicOrbit)], floor_fraction: f64) ->
     runs.into_iter().filter(|r| r.len() > 1).collect()
 }
 
-/// `root` titled, split into a [`PLOT_WIDTH`] wide plot and the legend column beside it.
-pub(crate) fn with_legend_column<'b>(
-    root: &Area<'b>,
+/// A picture `height` displayed px high: `title` (`title_font` px) over a [`PLOT_WIDTH`] wide plot
+/// drawn by `draw`, and the legend entries `draw` returns in a column beside it (text `legend_font`
+/// px high), where they cover no curve.
+pub(crate) fn picture_with_legend(
+    height: u32,
     title: &str,
-    font_size: u32,
-) -> Result<(Area<'b>, Area<'b>), String> {
-    Ok(titled(root, title, font_size)?.split_horizontally(px(PLOT_WIDTH)))
+    title_font: u32,
+    legend_font: u32,
+    draw: impl FnOnce(&Area<'_>) -> Result<Vec<(String, Mark)>, String>,
+) -> Result<String, String> {
+    picture((PLOT_WIDTH + LEGEND_WIDTH, height), |root| {
+        let (plot, beside) = titled(root, title, title_font)?.split_horizontally(px(PLOT_WIDTH));
+        let legend = draw(&plot)?;
+        legend_beside(&beside, &legend, legend_font)
+    })
 }
 
 /// The width of a plot with a legend column beside it, displayed px.
-pub(crate) const PLOT_WIDTH: u32 = 1000;
+const PLOT_WIDTH: u32 = 1000;
 
 /// The width of the legend column beside a plot, displayed px.
-pub(crate) const LEGEND_WIDTH: u32 = 300;
+const LEGEND_WIDTH: u32 = 300;
 
 #[cfg(test)]
 mod tests {

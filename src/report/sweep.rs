@@ -2,7 +2,7 @@
 
 use super::csv::{rpm, significant};
 use super::plot::{
-    HPR_COLOR, LPR_COLOR, PALETTE, draw_axes_3d, draw_legend, error, font, mesh, offset, picture, px,
+    HPR_COLOR, LPR_COLOR, PALETTE, View3d, draw_axes_3d, draw_legend, error, font, mesh, offset, picture, px,
     range_of, titled,
 };
 use crate::analysis::motion::Motion;
@@ -391,14 +391,9 @@ pub fn waterfall_svg(result: &SweepResult, max_order: f64, title: &str) -> Resul
             .margin(px(20))
             .build_cartesian_3d(0.0..f_max, 0.0..a_max, s0..s1)
             .map_err(error)?;
-        chart.with_projection(|mut p| {
-            p.pitch = 0.45;
-            p.yaw = 0.55;
-            p.scale = 0.85;
-            p.into_matrix()
-        });
         draw_axes_3d(
             &mut chart,
+            View3d { pitch: 0.45, yaw: 0.55, scale: 0.85 },
             12,
             3,
             [|v| format!("{v:.0} Hz"), |v| format!("{v:.1} µm"), |v| format!("{v:.0} rpm")],

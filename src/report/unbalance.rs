@@ -4,8 +4,8 @@
 
 use super::csv::{degrees, rpm, significant as g};
 use super::plot::{
-    BodeSize, LEGEND_WIDTH, Mark, PALETTE, PLOT_WIDTH, bode_axes, draw_legend, error, font, legend_beside,
-    mesh, offset, phase_runs, picture, px, range_of, titled, with_legend_column,
+    BodeSize, Mark, PALETTE, bode_axes, draw_legend, error, font, mesh, offset, phase_runs, picture,
+    picture_with_legend, px, range_of, titled,
 };
 use crate::analysis::api684::Side;
 use crate::analysis::harmonic_orbit::HarmonicOrbit;
@@ -181,8 +181,7 @@ pub fn bode_svg(response: &UnbalanceResponse, model: &Model, title: &str) -> Res
         .collect();
     let top = amplitudes.iter().copied().fold(f64::MIN_POSITIVE, f64::max) * 2.0;
     let bottom = (top * 1e-4).max(amplitudes.iter().copied().fold(f64::INFINITY, f64::min));
-    picture((PLOT_WIDTH + LEGEND_WIDTH, 900), |root| {
-        let (plot, beside) = with_legend_column(root, title, 22)?;
+    picture_with_legend(900, title, 22, 13, |plot| {
         let (upper, lower) = plot.split_vertically(px(560));
         let (mut amplitude, mut phase) =
             bode_axes(&upper, &lower, (x_min, x_max), (bottom, top), BodeSize::Full)?;
@@ -247,8 +246,6 @@ pub fn bode_svg(response: &UnbalanceResponse, model: &Model, title: &str) -> Res
             let label = format!("{} unbalance ({})", line.rotor, if dashed { "dashed" } else { "solid" });
             legend.push((label, Mark::Line { color: BLACK, dashed, width: 2 }));
         }
-        legend_beside(&beside, &legend, 13)?;
-
         for line in &response.lines {
             let dashed = line.rotor == crate::config::RotorId::Hpr;
             for (c, &p) in probes.iter().enumerate() {
@@ -264,7 +261,7 @@ pub fn bode_svg(response: &UnbalanceResponse, model: &Model, title: &str) -> Res
                 }
             }
         }
-        Ok(())
+        Ok(legend)
     })
 }
 
